@@ -5,6 +5,7 @@
 extern crate self as stride;
 
 pub mod ad;
+pub mod ampl;
 pub mod cli;
 pub mod gait;
 pub mod ipm;

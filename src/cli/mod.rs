@@ -4,6 +4,7 @@
 //! flagged entries); 2 bad usage or input (clap's convention), with a message naming the
 //! argument at fault.
 
+mod ampl;
 mod gradcheck;
 mod paper;
 mod solve;
@@ -28,6 +29,8 @@ enum Command {
     Solve(solve::Args),
     /// Recompute the paper's study: figures, results and the report (default into paper/).
     Paper(paper::Args),
+    /// Solve an AMPL `.nl` file (as written by AMPL, Pyomo or JuMP) and print the solution.
+    Ampl(ampl::Args),
 }
 
 /// An error the command reports before exiting with status 2.
@@ -48,7 +51,13 @@ pub enum CliError {
 
 /// Parses the command line, runs the command and maps the outcome to an exit code.
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let argv: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    if let Some(code) = ampl::intercept(&argv) {
+        return code;
+    }
+    let cli = match Cli::try_parse_from(&argv) {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
@@ -63,6 +72,7 @@ pub fn main() -> ExitCode {
         Command::Gradcheck(args) => gradcheck::run(&args),
         Command::Solve(args) => solve::run(&args),
         Command::Paper(args) => paper::run_paper(&args),
+        Command::Ampl(args) => ampl::run_human(&args),
     };
     match outcome {
         Ok(code) => code,
