@@ -4,8 +4,10 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use stride::gait::MultipleShooting;
 use stride::gait::{CostKind, GaitOptions, GaitProblem, Leg, LegKind, Transcription, solve_gait};
 use stride::ipm::{Settings, Status};
+use stride::nlp::{ModelNlp, Nlp};
 
 fn gait_solve(c: &mut Criterion) {
     let mut group = c.benchmark_group("gait/solve-n20");
@@ -34,5 +36,32 @@ fn gait_solve(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, gait_solve);
+criterion_group!(benches, gait_solve, gait_evaluations);
 criterion_main!(benches);
+
+/// The evaluations one IPM iteration makes, at guess 0 (N = 20, multiple shooting): what a
+/// solve spends per iteration outside the linear solver.
+fn gait_evaluations(c: &mut Criterion) {
+    let mut group = c.benchmark_group("gait/eval-n20");
+    for cost in [CostKind::Tcot, CostKind::Mcot] {
+        let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), cost);
+        problem.nodes = 20;
+        let nlp = ModelNlp::exact(MultipleShooting::new(problem).unwrap()).unwrap();
+        let x = nlp.info().start.clone();
+        let m = nlp.info().m();
+        let mut g = vec![0.0; m];
+        let mut jac = vec![0.0; nlp.jacobian_pattern().nnz()];
+        let mut hess = vec![0.0; nlp.hessian_pattern().nnz()];
+        let lambda = vec![1.0; m];
+        group.bench_function(BenchmarkId::new("constraints", cost.name()), |b| {
+            b.iter(|| nlp.constraints(black_box(&x), &mut g).unwrap())
+        });
+        group.bench_function(BenchmarkId::new("jacobian", cost.name()), |b| {
+            b.iter(|| nlp.jacobian(black_box(&x), &mut jac).unwrap())
+        });
+        group.bench_function(BenchmarkId::new("hessian", cost.name()), |b| {
+            b.iter(|| nlp.hessian(black_box(&x), 1.0, &lambda, &mut hess).unwrap())
+        });
+    }
+    group.finish();
+}

@@ -6,15 +6,15 @@
 //!   `W ∈ {1, 2, 4, 8, 12, 16, 32}` (the smallest that covers n, else 32), so every dual is a
 //!   `Copy` stack value and a gradient costs ⌈n/W⌉ passes of a width-W dual. (Wider duals measured
 //!   slower: at W = 64 the copies of the dual numbers dominate; `benches/ad.rs`.)
-//! * Hessians up to n = 6 take one second-order pass (`Dual2SVec64<n>`); from 7 to 16 the lower
-//!   triangle of 4×4 blocks is filled by hyper-dual passes (`HyperDualSVec64<4, 4>`), one per
-//!   block, and beyond 16 by 16×16 blocks. The cost of a wide second-order dual grows faster
-//!   than its W² entries (num-dual moves it by value): on the brachistochrone's 9-variable
-//!   elements the 6 block passes cut the evaluation time of a solve by about 40% against one
-//!   `Dual2SVec64<9>` pass (`examples/scalable.rs`), while on the gait's 6-variable elements one
-//!   `Dual2SVec64<6>` pass beats 3 block passes by about 25% (`stride solve`).
-
+//! * Hessians up to n = 6 take one second-order pass of [`SymDual2`](super::SymDual2) (value,
+//!   gradient and packed lower-triangular Hessian); from 7 to 16 the lower triangle of 4×4
+//!   blocks is filled by hyper-dual passes (`HyperDualSVec64<4, 4>`), one per block, and beyond
+//!   16 by 16×16 blocks. On the gait's 6-variable interval elements one `SymDual2<6, 21>` pass
+//!   is 2.6× (TCOT) to 3.3× (MCOT) faster than one `num_dual::Dual2SVec64<6>` pass, which
+//!   stores the Hessian twice and behind an `Option` (`cargo bench --bench gait -- eval`).
+//!
 use super::function::{AsVector, ScalarFn, VectorFn};
+use super::sym_dual2::{SymDual2Width, Width};
 use super::{EvalResult, Scalar};
 use nalgebra::{Const, DMatrix, SMatrix, U1};
 use num_dual::{Derivative, Dual2SVec64, DualSVec64, HyperDualSVec64};
@@ -200,29 +200,30 @@ fn hessian_single_pass<F: VectorFn, const W: usize>(
     w: &[f64],
     grad: &mut [f64],
     hess: &mut [f64],
-) -> EvalResult<f64> {
+) -> EvalResult<f64>
+where
+    Width<W>: SymDual2Width,
+{
     let n = x.len();
-    let zero = Dual2SVec64::<W>::from_re(0.0);
+    let zero = <Width<W> as SymDual2Width>::Dual::from(0.0);
     with_scratch(n, zero, |xd| {
         with_scratch(f.len_out(), zero, |out| {
             for (i, (d, &v)) in xd.iter_mut().zip(x).enumerate() {
-                *d = Dual2SVec64::from_re(v).derivative(i);
+                *d = <Width<W>>::variable(v, i);
             }
             f.eval(xd, out)?;
             let y = weighted_sum(w, out);
             for i in 0..n {
-                grad[i] = entry(&y.v1, i);
+                grad[i] = <Width<W>>::gradient(&y, i);
                 for j in 0..n {
-                    hess[i * n + j] = y.v2.0.as_ref().map_or(0.0, |m| m[(i, j)]);
+                    hess[i * n + j] = <Width<W>>::hessian(&y, i, j);
                 }
             }
-            Ok(y.re)
+            Ok(<Width<W>>::value(&y))
         })
     })
 }
 
-/// Hessian by W×W blocks: block (I, J), I ≥ J, from one pass seeding chunk I in the first and
-/// chunk J in the second hyper-dual direction.
 fn hessian_blocks<F: VectorFn, const W: usize>(
     f: &F,
     x: &[f64],

@@ -10,6 +10,7 @@ mod function;
 mod scalar;
 pub mod smooth;
 pub mod sparse;
+pub mod sym_dual2;
 pub mod taylor;
 
 pub use check::{CheckOptions, CheckPoint, CheckReport, check_derivatives};
@@ -21,3 +22,4 @@ pub use function::{ScalarFn, VectorFn};
 pub use scalar::Scalar;
 pub use smooth::{smooth_abs, smooth_acos, smooth_clamp, smooth_max, smooth_min};
 pub use sparse::{Element, ElementFn, SparsityPattern};
+pub use sym_dual2::SymDual2;

@@ -11,13 +11,14 @@
 //! `m(x) = m(x̄) + ∇m(x̄)·δ + ½ δᵀ∇²m(x̄) δ`,  `δ = x − x̄` (the infinitesimal part of `x`).
 //!
 //! [`transfer`] computes `m(x̄)`, `∇m` and `∇²m` in one pass of `DualSVec64<K>` or
-//! `Dual2SVec64<K>` and then costs `O(K²)` operations in `D` — instead of every operation of
+//! [`SymDual2`](super::SymDual2) of width K and then costs `O(K²)` operations in `D` — instead of every operation of
 //! the map. For `f64` and for scalars of order 3 and more it evaluates the map directly, so the
 //! result is the same as direct evaluation for every scalar, up to rounding.
 
 use super::Scalar;
+use super::sym_dual2::{SymDual2Width, Width};
 use nalgebra::Dim;
-use num_dual::{Derivative, Dual2SVec64, DualSVec64};
+use num_dual::{Derivative, DualSVec64};
 
 /// A smooth map `ℝᴷ → ℝᴹ` written once over the scalar, to be evaluated by [`transfer`].
 pub trait InnerMap<const K: usize, const M: usize> {
@@ -30,7 +31,10 @@ pub trait InnerMap<const K: usize, const M: usize> {
 pub fn transfer<D: Scalar, const K: usize, const M: usize>(
     map: &impl InnerMap<K, M>,
     x: [D; K],
-) -> [D; M] {
+) -> [D; M]
+where
+    Width<K>: SymDual2Width,
+{
     match D::NDERIV {
         1 => first_order(map, x),
         2 => second_order(map, x),
@@ -71,16 +75,19 @@ fn first_order<D: Scalar, const K: usize, const M: usize>(
 fn second_order<D: Scalar, const K: usize, const M: usize>(
     map: &impl InnerMap<K, M>,
     x: [D; K],
-) -> [D; M] {
-    let seeded: [Dual2SVec64<K>; K] =
-        std::array::from_fn(|i| Dual2SVec64::from_re(x[i].re()).derivative(i));
+) -> [D; M]
+where
+    Width<K>: SymDual2Width,
+{
+    let seeded: [<Width<K> as SymDual2Width>::Dual; K] =
+        std::array::from_fn(|i| <Width<K>>::variable(x[i].re(), i));
     let delta = infinitesimal(&x);
     map.eval(seeded).map(|y| {
-        (0..K).fold(D::from(y.re), |acc, i| {
-            let mut factor = D::from(entry(&y.v1, i));
-            factor += delta[i] * (0.5 * entry(&y.v2, i * K + i));
+        (0..K).fold(D::from(<Width<K>>::value(&y)), |acc, i| {
+            let mut factor = D::from(<Width<K>>::gradient(&y, i));
+            factor += delta[i] * (0.5 * <Width<K>>::hessian(&y, i, i));
             for (j, &dj) in delta.iter().enumerate().skip(i + 1) {
-                factor += dj * entry(&y.v2, j * K + i);
+                factor += dj * <Width<K>>::hessian(&y, j, i);
             }
             acc + delta[i] * factor
         })
