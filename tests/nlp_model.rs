@@ -3,6 +3,7 @@
 
 use nalgebra::DMatrix;
 use stride::ad::{EvalResult, Scalar, SparsityPattern};
+use stride::gait::{CostKind, GaitProblem, Leg, LegKind, MultipleShooting};
 use stride::models::{ChainedRosenbrock, Hs071};
 use stride::nlp::{Block, Bounds, DerivativeMode, Model, ModelNlp, Nlp, Structure};
 
@@ -293,4 +294,54 @@ fn summed_constraint_blocks_stay_sparse_and_match_dense() {
     assert!(max_rel(&gradient(&sparse, &x), &gradient(&full, &x)) <= 1e-14);
     let (js, jd) = (jacobian(&sparse, &x), jacobian(&full, &x));
     assert!(max_rel(js.as_slice(), jd.as_slice()) <= 1e-14);
+}
+
+/// Values of the Hessian in pattern order.
+fn hessian_values<N: Nlp>(nlp: &N, x: &[f64], sigma: f64, lambda: &[f64]) -> Vec<f64> {
+    let mut v = vec![0.0; nlp.hessian_pattern().nnz()];
+    nlp.hessian(x, sigma, lambda, &mut v).unwrap();
+    v
+}
+
+/// A Jacobian evaluation keeps the small elements' Hessians; a Hessian at the same point uses
+/// them and must give the same bits as a fresh evaluation, and one at another point must not
+/// use them.
+fn kept_hessians_match_fresh_evaluation<M: Model + Clone>(model: M, x: &[f64], x2: &[f64]) {
+    let m = model.num_constraints();
+    let lambda: Vec<f64> = (0..m).map(|j| 0.5 - 0.37 * j as f64 / m as f64).collect();
+    let fresh = ModelNlp::exact(model.clone()).unwrap();
+    let keeping = ModelNlp::exact(model).unwrap();
+    let mut jac = vec![0.0; keeping.jacobian_pattern().nnz()];
+    keeping.jacobian(x, &mut jac).unwrap();
+    assert_eq!(
+        hessian_values(&keeping, x, 0.7, &lambda),
+        hessian_values(&fresh, x, 0.7, &lambda)
+    );
+    assert_eq!(
+        hessian_values(&keeping, x2, 0.7, &lambda),
+        hessian_values(&fresh, x2, 0.7, &lambda)
+    );
+}
+
+#[test]
+fn hessians_kept_by_the_jacobian_match_a_fresh_evaluation() {
+    let model = ChainedRosenbrock { n: 23 };
+    let x: Vec<f64> = (0..23).map(|i| 0.9 - 0.07 * i as f64).collect();
+    let x2: Vec<f64> = x.iter().map(|v| v + 0.01).collect();
+    kept_hessians_match_fresh_evaluation(model.clone(), &x, &x2);
+    // And the kept Hessian is the closed form.
+    let lambda: Vec<f64> = (0..21).map(|j| 0.5 - 0.05 * j as f64).collect();
+    let nlp = ModelNlp::exact(model).unwrap();
+    let mut jac = vec![0.0; nlp.jacobian_pattern().nnz()];
+    nlp.jacobian(&x, &mut jac).unwrap();
+    let (_, h) = rosenbrock_exact(&x, 0.7, &lambda);
+    let kept = hessian(&nlp, &x, 0.7, &lambda);
+    assert!(max_rel(kept.as_slice(), h.as_slice()) <= 1e-13);
+
+    let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), CostKind::Mcot);
+    problem.nodes = 3;
+    let gait = MultipleShooting::new(problem).unwrap();
+    let x = gait.start();
+    let x2: Vec<f64> = x.iter().map(|v| v * 0.999).collect();
+    kept_hessians_match_fresh_evaluation(gait, &x, &x2);
 }

@@ -131,6 +131,65 @@ pub fn weighted_hessian_into<F: VectorFn>(
 }
 
 /// Entry `k` of a first-order derivative part (an absent part is zero).
+/// The largest element [`jacobian_and_hessians_into`] takes (one `SymDual2` pass).
+pub const MAX_FUSED_VARS: usize = 6;
+
+/// Values, the row-major Jacobian and every output's Hessian of `f` at `x` (`n ≤ 6`) in one
+/// second-order pass. `hessians` holds, per output, the lower triangle row by row: entry
+/// `(a, b)`, `b ≤ a`, of output `r` at `r·n(n+1)/2 + a(a+1)/2 + b`.
+pub fn jacobian_and_hessians_into<F: VectorFn>(
+    f: &F,
+    x: &[f64],
+    values: &mut [f64],
+    jac: &mut [f64],
+    hessians: &mut [f64],
+) -> EvalResult<()> {
+    match x.len() {
+        0..=1 => fused_pass::<F, 1>(f, x, values, jac, hessians),
+        2 => fused_pass::<F, 2>(f, x, values, jac, hessians),
+        3 => fused_pass::<F, 3>(f, x, values, jac, hessians),
+        4 => fused_pass::<F, 4>(f, x, values, jac, hessians),
+        5 => fused_pass::<F, 5>(f, x, values, jac, hessians),
+        6 => fused_pass::<F, 6>(f, x, values, jac, hessians),
+        n => Err(super::EvalError::new(format!(
+            "jacobian_and_hessians_into takes at most {MAX_FUSED_VARS} variables, got {n}"
+        ))),
+    }
+}
+
+fn fused_pass<F: VectorFn, const W: usize>(
+    f: &F,
+    x: &[f64],
+    values: &mut [f64],
+    jac: &mut [f64],
+    hessians: &mut [f64],
+) -> EvalResult<()>
+where
+    Width<W>: SymDual2Width,
+{
+    let n = x.len();
+    let packed = n * (n + 1) / 2;
+    let zero = <Width<W> as SymDual2Width>::Dual::from(0.0);
+    with_scratch(n, zero, |xd| {
+        with_scratch(f.len_out(), zero, |out| {
+            for (i, (d, &v)) in xd.iter_mut().zip(x).enumerate() {
+                *d = <Width<W>>::variable(v, i);
+            }
+            f.eval(xd, out)?;
+            for (r, y) in out.iter().enumerate() {
+                values[r] = <Width<W>>::value(y);
+                for a in 0..n {
+                    jac[r * n + a] = <Width<W>>::gradient(y, a);
+                    for b in 0..=a {
+                        hessians[r * packed + a * (a + 1) / 2 + b] = <Width<W>>::hessian(y, a, b);
+                    }
+                }
+            }
+            Ok(())
+        })
+    })
+}
+
 fn entry<R: nalgebra::Dim, C: nalgebra::Dim>(d: &Derivative<f64, R, C>, k: usize) -> f64
 where
     nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<R, C>,

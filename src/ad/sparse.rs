@@ -6,7 +6,9 @@
 //! Hessian follows the element sizes, not n. Patterns and the scatter maps from each element's
 //! dense local block into the global sparse values are computed once.
 
-use super::drivers::{jacobian_into, weighted_hessian_into};
+use super::drivers::{
+    MAX_FUSED_VARS, jacobian_and_hessians_into, jacobian_into, weighted_hessian_into,
+};
 use super::fd::{self, Scheme};
 use super::function::VectorFn;
 use super::{EvalResult, Scalar};
@@ -303,6 +305,78 @@ impl SparseJacobian {
     }
 }
 
+impl SparseJacobian {
+    /// Exact Jacobian values at `x` like [`eval`](Self::eval), and, for every element of at
+    /// most six variables, each output's Hessian from the same second-order pass, kept in
+    /// `kept` for a [`SparseHessian::eval_kept`] at the same point. A Hessian that follows a
+    /// Jacobian at the same point — every iteration of an interior-point method — then costs
+    /// no evaluation of those elements. Which elements are kept depends on the structure
+    /// alone, so the values are the same whatever the order of calls.
+    pub fn eval_keeping_hessians<F: ElementFn>(
+        &self,
+        f: &F,
+        x: &[f64],
+        vals: &mut [f64],
+        kept: &mut ElementHessians,
+    ) -> EvalResult<()> {
+        vals.fill(0.0);
+        kept.x.clear();
+        kept.local.resize(self.slots.len(), Vec::new());
+        let (mut xl, mut local, mut values) = (Vec::new(), Vec::new(), Vec::new());
+        for (((id, e), slots), hessians) in
+            self.structure.iter().zip(&self.slots).zip(&mut kept.local)
+        {
+            let view = ElementView {
+                f,
+                id,
+                len_out: e.rows.len(),
+            };
+            xl.clear();
+            xl.extend(e.vars.iter().map(|&v| x[v]));
+            if let Some(packed) = fused_size(xl.len()) {
+                let m = e.rows.len();
+                local.clear();
+                local.resize(m * xl.len(), 0.0);
+                values.clear();
+                values.resize(m, 0.0);
+                hessians.clear();
+                hessians.resize(m * packed, 0.0);
+                jacobian_and_hessians_into(&view, &xl, &mut values, &mut local, hessians)?;
+            } else {
+                hessians.clear();
+                local_jacobian(&view, &xl, LocalDerivatives::Exact, &mut local)?;
+            }
+            for (slot, value) in slots.iter().zip(&local) {
+                vals[*slot] += value;
+            }
+        }
+        kept.x.extend_from_slice(x);
+        Ok(())
+    }
+}
+
+/// The packed Hessian size of an element of `n` variables if its Hessians are kept.
+fn fused_size(n: usize) -> Option<usize> {
+    (n <= MAX_FUSED_VARS).then_some(n * (n + 1) / 2)
+}
+
+/// Per-output Hessians of small elements, kept by [`SparseJacobian::eval_keeping_hessians`].
+#[derive(Debug, Clone, Default)]
+pub struct ElementHessians {
+    /// The point they belong to (empty: none kept).
+    x: Vec<f64>,
+    /// Per Jacobian element: rows × packed lower triangle, or empty when not kept.
+    local: Vec<Vec<f64>>,
+}
+
+impl ElementHessians {
+    /// The kept Hessians of element `k` if they were taken at `x`.
+    fn at(&self, x: &[f64], k: usize) -> Option<&[f64]> {
+        let local = self.local.get(k).filter(|h| !h.is_empty())?;
+        (self.x == x).then_some(local.as_slice())
+    }
+}
+
 /// Row-major local Jacobian of one element, into `jac` (resized).
 fn local_jacobian<F: ElementFn>(
     view: &ElementView<'_, F>,
@@ -380,11 +454,39 @@ impl SparseHessian {
         how: LocalDerivatives,
         vals: &mut [f64],
     ) -> EvalResult<()> {
+        self.eval_kept(f, x, w, how, &ElementHessians::default(), vals)
+    }
+
+    /// [`eval`](Self::eval), taking the Hessians of the first elements (those shared, in the
+    /// same order, with the Jacobian that kept them) from `kept` when they belong to `x`. The
+    /// weighted sum is formed in the order the second-order pass forms it, so the values are
+    /// the same bits as an evaluation.
+    pub fn eval_kept<F: ElementFn>(
+        &self,
+        f: &F,
+        x: &[f64],
+        w: &[f64],
+        how: LocalDerivatives,
+        kept: &ElementHessians,
+        vals: &mut [f64],
+    ) -> EvalResult<()> {
         vals.fill(0.0);
         let (mut xl, mut local, mut grad) = (Vec::new(), Vec::new(), Vec::new());
-        for ((id, e), slots) in self.structure.iter().zip(&self.slots) {
+        for (k, ((id, e), slots)) in self.structure.iter().zip(&self.slots).enumerate() {
             let we = &w[e.rows.clone()];
             if we.iter().all(|&wr| wr == 0.0) {
+                continue;
+            }
+            let n = e.vars.len();
+            if let Some(hessians) = kept.at(x, k) {
+                let packed = n * (n + 1) / 2;
+                for (p, slot) in slots.iter().enumerate() {
+                    let mut sum = 0.0;
+                    for (r, wr) in we.iter().enumerate() {
+                        sum += hessians[r * packed + p] * wr;
+                    }
+                    vals[*slot] += sum;
+                }
                 continue;
             }
             let view = ElementView {
@@ -395,7 +497,6 @@ impl SparseHessian {
             xl.clear();
             xl.extend(e.vars.iter().map(|&v| x[v]));
             local_hessian(&view, &xl, we, how, &mut local, &mut grad)?;
-            let n = xl.len();
             let lower = (0..n).flat_map(|a| (0..=a).map(move |b| (a, b)));
             for ((a, b), slot) in lower.zip(slots) {
                 vals[*slot] += local[a * n + b];

@@ -3,9 +3,11 @@
 use super::{Model, Nlp, ProblemInfo};
 use crate::ad::fd::Scheme;
 use crate::ad::sparse::{
-    ElementStructure, LocalDerivatives, SparseHessian, SparseJacobian, StructureError,
+    ElementHessians, ElementStructure, LocalDerivatives, SparseHessian, SparseJacobian,
+    StructureError,
 };
 use crate::ad::{Element, ElementFn, EvalError, EvalResult, Scalar, SparsityPattern};
+use std::sync::Mutex;
 use thiserror::Error;
 
 /// How [`ModelNlp`] computes derivatives.
@@ -163,6 +165,8 @@ pub struct ModelNlp<M> {
     gradient: SparseJacobian,
     jacobian: SparseJacobian,
     hessian: SparseHessian,
+    /// Exact mode: the element Hessians the last Jacobian evaluation took along.
+    kept: Mutex<ElementHessians>,
 }
 
 impl<M: Model> ModelNlp<M> {
@@ -229,6 +233,7 @@ impl<M: Model> ModelNlp<M> {
             gradient: SparseJacobian::new(ElementStructure::new(n, 1, terms).map_err(err)?),
             jacobian: SparseJacobian::new(ElementStructure::new(n, m, blocks).map_err(err)?),
             hessian: SparseHessian::new(ElementStructure::new(n, m + 1, lagrangian).map_err(err)?),
+            kept: Mutex::default(),
             model,
             info,
             mode,
@@ -461,9 +466,20 @@ impl<M: Model> Nlp for ModelNlp<M> {
         self.jacobian.pattern()
     }
 
+    /// In exact mode the small constraint blocks are differentiated to second order and their
+    /// Hessians kept for [`hessian`](Nlp::hessian) at the same point.
     fn jacobian(&self, x: &[f64], values: &mut [f64]) -> EvalResult<()> {
-        self.jacobian
-            .eval(&self.stacked(), x, self.mode.first(), values)
+        match self.mode {
+            DerivativeMode::Exact => {
+                let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+                self.jacobian
+                    .eval_keeping_hessians(&self.stacked(), x, values, &mut kept)
+            }
+            DerivativeMode::FiniteDifference { .. } => {
+                self.jacobian
+                    .eval(&self.stacked(), x, self.mode.first(), values)
+            }
+        }
     }
 
     fn hessian_pattern(&self) -> &SparsityPattern {
@@ -473,7 +489,8 @@ impl<M: Model> Nlp for ModelNlp<M> {
     fn hessian(&self, x: &[f64], sigma: f64, lambda: &[f64], values: &mut [f64]) -> EvalResult<()> {
         let mut w = lambda.to_vec();
         w.push(sigma);
+        let kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
         self.hessian
-            .eval(&self.stacked(), x, &w, self.mode.second(), values)
+            .eval_kept(&self.stacked(), x, &w, self.mode.second(), &kept, values)
     }
 }
