@@ -36,7 +36,7 @@ const CASES: &[Case] = &[
             if x > y || y >= 0.5 { x.sin() } else { 0.0 }
         },
     ),
-    // if (x ≠ y and x ≤ y) then y² (sqr) else x == y ? 1 : 2
+    // if (x ≠ y and x ≤ y) — that is, x < y — then y² (sqr) else x == y ? 1 : 2
     (
         "o35\no70\n2\no30\nv0\nv1\no23\nv0\nv1\no77\nv1\no35\no24\nv0\nv1\nn1\nn2\n",
         |x, y| {
