@@ -40,7 +40,7 @@ const CASES: &[Case] = &[
     (
         "o35\no70\n2\no30\nv0\nv1\no23\nv0\nv1\no77\nv1\no35\no24\nv0\nv1\nn1\nn2\n",
         |x, y| {
-            if x != y && x <= y {
+            if x < y {
                 y * y
             } else if x == y {
                 1.0
