@@ -81,24 +81,9 @@ impl AmplOptions {
                     "outlev" => "print_level",
                     k => k,
                 };
-                self.settings.set(name, value).map_err(|e| match e {
-                    SettingsError::Unknown { name, .. } => SettingsError::Unknown {
-                        origin: origin.to_string(),
-                        name,
-                    },
-                    SettingsError::Invalid {
-                        name,
-                        value,
-                        reason,
-                        ..
-                    } => SettingsError::Invalid {
-                        origin: origin.to_string(),
-                        name,
-                        value,
-                        reason,
-                    },
-                    other => other,
-                })?;
+                self.settings
+                    .set(name, value)
+                    .map_err(|e| crate::ipm::with_origin(e, origin))?;
             }
         }
         Ok(())

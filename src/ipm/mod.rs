@@ -29,6 +29,7 @@ pub use convergence::Errors;
 pub use kkt::KktStats;
 pub use problem::EvalCounts;
 pub use report::{IterationRecord, Solution, SolveReport, Timings};
+pub(crate) use settings::with_origin;
 pub use settings::{Settings, SettingsError};
 pub use solver::{SolveError, solve, solve_with_output};
 pub use status::Status;

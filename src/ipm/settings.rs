@@ -293,7 +293,8 @@ impl Settings {
     }
 }
 
-fn with_origin(e: SettingsError, origin: &str) -> SettingsError {
+/// The error with its origin (a file, an environment variable, ...) replaced by `origin`.
+pub(crate) fn with_origin(e: SettingsError, origin: &str) -> SettingsError {
     match e {
         SettingsError::Unknown { name, .. } => SettingsError::Unknown {
             origin: origin.into(),
