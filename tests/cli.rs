@@ -56,6 +56,23 @@ fn bad_usage_exits_2_with_a_clear_message() {
 }
 
 #[test]
+fn bad_solver_options_name_the_option() {
+    assert_usage_error(
+        &["solve", "--option", "nonsense=1"],
+        "unknown option 'nonsense'",
+    );
+    assert_usage_error(&["solve", "--option", "tol"], "'tol' is not NAME=VALUE");
+    assert_usage_error(
+        &["solve", "--option", "mu_strategy=probing"],
+        "must be 'monotone' or 'adaptive'",
+    );
+    assert_usage_error(
+        &["solve", "--option", "sigma_min=1e3"],
+        "option 'sigma_max'",
+    );
+}
+
+#[test]
 fn help_and_version_exit_0() {
     assert_eq!(stride(&["--help"]).status.code(), Some(0));
     assert_eq!(stride(&["--version"]).status.code(), Some(0));

@@ -28,10 +28,6 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[
         "another local point (f = 6.6667); IPOPT also misses f* (f = 6.7149)",
     ),
     ("hs057", "same local optimum as IPOPT (f = 0.030648)"),
-    (
-        "hs065",
-        "needs the feasibility restoration phase (not implemented yet); IPOPT solves it",
-    ),
     ("hs108", "same local optimum as IPOPT (f = -0.67498)"),
 ];
 
@@ -62,8 +58,51 @@ impl Outcome {
     }
 }
 
-#[derive(Default)]
-struct Runner(Vec<Outcome>);
+/// Solves every problem with `settings` (print level forced to 0).
+struct Runner {
+    settings: Settings,
+    outcomes: Vec<Outcome>,
+}
+
+impl Runner {
+    fn run(settings: Settings) -> Vec<Outcome> {
+        let settings = Settings {
+            print_level: 0,
+            ..settings
+        };
+        let mut runner = Runner {
+            settings,
+            outcomes: Vec::new(),
+        };
+        hs::visit_all(&mut runner);
+        runner.outcomes
+    }
+}
+
+fn print_table(outcomes: &[Outcome]) {
+    for o in outcomes {
+        println!(
+            "{:<6} {:<18} {:>4} it  f = {:<22.15e} f* = {:<14.8e} viol = {:.1e}{}",
+            o.name,
+            format!("{:?}", o.status),
+            o.iterations,
+            o.objective,
+            o.f_star,
+            o.violation,
+            if o.solved() { "" } else { "   <-- not solved" }
+        );
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let k = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[k]
+    } else {
+        0.5 * (v[k - 1] + v[k])
+    }
+}
 
 impl Visitor for Runner {
     fn visit<M: Model>(&mut self, model: M, reference: &Reference) {
@@ -76,12 +115,8 @@ impl Visitor for Runner {
             .filter(|b| b.is_finite());
         let largest_bound = finite.fold(0.0f64, |a, b| a.max(b.abs()));
         let nlp = ModelNlp::exact(model).expect("valid model");
-        let settings = Settings {
-            print_level: 0,
-            ..Settings::default()
-        };
-        let (sol, report) = solve(&nlp, &settings).expect("solve starts");
-        self.0.push(Outcome {
+        let (sol, report) = solve(&nlp, &self.settings).expect("solve starts");
+        self.outcomes.push(Outcome {
             name,
             status: report.status,
             objective: sol.objective,
@@ -96,30 +131,68 @@ impl Visitor for Runner {
 
 #[test]
 fn hock_schittkowski_problems_reach_published_optima() {
-    let mut runner = Runner::default();
-    hs::visit_all(&mut runner);
+    let outcomes = Runner::run(Settings::default());
+    print_table(&outcomes);
     let mut unexpected = Vec::new();
-    for o in &runner.0 {
+    for o in &outcomes {
         let known = KNOWN_FAILURES.iter().any(|(n, _)| *n == o.name);
-        println!(
-            "{:<6} {:<18} {:>4} it  f = {:<22.15e} f* = {:<14.8e} viol = {:.1e}{}",
-            o.name,
-            format!("{:?}", o.status),
-            o.iterations,
-            o.objective,
-            o.f_star,
-            o.violation,
-            if o.solved() { "" } else { "   <-- not solved" }
-        );
         if o.solved() == known {
             unexpected.push(o.name.clone());
         }
     }
-    let solved = runner.0.iter().filter(|o| o.solved()).count();
-    println!("solved {solved} of {}", runner.0.len());
+    let solved = outcomes.iter().filter(|o| o.solved()).count();
+    println!("solved {solved} of {}", outcomes.len());
     assert!(
         unexpected.is_empty(),
         "unexpected outcomes (update KNOWN_FAILURES or fix): {unexpected:?}"
     );
     assert!(solved >= 40, "only {solved} problems solved");
+}
+
+/// The adaptive barrier update (Mehrotra probing, KKT-error globalization) on the same set,
+/// side by side with the monotone default. IPOPT 3.14 with `mu_strategy adaptive` (casadi 3.6.7,
+/// `benches/ipopt_hs/ipopt_reference_adaptive.json`) reaches f* on 75 of the 82 problems.
+#[test]
+fn adaptive_barrier_update_solves_the_hs_set() {
+    let solved = compare_with_default("mu_strategy", "adaptive");
+    assert!(solved >= 70, "adaptive μ solved only {solved} problems");
+}
+
+/// L-BFGS (history 6) instead of exact Hessians. IPOPT 3.14 with `hessian_approximation
+/// limited-memory` (`benches/ipopt_hs/ipopt_reference_lbfgs.json`) reaches f* on 77 of 82,
+/// median 10.5 iterations (9 with exact Hessians).
+#[test]
+fn limited_memory_bfgs_solves_the_hs_set() {
+    let solved = compare_with_default("hessian_approximation", "limited-memory");
+    assert!(solved >= 60, "L-BFGS solved only {solved} problems");
+}
+
+/// Runs the set with the default settings and with `option = value`, prints the second run's
+/// table and a comparison, and returns how many problems the second run solved.
+fn compare_with_default(option: &str, value: &str) -> usize {
+    let reference = Runner::run(Settings::default());
+    let mut settings = Settings::default();
+    settings.set(option, value).unwrap();
+    let variant = Runner::run(settings);
+    print_table(&variant);
+    let solved = variant.iter().filter(|o| o.solved()).count();
+    let both: Vec<(usize, usize)> = reference
+        .iter()
+        .zip(&variant)
+        .filter(|(r, v)| r.solved() && v.solved())
+        .map(|(r, v)| (r.iterations, v.iterations))
+        .collect();
+    let ratio = median(
+        both.iter()
+            .map(|&(r, v)| v as f64 / r.max(1) as f64)
+            .collect(),
+    );
+    let median_variant = median(variant.iter().map(|o| o.iterations as f64).collect());
+    println!(
+        "{option} = {value}: solved {solved} of {}; median iterations {median_variant}; \
+         median iteration ratio against the default on the {} solved by both: {ratio:.2}",
+        variant.len(),
+        both.len()
+    );
+    solved
 }

@@ -8,7 +8,10 @@ Each problem is solved with IPOPT's defaults except print_level 0 and tol 1e-8; 
 written to ipopt_reference.json next to this script (see README.md).
 
     pip install casadi==3.6.7
-    python3 benches/ipopt_hs/hs_ipopt.py [--only hs071,hs072] [--out FILE]
+    python3 benches/ipopt_hs/hs_ipopt.py [--only hs071,hs072] [--out FILE] [--option NAME=VALUE ...]
+
+--option passes further IPOPT options (e.g. mu_strategy=adaptive,
+hessian_approximation=limited-memory); values that parse as numbers are passed as numbers.
 """
 
 import argparse
@@ -749,7 +752,16 @@ def _(x):
 
 
 # ---------------------------------------------------------------- driver
-def solve(name):
+def option_value(text):
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def solve(name, extra=()):
     kind, f_star, build = PROBLEMS[name]
     x = ca.SX.sym("x", 64)  # more than any problem needs; trimmed to n below
     spec = build(x)
@@ -760,6 +772,8 @@ def solve(name):
     g = ca.vertcat(*[r[0] for r in rows]) if rows else ca.SX(0, 1)
     nlp = {"x": xs, "f": f, "g": g}
     opts = {"ipopt.print_level": 0, "ipopt.tol": 1e-8, "print_time": False, "ipopt.sb": "yes"}
+    for key, value in extra:
+        opts["ipopt." + key] = option_value(value)
     solver = ca.nlpsol("solver", "ipopt", nlp, opts)
     lbx = spec.get("lbx", [-INF] * n)
     ubx = spec.get("ubx", [INF] * n)
@@ -803,16 +817,19 @@ def main():
     parser.add_argument("--only", help="comma-separated problem names")
     here = os.path.dirname(os.path.abspath(__file__))
     parser.add_argument("--out", default=os.path.join(here, "ipopt_reference.json"))
+    parser.add_argument("--option", action="append", default=[], metavar="NAME=VALUE")
     args = parser.parse_args()
+    extra = [tuple(o.split("=", 1)) for o in args.option]
     names = sorted(PROBLEMS) if not args.only else args.only.split(",")
     results = {}
     for name in names:
-        r = solve(name)
+        r = solve(name, extra)
         results[name] = r
         flag = "ok " if r["matches_f_star"] else "MISMATCH"
         print(f"{name:6} {r['kind']:10} {r['status']:28} it {r['iterations']:4}  f {r['f_final']:.10g}  f* {r['f_star']:.10g}  {flag}")
     meta = {
-        "solver": "IPOPT via casadi " + ca.__version__ + " (MUMPS), defaults except print_level 0, tol 1e-8",
+        "solver": "IPOPT via casadi " + ca.__version__ + " (MUMPS), defaults except print_level 0, tol 1e-8"
+        + "".join(f", {k} {v}" for k, v in extra),
         "source": "Hock & Schittkowski 1981, transcribed independently of src/models/hs",
         "match_rule": "|f - f*| <= 1e-6 |f*| (1e-8 absolute when f* = 0)",
     }

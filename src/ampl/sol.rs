@@ -7,7 +7,8 @@ use std::fmt::Write as _;
 
 /// The `solve_result_num` and message IPOPT's AMPL driver reports for a status:
 /// 0 optimal, 1 acceptable (solved with a caveat would be 100–199), 200 infeasible,
-/// 300 unbounded/diverging, 400 iteration limit, 402 time limit, 500+ failures.
+/// 300 unbounded/diverging, 400 iteration limit, 402 time limit, 500+ failures (503, a user stop,
+/// is our choice inside that range).
 pub fn solve_result(status: Status) -> (i32, &'static str) {
     match status {
         Status::Optimal => (0, "Optimal Solution Found"),
@@ -15,9 +16,15 @@ pub fn solve_result(status: Status) -> (i32, &'static str) {
         Status::MaxIterations => (400, "Maximum Number of Iterations Exceeded."),
         Status::TimeLimit => (402, "Maximum wallclock time exceeded."),
         Status::TinyStep => (500, "Search Direction is becoming Too Small."),
-        Status::RestorationNeeded => (
-            501,
-            "Restoration Phase Failed (feasibility restoration needed but not available).",
+        Status::LocalInfeasibility => (
+            200,
+            "Converged to a locally infeasible point. Problem may be infeasible.",
+        ),
+        Status::Diverging => (300, "Iterates diverging; problem might be unbounded."),
+        Status::RestorationFailed => (501, "Restoration Phase Failed."),
+        Status::UserStop => (
+            503,
+            "Stopping optimization at current point as requested by user.",
         ),
         Status::StepComputationFailed => (502, "Error in step computation!"),
         Status::EvaluationError => (

@@ -40,6 +40,10 @@ pub struct Args {
     /// Print one JSON object instead of the solver log and summary.
     #[arg(long)]
     json: bool,
+    /// An interior-point option by IPOPT's name, e.g. `--option mu_strategy=adaptive`
+    /// (repeatable; `stride -=` lists them).
+    #[arg(long = "option", value_name = "NAME=VALUE")]
+    options: Vec<String>,
 }
 
 /// The problem and options the arguments describe.
@@ -66,10 +70,21 @@ fn setup(args: &Args) -> Result<(GaitProblem, GaitOptions), CliError> {
     if args.starts == 0 {
         return Err(invalid("--starts")("must be at least 1".into()));
     }
-    let settings = Settings {
+    let mut settings = Settings {
         print_level: if args.json { 0 } else { 5 },
         ..Settings::default()
     };
+    for option in &args.options {
+        let Some((name, value)) = option.split_once('=') else {
+            return Err(invalid("--option")(format!("'{option}' is not NAME=VALUE")));
+        };
+        settings
+            .set(name.trim(), value.trim())
+            .map_err(|e| invalid("--option")(e.to_string()))?;
+    }
+    settings
+        .validate()
+        .map_err(|e| invalid("--option")(e.to_string()))?;
     let options = GaitOptions {
         transcription,
         starts: args.starts,

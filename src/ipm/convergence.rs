@@ -60,7 +60,7 @@ impl<N: Nlp> Problem<'_, N> {
         let denom = (self.m + nb).max(1) as f64;
         Errors {
             dual_infeasibility: dual_inf,
-            constraint_violation: self.constraint_violation(&it.w, ev),
+            constraint_violation: self.constraint_violation(&it.w, &ev.h),
             bound_violation: self.bound_violation(&it.w),
             primal_infeasibility: max_abs(ev.h.iter().copied()),
             complementarity,
@@ -69,13 +69,13 @@ impl<N: Nlp> Problem<'_, N> {
         }
     }
 
-    /// Violation of g_L ≤ g(x) ≤ g_U.
-    fn constraint_violation(&self, w: &[f64], ev: &Evaluated) -> f64 {
+    /// Violation of g_L ≤ g(x) ≤ g_U at w with residual h(w).
+    pub(crate) fn constraint_violation(&self, w: &[f64], h: &[f64]) -> f64 {
         let info = self.nlp.info();
         let (gl, gu) = (&info.constraint_bounds.lower, &info.constraint_bounds.upper);
         let g = |j: usize| match self.row_slack[j] {
-            Some(k) => ev.h[j] + w[self.n + k],
-            None => ev.h[j] + gl[j],
+            Some(k) => h[j] + w[self.n + k],
+            None => h[j] + gl[j],
         };
         max_abs((0..self.m).map(|j| {
             let gj = g(j);

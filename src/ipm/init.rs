@@ -8,7 +8,7 @@ use super::settings::Settings;
 use crate::nlp::Nlp;
 
 /// `v` moved into [l, u] by the absolute push κ₁ max(1, |bound|) and the relative push κ₂ (u − l).
-fn push_into(v: f64, l: f64, u: f64, k1: f64, k2: f64) -> f64 {
+pub(crate) fn push_into(v: f64, l: f64, u: f64, k1: f64, k2: f64) -> f64 {
     let pl = if l.is_finite() {
         let p = k1 * l.abs().max(1.0);
         if u.is_finite() {

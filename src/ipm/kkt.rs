@@ -9,6 +9,7 @@
 //! entries), factorised with the inertia correction of Algorithm IC (Sec. 3.1), and solved with
 //! iterative refinement.
 
+use super::lbfgs::{LowRank, Woodbury};
 use super::problem::Problem;
 use super::settings::Settings;
 use crate::linsol::{
@@ -66,6 +67,9 @@ pub(crate) struct Kkt {
     pub delta_c: f64,
     pub stats: KktStats,
     seconds: f64,
+    /// A rank-2k term subtracted from the Hessian block (L-BFGS), with its Woodbury factors
+    /// for the factorisation numbered `.2`.
+    low_rank: Option<(LowRank, Option<Woodbury>, usize)>,
 }
 
 impl Kkt {
@@ -113,6 +117,7 @@ impl Kkt {
             delta_c: 0.0,
             stats: KktStats::default(),
             seconds: 0.0,
+            low_rank: None,
         })
     }
 
@@ -121,8 +126,15 @@ impl Kkt {
         self.solver.name()
     }
 
-    /// Writes W (lower Hessian values), Σ and J into the matrix.
+    /// Makes the Hessian block W − U M⁻¹ Uᵀ (a limited-memory quasi-Newton matrix) until the
+    /// next [`Kkt::set_blocks`].
+    pub fn set_low_rank(&mut self, low_rank: Option<LowRank>) {
+        self.low_rank = low_rank.map(|l| (l, None, 0));
+    }
+
+    /// Writes W (lower Hessian values), Σ and J into the matrix; drops any low-rank term.
     pub fn set_blocks(&mut self, hess: &[f64], sigma: &[f64], jac: &[f64]) {
+        self.low_rank = None;
         self.values[self.hess_start..self.jac_start].copy_from_slice(hess);
         self.values[self.jac_start..self.slack_start].copy_from_slice(jac);
         self.values[..self.nw].copy_from_slice(sigma);
@@ -201,6 +213,15 @@ impl Kkt {
         self.seconds
     }
 
+    /// Adds the counters and time of another KKT system (the restoration phase's).
+    pub fn absorb(&mut self, other: &Kkt) {
+        self.stats.factorizations += other.stats.factorizations;
+        self.stats.inertia_corrections += other.stats.inertia_corrections;
+        self.stats.solves += other.stats.solves;
+        self.stats.refinement_steps += other.stats.refinement_steps;
+        self.seconds += other.seconds;
+    }
+
     /// Forgets the last δ_w (after the initial least-squares solve).
     pub fn forget_perturbation(&mut self) {
         self.delta_w_last = 0.0;
@@ -238,9 +259,43 @@ impl Kkt {
         }
     }
 
-    /// Solves the last factorised system for `rhs` (in place) with iterative refinement, and
-    /// judges the result by its relative residual ‖b − Kx‖∞ / (1 + ‖b‖∞).
+    /// Solves the last factorised system, with its low-rank term if any, for `rhs` (in place).
+    /// The quality is that of the sparse solves; a singular Woodbury capacitance counts as
+    /// singular.
     pub fn solve(&mut self, rhs: &mut [f64], s: &Settings) -> Result<SolveQuality, KktFailure> {
+        let Some((low, mut woodbury, factored)) = self.low_rank.take() else {
+            return self.solve_sparse(rhs, s);
+        };
+        let mut quality = SolveQuality::Accurate;
+        if woodbury.is_none() || factored != self.stats.factorizations {
+            let mut z = Vec::with_capacity(low.columns().len());
+            for u in low.columns() {
+                let mut column = u.clone();
+                if self.solve_sparse(&mut column, s)? == SolveQuality::Singular {
+                    quality = SolveQuality::Singular;
+                }
+                z.push(column);
+            }
+            woodbury = low.woodbury(z);
+        }
+        let result = match &woodbury {
+            None => Ok(SolveQuality::Singular),
+            Some(w) => self.solve_sparse(rhs, s).map(|q| {
+                low.correct(w, rhs);
+                if q == SolveQuality::Singular {
+                    q
+                } else {
+                    quality
+                }
+            }),
+        };
+        self.low_rank = Some((low, woodbury, self.stats.factorizations));
+        result
+    }
+
+    /// Solves the last factorised sparse system for `rhs` (in place) with iterative refinement,
+    /// and judges the result by its relative residual ‖b − Kx‖∞ / (1 + ‖b‖∞).
+    fn solve_sparse(&mut self, rhs: &mut [f64], s: &Settings) -> Result<SolveQuality, KktFailure> {
         let rhs_norm = rhs.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         let start = std::time::Instant::now();
         let refinement = solve_refined(

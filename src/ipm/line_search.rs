@@ -209,6 +209,24 @@ impl<N: Nlp> Solver<'_, N> {
         }
     }
 
+    /// Stores the L-BFGS pair s = x₊ − x, y = ∇ₓL(x₊, λ₊) − ∇ₓL(x, λ₊), if L-BFGS is on.
+    fn update_quasi_newton(&mut self, old_w: &[f64], new: &Evaluated) {
+        let Some(lbfgs) = self.lbfgs.as_mut() else {
+            return;
+        };
+        let (n, nw) = (self.p.n, self.p.nw());
+        let (mut jty_old, mut jty_new) = (vec![0.0; nw], vec![0.0; nw]);
+        self.p
+            .jacobian_transpose_times(&self.ev.jac, &self.it.y, &mut jty_old);
+        self.p
+            .jacobian_transpose_times(&new.jac, &self.it.y, &mut jty_new);
+        let s = (0..n).map(|i| self.it.w[i] - old_w[i]).collect();
+        let y = (0..n)
+            .map(|i| (new.grad[i] + jty_new[i]) - (self.ev.grad[i] + jty_old[i]))
+            .collect();
+        lbfgs.update(s, y);
+    }
+
     /// max_i |Δw_i| / (1 + |w_i|) below 10 ε: the step cannot change the iterate.
     fn is_tiny(&self, dw: &[f64]) -> bool {
         dw.iter()
@@ -240,7 +258,7 @@ impl<N: Nlp> Solver<'_, N> {
             *y += alpha * d;
         }
         let step_norm = dw.iter().fold(0.0f64, |a, v| a.max(v.abs())) * alpha;
-        self.it.w = t.w;
+        let old_w = std::mem::replace(&mut self.it.w, t.w);
         self.p
             .safeguard_bound_multipliers(&mut self.it, self.mu, self.s.kappa_sigma);
         let mut ev = Evaluated {
@@ -254,6 +272,7 @@ impl<N: Nlp> Solver<'_, N> {
         {
             return StepOutcome::EvaluationFailed;
         }
+        self.update_quasi_newton(&old_w, &ev);
         self.ev = ev;
         self.last = StepInfo {
             alpha_pr: alpha,

@@ -1,5 +1,6 @@
 //! IPOPT's output: banner and problem statistics, the iteration log, the final summary.
 
+use super::callback::PhaseKind;
 use super::problem::Problem;
 use super::report::{IterationRecord, SolveReport};
 use crate::nlp::Nlp;
@@ -100,6 +101,10 @@ pub(crate) fn iteration(out: &mut dyn Write, r: &IterationRecord) {
     } else {
         "    -".into()
     };
+    let iter = match r.phase {
+        PhaseKind::Regular => r.iter.to_string(),
+        PhaseKind::Restoration => format!("{}r", r.iter),
+    };
     let tag = if r.tag == ' ' {
         String::new()
     } else {
@@ -107,8 +112,7 @@ pub(crate) fn iteration(out: &mut dyn Write, r: &IterationRecord) {
     };
     let _ = writeln!(
         out,
-        "{:4} {:14.7e} {:8.2e} {:8.2e} {:5.1} {:8.2e} {rg} {:8.2e} {:8.2e}{tag:1} {:3}",
-        r.iter,
+        "{iter:>4} {:14.7e} {:8.2e} {:8.2e} {:5.1} {:8.2e} {rg} {:8.2e} {:8.2e}{tag:1} {:3}",
         r.objective,
         r.inf_pr,
         r.inf_du,

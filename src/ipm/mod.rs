@@ -12,24 +12,31 @@
 //! assert!((solution.objective - 17.0140173).abs() < 1e-6);
 //! ```
 
+mod barrier;
+mod callback;
 mod convergence;
 mod filter;
 mod init;
 mod iterate;
 mod kkt;
+mod lbfgs;
 mod line_search;
 mod log;
 mod problem;
 mod report;
+mod restoration;
 mod settings;
 mod solver;
 mod status;
+mod warm_start;
 
+pub use callback::{Callback, Flow, PhaseKind, Snapshot};
 pub use convergence::Errors;
 pub use kkt::KktStats;
 pub use problem::EvalCounts;
 pub use report::{IterationRecord, Solution, SolveReport, Timings};
 pub(crate) use settings::with_origin;
 pub use settings::{Settings, SettingsError};
-pub use solver::{SolveError, solve, solve_with_output};
+pub use solver::{SolveControl, SolveError, solve, solve_controlled, solve_with_output};
 pub use status::Status;
+pub use warm_start::WarmStart;

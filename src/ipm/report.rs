@@ -1,5 +1,6 @@
 //! What a solve returns: the solution and a report that serialises to JSON.
 
+use super::callback::PhaseKind;
 use super::convergence::Errors;
 use super::kkt::KktStats;
 use super::problem::EvalCounts;
@@ -28,6 +29,8 @@ pub struct Solution {
 /// One line of the iteration history.
 #[derive(Debug, Clone, Serialize)]
 pub struct IterationRecord {
+    /// The phase.
+    pub phase: PhaseKind,
     /// Iteration number.
     pub iter: usize,
     /// Objective.
@@ -70,8 +73,10 @@ pub struct SolveReport {
     pub status: Status,
     /// IPOPT-style EXIT message.
     pub message: String,
-    /// Iterations.
+    /// Iterations (restoration iterations included).
     pub iterations: usize,
+    /// Iterations of the restoration phase.
+    pub restoration_iterations: usize,
     /// Final objective.
     pub objective: f64,
     /// Final errors (μ = 0), unscaled (no NLP scaling is applied yet, so scaled = unscaled

@@ -110,6 +110,23 @@ settings! {
     mu_linear_decrease_factor: f64 = 0.2, [f64::MIN_POSITIVE, 1.0];
     /// θ_μ: superlinear decrease power of the monotone barrier update.
     mu_superlinear_decrease_power: f64 = 1.5, [1.0, 2.0];
+    /// Barrier update: `monotone` (Fiacco–McCormick) or `adaptive` (Mehrotra probing in free
+    /// mode, KKT-error globalization with a monotone fixed mode).
+    mu_strategy: String = "monotone".to_string(), ["monotone", "adaptive"];
+    /// Adaptive μ: upper bound of the probing factor σ.
+    sigma_max: f64 = 100.0, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// Adaptive μ: lower bound of the probing factor σ.
+    sigma_min: f64 = 1e-6, [0.0, f64::INFINITY];
+    /// Adaptive μ: μ ≤ mu_max_fact × the initial average complementarity.
+    mu_max_fact: f64 = 1e3, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// Adaptive μ: absolute upper bound of μ.
+    mu_max: f64 = 1e5, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// Adaptive μ: number of reference errors of the KKT-error globalization.
+    adaptive_mu_kkterror_red_iters: usize = 4, [0, usize::MAX];
+    /// Adaptive μ: required reduction of the KKT error against a reference.
+    adaptive_mu_kkterror_red_fact: f64 = 0.9999, [0.0, 1.0];
+    /// Adaptive μ: on entering fixed mode, μ = this × the average complementarity.
+    adaptive_mu_monotone_init_factor: f64 = 0.8, [f64::MIN_POSITIVE, f64::INFINITY];
     /// κ_ε: the barrier problem counts as solved when its error ≤ κ_ε μ.
     barrier_tol_factor: f64 = 10.0, [f64::MIN_POSITIVE, f64::INFINITY];
     /// κ₁: absolute push of the start point into the bounds.
@@ -179,6 +196,37 @@ settings! {
     /// Relative residual after refinement above which the KKT matrix is treated as singular
     /// and δ_w is increased.
     residual_ratio_singular: f64 = 1e-5, [0.0, f64::INFINITY];
+    /// The solve stops as diverging when some |x_i| exceeds this.
+    diverging_iterates_tol: f64 = 1e20, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// κ_resto: restoration returns once θ ≤ κ_resto θ_R and the filter accepts the point.
+    required_infeasibility_reduction: f64 = 0.9, [0.0, 1.0];
+    /// ρ: weight of the elastic variables p, n in the restoration objective.
+    resto_penalty_parameter: f64 = 1000.0, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// After restoration, bound multipliers above this are reset to 1.
+    bound_mult_reset_threshold: f64 = 1000.0, [0.0, f64::INFINITY];
+    /// Absolute push of a warm-start x into its bounds.
+    warm_start_bound_push: f64 = 1e-3, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// Relative push of a warm-start x into two-sided bounds.
+    warm_start_bound_frac: f64 = 1e-3, [f64::MIN_POSITIVE, 0.5];
+    /// Absolute push of warm-start slacks into their bounds.
+    warm_start_slack_bound_push: f64 = 1e-3, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// Relative push of warm-start slacks into two-sided bounds.
+    warm_start_slack_bound_frac: f64 = 1e-3, [f64::MIN_POSITIVE, 0.5];
+    /// Smallest warm-start bound multiplier.
+    warm_start_mult_bound_push: f64 = 1e-3, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// Warm-start multipliers are clipped to ±this.
+    warm_start_mult_init_max: f64 = 1e6, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// Hessian: `exact` (the model's) or `limited-memory` (L-BFGS; the model's Hessian is
+    /// never evaluated).
+    hessian_approximation: String = "exact".to_string(), ["exact", "limited-memory"];
+    /// L-BFGS: number of stored pairs.
+    limited_memory_max_history: usize = 6, [0, 1000];
+    /// L-BFGS: B₀ = this × I before the first pair.
+    limited_memory_init_val: f64 = 1.0, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// L-BFGS: lower bound of the scaling ξ = sᵀy / sᵀs.
+    limited_memory_init_val_min: f64 = 1e-8, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// L-BFGS: upper bound of the scaling ξ.
+    limited_memory_init_val_max: f64 = 1e8, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Linear solver: `faer` (sparse LDLᵀ) or `dense` (dense LBLᵀ).
     linear_solver: String = "faer".to_string(), ["faer", "dense"];
 }
@@ -272,6 +320,13 @@ impl Settings {
     pub fn validate(&self) -> Result<(), SettingsError> {
         let pairs = [
             ("acceptable_tol", self.acceptable_tol, "tol", self.tol),
+            ("sigma_max", self.sigma_max, "sigma_min", self.sigma_min),
+            (
+                "limited_memory_init_val_max",
+                self.limited_memory_init_val_max,
+                "limited_memory_init_val_min",
+                self.limited_memory_init_val_min,
+            ),
             (
                 "max_hessian_perturbation",
                 self.max_hessian_perturbation,

@@ -1,19 +1,24 @@
 //! The interior-point algorithm as a small state machine (Wächter & Biegler 2006, Algorithm A):
 //! each iteration of the regular phase checks convergence, updates μ, computes the primal-dual
-//! direction with inertia correction and runs the filter line search. The feasibility
-//! restoration phase will be a second phase of the same machine.
+//! direction with inertia correction and runs the filter line search. When the line search
+//! fails, the feasibility restoration phase ([`super::restoration`]) runs the same machine on
+//! the restoration problem and hands back a point the filter accepts.
 
+use super::barrier::AdaptiveMu;
+use super::callback::{Callback, Flow, PhaseKind, Snapshot};
 use super::convergence::Errors;
 use super::filter::Filter;
 use super::init::{least_squares_multipliers, starting_point};
 use super::iterate::{Evaluated, Iterate, theta};
 use super::kkt::{Kkt, KktFailure, SolveQuality};
+use super::lbfgs::Lbfgs;
 use super::line_search::{Direction, StepOutcome};
 use super::log;
 use super::problem::{EvalFailure, Problem};
 use super::report::{IterationRecord, Solution, SolveReport, Timings};
 use super::settings::{Settings, SettingsError};
 use super::status::Status;
+use super::warm_start::{WarmStart, warm_point};
 use crate::linsol::{LinearSolverChoice, LinsolError};
 use crate::nlp::Nlp;
 use std::io::Write;
@@ -52,9 +57,21 @@ impl From<EvalFailure> for SolveError {
 }
 
 /// Phases of the state machine.
-enum Phase {
+pub(crate) enum Phase {
     Regular,
+    Restoration,
     Done(Status),
+}
+
+/// What a solve may be given beyond the problem and the settings.
+#[derive(Default)]
+pub struct SolveControl<'c> {
+    /// Where the log goes (per `print_level`); `None`: standard output.
+    pub out: Option<&'c mut dyn Write>,
+    /// Called at every iterate, in every phase; returning [`Flow::Stop`] ends the solve.
+    pub callback: Option<&'c mut Callback<'c>>,
+    /// A primal-dual point to start from instead of the model's start.
+    pub warm_start: Option<&'c WarmStart>,
 }
 
 /// Step facts shown in the log line of the next iteration.
@@ -84,9 +101,18 @@ pub(crate) struct Solver<'a, N> {
     pub force_mu_decrease: bool,
     acceptable_streak: usize,
     pub last: StepInfo,
-    history: Vec<IterationRecord>,
-    out: &'a mut dyn Write,
-    started: Instant,
+    pub history: Vec<IterationRecord>,
+    pub out: &'a mut dyn Write,
+    pub started: Instant,
+    pub callback: Option<&'a mut Callback<'a>>,
+    /// The phase this machine runs (the restoration phase runs its own machine).
+    pub kind: PhaseKind,
+    /// Iterations done before this machine started (for numbering).
+    pub iter_offset: usize,
+    /// The adaptive barrier strategy's state (`None`: monotone).
+    pub adaptive: Option<AdaptiveMu>,
+    /// The limited-memory Hessian approximation (`None`: exact Hessians).
+    pub lbfgs: Option<Lbfgs>,
 }
 
 /// Solves `nlp` with `settings`, writing IPOPT's log to `out` (per `print_level`).
@@ -95,22 +121,45 @@ pub fn solve_with_output<N: Nlp>(
     settings: &Settings,
     out: &mut dyn Write,
 ) -> Result<(Solution, SolveReport), SolveError> {
-    settings.validate()?;
-    check_problem(nlp.info()).map_err(SolveError::Problem)?;
-    let mut solver = Solver::new(nlp, settings, out)?;
-    let mut phase = Phase::Regular;
-    let status = loop {
-        phase = match phase {
-            Phase::Regular => solver.regular_iteration(),
-            Phase::Done(status) => break status,
-        };
+    let control = SolveControl {
+        out: Some(out),
+        ..SolveControl::default()
     };
-    Ok(solver.finish(status))
+    solve_controlled(nlp, settings, control)
 }
 
 /// Solves `nlp` with `settings`, printing the log to standard output (per `print_level`).
 pub fn solve<N: Nlp>(nlp: &N, settings: &Settings) -> Result<(Solution, SolveReport), SolveError> {
-    solve_with_output(nlp, settings, &mut std::io::stdout())
+    solve_controlled(nlp, settings, SolveControl::default())
+}
+
+/// Solves `nlp` with `settings` and the log destination, callback and warm start of `control`.
+pub fn solve_controlled<N: Nlp>(
+    nlp: &N,
+    settings: &Settings,
+    control: SolveControl<'_>,
+) -> Result<(Solution, SolveReport), SolveError> {
+    settings.validate()?;
+    let info = nlp.info();
+    check_problem(info).map_err(SolveError::Problem)?;
+    if let Some(warm) = control.warm_start {
+        warm.check(&info.variable_names, info.m())
+            .map_err(SolveError::Problem)?;
+    }
+    let mut stdout = std::io::stdout();
+    let out: &mut dyn Write = match control.out {
+        Some(out) => out,
+        None => &mut stdout,
+    };
+    let mut solver = Solver::new(nlp, settings, out, control.warm_start)?;
+    if settings.print_level >= 5 {
+        log::header(solver.out, &solver.p, solver.kkt.solver_name());
+    }
+    if let Some(callback) = control.callback {
+        solver.callback = Some(callback);
+    }
+    let status = solver.run();
+    Ok(solver.finish(status))
 }
 
 /// Dimensions, crossed or NaN bounds, and a non-finite start point, before any iteration.
@@ -153,7 +202,7 @@ fn check_problem(info: &crate::nlp::ProblemInfo) -> Result<(), String> {
     }
 }
 
-fn evaluate<N: Nlp>(p: &Problem<'_, N>, w: &[f64]) -> Result<Evaluated, EvalFailure> {
+pub(crate) fn evaluate<N: Nlp>(p: &Problem<'_, N>, w: &[f64]) -> Result<Evaluated, EvalFailure> {
     let mut ev = Evaluated {
         f: p.objective(w)?,
         grad: vec![0.0; p.nw()],
@@ -167,7 +216,13 @@ fn evaluate<N: Nlp>(p: &Problem<'_, N>, w: &[f64]) -> Result<Evaluated, EvalFail
 }
 
 impl<'a, N: Nlp> Solver<'a, N> {
-    fn new(nlp: &'a N, s: &'a Settings, out: &'a mut dyn Write) -> Result<Self, SolveError> {
+    /// The machine at the model's start point, or at `warm` (whose lengths are checked).
+    pub(crate) fn new(
+        nlp: &'a N,
+        s: &'a Settings,
+        out: &'a mut dyn Write,
+        warm: Option<&WarmStart>,
+    ) -> Result<Self, SolveError> {
         let started = Instant::now();
         let p = Problem::new(nlp, s.bound_relax_factor);
         let choice = match s.linear_solver.as_str() {
@@ -175,21 +230,24 @@ impl<'a, N: Nlp> Solver<'a, N> {
             _ => LinearSolverChoice::Faer,
         };
         let mut kkt = Kkt::new(&p, choice)?;
-        let mut it = starting_point(&p, s)?;
+        let (mut it, mu) = match warm {
+            Some(warm) => warm_point(&p, s, warm)?,
+            None => (starting_point(&p, s)?, s.mu_init),
+        };
         let ev = evaluate(&p, &it.w)?;
-        it.y = least_squares_multipliers(&p, &mut kkt, &it, &ev.grad, &ev.jac, s);
-        if s.print_level >= 5 {
-            log::header(out, &p, kkt.solver_name());
+        if warm.is_none_or(|w| w.lambda.is_empty()) {
+            it.y = least_squares_multipliers(&p, &mut kkt, &it, &ev.grad, &ev.jac, s);
         }
         let theta0 = theta(&ev.h);
+        let adaptive = AdaptiveMu::from_settings(s, &p, &it);
         Ok(Self {
             p,
             s,
             kkt,
             it,
             ev,
-            mu: s.mu_init,
-            tau: s.tau_min.max(1.0 - s.mu_init),
+            mu,
+            tau: s.tau_min.max(1.0 - mu),
             filter: Filter::default(),
             theta_max: s.theta_max_fact * theta0.max(1.0),
             theta_min: s.theta_min_fact * theta0.max(1.0),
@@ -207,10 +265,46 @@ impl<'a, N: Nlp> Solver<'a, N> {
             history: Vec::new(),
             out,
             started,
+            callback: None,
+            kind: PhaseKind::Regular,
+            iter_offset: 0,
+            adaptive,
+            lbfgs: (s.hessian_approximation == "limited-memory").then(|| {
+                Lbfgs::new(
+                    s.limited_memory_max_history,
+                    s.limited_memory_init_val,
+                    s.limited_memory_init_val_min,
+                    s.limited_memory_init_val_max,
+                )
+            }),
         })
     }
 
-    fn errors(&self, mu: f64) -> Errors {
+    /// Runs the state machine to its end.
+    fn run(&mut self) -> Status {
+        let mut phase = Phase::Regular;
+        loop {
+            phase = match phase {
+                Phase::Regular => self.regular_iteration(),
+                Phase::Restoration => self.restoration_phase(),
+                Phase::Done(status) => return status,
+            };
+        }
+    }
+
+    /// Runs the regular phase only: a line-search failure ends the solve (the machine of the
+    /// restoration phase itself has no restoration).
+    pub(crate) fn run_without_restoration(&mut self) -> Status {
+        loop {
+            match self.regular_iteration() {
+                Phase::Regular => {}
+                Phase::Restoration => return Status::RestorationFailed,
+                Phase::Done(status) => return status,
+            }
+        }
+    }
+
+    pub(crate) fn errors(&self, mu: f64) -> Errors {
         self.p.errors(&self.it, &self.ev, mu, self.s.s_max)
     }
 
@@ -218,11 +312,16 @@ impl<'a, N: Nlp> Solver<'a, N> {
     fn regular_iteration(&mut self) -> Phase {
         let e0 = self.errors(0.0);
         self.record(&e0);
+        if self.notify(&e0) == Flow::Stop {
+            return Phase::Done(Status::UserStop);
+        }
         if let Some(status) = self.termination(&e0) {
             return Phase::Done(status);
         }
-        self.update_barrier();
-        let direction = match self.search_direction() {
+        let direction = match self
+            .update_barrier_and_factor(&e0)
+            .and_then(|sigma| self.newton_step(&sigma, self.mu))
+        {
             Ok(d) => d,
             Err(status) => return Phase::Done(status),
         };
@@ -231,7 +330,7 @@ impl<'a, N: Nlp> Solver<'a, N> {
                 self.iter += 1;
                 Phase::Regular
             }
-            StepOutcome::NeedsRestoration => Phase::Done(Status::RestorationNeeded),
+            StepOutcome::NeedsRestoration => Phase::Restoration,
             StepOutcome::EvaluationFailed => Phase::Done(Status::EvaluationError),
         }
     }
@@ -259,6 +358,13 @@ impl<'a, N: Nlp> Solver<'a, N> {
         if s.acceptable_iter > 0 && self.acceptable_streak >= s.acceptable_iter {
             return Some(Status::Acceptable);
         }
+        let n = self.p.n;
+        if self.it.w[..n]
+            .iter()
+            .any(|x| x.abs() > s.diverging_iterates_tol)
+        {
+            return Some(Status::Diverging);
+        }
         if self.iter >= s.max_iter {
             return Some(Status::MaxIterations);
         }
@@ -268,27 +374,6 @@ impl<'a, N: Nlp> Solver<'a, N> {
         None
     }
 
-    /// Monotone (Fiacco–McCormick) update, eq. (7): while the barrier problem is solved to
-    /// κ_ε μ, decrease μ, reset the filter and update τ.
-    fn update_barrier(&mut self) {
-        let s = self.s;
-        let floor = s.mu_min.max(s.tol / 10.0);
-        loop {
-            let solved = self.errors(self.mu).overall() <= s.barrier_tol_factor * self.mu;
-            if !(solved || self.force_mu_decrease) || self.mu <= floor {
-                break;
-            }
-            self.force_mu_decrease = false;
-            let next = (s.mu_linear_decrease_factor * self.mu)
-                .min(self.mu.powf(s.mu_superlinear_decrease_power));
-            self.mu = next.max(floor);
-            self.tau = s.tau_min.max(1.0 - self.mu);
-            self.filter.clear();
-        }
-        self.force_mu_decrease = false;
-    }
-
-    /// Hessian, KKT factorisation with inertia correction, and the Newton step (eq. (13)).
     /// Solves the factorised KKT system for `rhs`; while the refined residual says the matrix
     /// is numerically singular, raises δ_w and solves again (IPOPT's residual_ratio_singular).
     fn solve_perturbing(&mut self, sigma: &[f64], rhs: Vec<f64>) -> Result<Vec<f64>, Status> {
@@ -316,28 +401,43 @@ impl<'a, N: Nlp> Solver<'a, N> {
         }
     }
 
-    fn search_direction(&mut self) -> Result<Direction, Status> {
-        let (nw, m) = (self.p.nw(), self.p.m);
+    /// Hessian and KKT factorisation with inertia correction (Algorithm IC); returns Σ.
+    /// With L-BFGS the Hessian block is ξ I minus the low-rank term, and Σ returned includes ξ.
+    pub(crate) fn factor_kkt(&mut self) -> Result<Vec<f64>, Status> {
+        let (nw, n, m) = (self.p.nw(), self.p.n, self.p.m);
         let mut hess = vec![0.0; self.p.hessian_pattern().nnz()];
-        if self
-            .p
-            .hessian(&self.it.w, 1.0, &self.it.y, &mut hess)
-            .is_err()
+        if self.lbfgs.is_none()
+            && self
+                .p
+                .hessian(&self.it.w, 1.0, &self.it.y, &mut hess)
+                .is_err()
         {
             return Err(Status::EvaluationError);
         }
         let mut sigma = vec![0.0; nw];
         self.p.sigma(&self.it, &mut sigma);
+        if let Some(lbfgs) = &self.lbfgs {
+            sigma[..n].iter_mut().for_each(|d| *d += lbfgs.xi());
+        }
         self.kkt.set_blocks(&hess, &sigma, &self.ev.jac);
+        if let Some(lbfgs) = &self.lbfgs {
+            self.kkt.set_low_rank(lbfgs.low_rank(nw + m));
+        }
         if let Err(failure) = self.kkt.factor(&sigma, self.mu, self.s) {
             self.log_kkt_failure(&failure);
             return Err(Status::StepComputationFailed);
         }
+        Ok(sigma)
+    }
+
+    /// The Newton step of eq. (13) for barrier parameter `mu` on the factorised system.
+    pub(crate) fn newton_step(&mut self, sigma: &[f64], mu: f64) -> Result<Direction, Status> {
+        let (nw, m) = (self.p.nw(), self.p.m);
         let mut rhs = vec![0.0; nw + m];
         self.p.barrier_gradient(
             &self.it.w,
             &self.ev.grad,
-            self.mu,
+            mu,
             self.s.kappa_d,
             &mut rhs[..nw],
         );
@@ -349,7 +449,7 @@ impl<'a, N: Nlp> Solver<'a, N> {
         for (r, h) in rhs[nw..].iter_mut().zip(&self.ev.h) {
             *r = -h;
         }
-        let mut rhs = self.solve_perturbing(&sigma, rhs)?;
+        let mut rhs = self.solve_perturbing(sigma, rhs)?;
         let dy = rhs.split_off(nw);
         Ok(Direction {
             dw: rhs,
@@ -358,10 +458,32 @@ impl<'a, N: Nlp> Solver<'a, N> {
         })
     }
 
+    /// Calls the callback, if any, with the current iterate.
+    fn notify(&mut self, e0: &Errors) -> Flow {
+        let Some(callback) = self.callback.as_deref_mut() else {
+            return Flow::Continue;
+        };
+        let n = self.p.n;
+        callback(&Snapshot {
+            phase: self.kind,
+            iteration: self.iter_offset + self.iter,
+            x: &self.it.w[..n],
+            lambda: &self.it.y,
+            z_lower: &self.it.zl[..n],
+            z_upper: &self.it.zu[..n],
+            objective: self.ev.f,
+            constraint_violation: e0.constraint_violation,
+            dual_infeasibility: e0.dual_infeasibility,
+            complementarity: e0.complementarity,
+            mu: self.mu,
+        })
+    }
+
     /// Appends the history record of the current iterate and prints its log line.
     fn record(&mut self, e0: &Errors) {
         let r = IterationRecord {
-            iter: self.iter,
+            phase: self.kind,
+            iter: self.iter_offset + self.iter,
             objective: self.ev.f,
             inf_pr: e0.primal_infeasibility,
             inf_du: e0.dual_infeasibility / e0.dual_scaling,
@@ -396,10 +518,16 @@ impl<'a, N: Nlp> Solver<'a, N> {
             z_lower: self.it.zl[..n].to_vec(),
             z_upper: self.it.zu[..n].to_vec(),
         };
+        let restoration_iterations = self
+            .history
+            .iter()
+            .filter(|r| r.phase == PhaseKind::Restoration)
+            .count();
         let report = SolveReport {
             status,
             message: status.message().to_string(),
             iterations: self.iter,
+            restoration_iterations,
             objective: self.ev.f,
             overall_error: e0.overall(),
             errors: e0,

@@ -14,8 +14,15 @@ pub enum Status {
     MaxIterations,
     /// `max_wall_time` exceeded.
     TimeLimit,
-    /// The line search needs the feasibility restoration phase, which is not available.
-    RestorationNeeded,
+    /// The feasibility restoration phase converged to a point that minimises the constraint
+    /// violation without reaching feasibility: the problem is (locally) infeasible.
+    LocalInfeasibility,
+    /// The feasibility restoration phase could not find a point the filter accepts.
+    RestorationFailed,
+    /// The iterates grew beyond `diverging_iterates_tol`: the problem may be unbounded.
+    Diverging,
+    /// The user's callback asked to stop.
+    UserStop,
     /// No inertia correction produced a usable search direction.
     StepComputationFailed,
     /// The model could not be evaluated (NaN/Inf or an evaluation error) where it had to be.
@@ -39,9 +46,16 @@ impl Status {
                 "Maximum Number of Iterations Exceeded. (Check scaling and derivatives with `stride gradcheck`.)"
             }
             Status::TimeLimit => "Maximum wallclock time exceeded.",
-            Status::RestorationNeeded => {
-                "Feasibility restoration needed but not available. (The start point may be far from feasible, or the constraints degenerate.)"
+            Status::LocalInfeasibility => {
+                "Converged to a point of local infeasibility. Problem may be infeasible. (The constraints cannot be met near this point: check them, or start elsewhere.)"
             }
+            Status::RestorationFailed => {
+                "Restoration Phase Failed. (No nearby point is both feasible enough and acceptable: degenerate constraints, bad derivatives — try `stride gradcheck` — or poor scaling.)"
+            }
+            Status::Diverging => {
+                "Iterates diverging; problem might be unbounded. (Add bounds, or check the objective's sign.)"
+            }
+            Status::UserStop => "Stopping optimization at current point as requested by user.",
             Status::StepComputationFailed => {
                 "Error in step computation! (The KKT matrix stayed singular: degenerate constraints or bad second derivatives.)"
             }

@@ -289,10 +289,13 @@ impl<M: Model> ModelNlp<M> {
                 .map(|((&e, &f), name)| (name.clone(), e, f)),
         );
         for (what, elements, full) in pairs {
+            if !full.is_finite() {
+                return Err(fail(EvalError(format!("{what} is {full}"))));
+            }
             let gap = (elements - full).abs();
             if gap.is_nan() || gap > 1e-10 * full.abs().max(1.0) {
                 return Err(ModelError::InconsistentElements {
-                    model,
+                    model: model.clone(),
                     what,
                     elements,
                     full,

@@ -1,0 +1,428 @@
+//! How the interior-point solver fails and recovers: the restoration phase, local
+//! infeasibility, divergence, evaluation errors in the line search, the callback and warm
+//! starts.
+
+use stride::ad::{EvalResult, Scalar};
+use stride::ipm::{
+    Flow, PhaseKind, Settings, Snapshot, SolveControl, Status, WarmStart, solve, solve_controlled,
+};
+use stride::models::Hs071;
+use stride::models::hs::Hs065;
+use stride::nlp::{Bounds, DerivativeMode, Model, ModelNlp};
+
+fn quiet() -> Settings {
+    Settings {
+        print_level: 0,
+        ..Settings::default()
+    }
+}
+
+fn run<M: Model>(model: M) -> (stride::ipm::Solution, stride::ipm::SolveReport) {
+    solve(&ModelNlp::exact(model).unwrap(), &quiet()).unwrap()
+}
+
+/// x² + 1 = 0: no real solution; the violation is smallest at x = 0.
+struct SquarePlusOne;
+
+impl Model for SquarePlusOne {
+    fn num_variables(&self) -> usize {
+        1
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::equal(1, 0.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![3.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x[0] * x[0])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0] * x[0] + 1.0;
+        Ok(())
+    }
+}
+
+#[test]
+fn square_plus_one_is_locally_infeasible() {
+    let (sol, report) = run(SquarePlusOne);
+    assert_eq!(report.status, Status::LocalInfeasibility);
+    assert!(report.restoration_iterations > 0);
+    // IPOPT 3.14 (casadi 3.6.7, defaults) needs 14 iterations.
+    assert!(report.iterations <= 30, "{} iterations", report.iterations);
+    // The point returned minimises the violation |x² + 1| (up to the proximity term).
+    assert!(sol.x[0].abs() < 1e-3, "x = {}", sol.x[0]);
+    assert!((report.errors.constraint_violation - 1.0).abs() < 1e-6);
+}
+
+/// x₁ + x₂ ≥ 3 and x₁ + x₂ ≤ 1 (inequalities), or = 3 and = 1 (equalities).
+struct Contradictory {
+    equalities: bool,
+}
+
+impl Model for Contradictory {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn num_constraints(&self) -> usize {
+        2
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        if self.equalities {
+            Bounds {
+                lower: vec![3.0, 1.0],
+                upper: vec![3.0, 1.0],
+            }
+        } else {
+            Bounds {
+                lower: vec![3.0, f64::NEG_INFINITY],
+                upper: vec![f64::INFINITY, 1.0],
+            }
+        }
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![0.5, -0.5]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x[0] * x[0] + x[1] * x[1])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0] + x[1];
+        g[1] = x[0] + x[1];
+        Ok(())
+    }
+}
+
+#[test]
+fn contradictory_linear_constraints_are_locally_infeasible() {
+    for equalities in [false, true] {
+        let (sol, report) = run(Contradictory { equalities });
+        assert_eq!(report.status, Status::LocalInfeasibility, "{equalities}");
+        // IPOPT 3.14 needs 10 (inequalities) and 5 (equalities) iterations.
+        assert!(report.iterations <= 40, "{} iterations", report.iterations);
+        // Every point with 1 ≤ x₁ + x₂ ≤ 3 has the least total violation, 2.
+        let sum = sol.x[0] + sol.x[1];
+        assert!((1.0 - 1e-6..=3.0 + 1e-6).contains(&sum), "x₁ + x₂ = {sum}");
+    }
+}
+
+/// Two disjoint discs: x² + y² ≤ 1 and (x − 3)² + y² ≤ 1.
+struct DisjointDiscs;
+
+impl Model for DisjointDiscs {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn num_constraints(&self) -> usize {
+        2
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::uniform(2, f64::NEG_INFINITY, 1.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![0.3, 2.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x[0] + x[1])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0] * x[0] + x[1] * x[1];
+        g[1] = (x[0] - 3.0) * (x[0] - 3.0) + x[1] * x[1];
+        Ok(())
+    }
+}
+
+#[test]
+fn disjoint_discs_are_locally_infeasible() {
+    let (sol, report) = run(DisjointDiscs);
+    assert_eq!(report.status, Status::LocalInfeasibility);
+    // IPOPT 3.14 needs 60 iterations (and ends at (1.5, 0)); stride needs 105 (36 with
+    // adaptive μ): four times a restoration phase returns once θ fell by 10% and the regular
+    // phase climbs back before the fifth converges.
+    assert!(report.iterations <= 120, "{} iterations", report.iterations);
+    // The ℓ1 violation (x² + y² − 1)₊ + ((x − 3)² + y² − 1)₊ is least at (3/2, 0), where
+    // it is 2.5. The restoration's proximity term (weight √μ ≤ 0.32 against ρ = 1000) moves
+    // the minimiser by O(1e-4).
+    assert!(
+        (sol.x[0] - 1.5).abs() < 1e-2 && sol.x[1].abs() < 1e-2,
+        "x = {:?}",
+        sol.x
+    );
+    assert!((report.errors.constraint_violation - 1.25).abs() < 1e-2);
+}
+
+/// Wächter & Biegler (2000), "Failure of global convergence for a class of interior point
+/// methods": min x₁ s.t. x₁² − x₂ − 1 = 0, x₁ − x₃ − 1/2 = 0, x₂, x₃ ≥ 0, from (−2, 1, 1).
+/// The optimum is x = (1, 0, 1/2), but the ℓ1 violation |x₁² − x₂ − 1| + |x₁ − x₃ − 1/2| has a
+/// local minimiser at (−1, 0, 0) (value 3/2), and from this start IPOPT 3.14 (casadi 3.6.7,
+/// defaults) ends there after 16 iterations with Infeasible_Problem_Detected.
+struct WaechterBiegler;
+
+impl Model for WaechterBiegler {
+    fn num_variables(&self) -> usize {
+        3
+    }
+    fn num_constraints(&self) -> usize {
+        2
+    }
+    fn variable_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![f64::NEG_INFINITY, 0.0, 0.0],
+            upper: vec![f64::INFINITY; 3],
+        }
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::equal(2, 0.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![-2.0, 1.0, 1.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x[0])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0] * x[0] - x[1] - 1.0;
+        g[1] = x[0] - x[2] - 0.5;
+        Ok(())
+    }
+}
+
+#[test]
+fn waechter_biegler_example_ends_where_ipopt_does() {
+    let (sol, report) = run(WaechterBiegler);
+    assert_eq!(report.status, Status::LocalInfeasibility);
+    assert!(report.restoration_iterations > 0, "no restoration");
+    assert!(report.iterations <= 32, "{} iterations", report.iterations);
+    for (x, want) in sol.x.iter().zip([-1.0, 0.0, 0.0]) {
+        assert!((x - want).abs() < 1e-6, "x = {:?}", sol.x);
+    }
+    assert!((report.errors.constraint_violation - 1.5).abs() < 1e-6);
+}
+
+#[test]
+fn hs065_from_its_infeasible_start_is_solved_through_restoration() {
+    let (sol, report) = run(Hs065);
+    assert_eq!(report.status, Status::Optimal);
+    assert!(report.restoration_iterations > 0, "no restoration");
+    // f* = 0.9535288567 (Hock & Schittkowski 1981, problem 65).
+    assert!(
+        (sol.objective - 0.953_528_856_7).abs() < 1e-8,
+        "f = {}",
+        sol.objective
+    );
+}
+
+/// min −x²: unbounded below.
+struct Unbounded;
+
+impl Model for Unbounded {
+    fn num_variables(&self) -> usize {
+        1
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![1.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(-x[0] * x[0])
+    }
+}
+
+#[test]
+fn unbounded_problem_ends_as_diverging() {
+    let (sol, report) = run(Unbounded);
+    assert_eq!(report.status, Status::Diverging);
+    assert!(sol.x[0].abs() > 1e20);
+    // IPOPT 3.14 stops as diverging after 67 iterations.
+    assert!(report.iterations <= 100, "{} iterations", report.iterations);
+}
+
+/// f(x) = x ln x − x (min at x = 1, f = −1), or f(x) = x − 2√x (min at x = 1, f = −1); the
+/// first Newton step from x = 5 (resp. 4) lands at a negative x, where f is NaN.
+struct OutsideDomain {
+    root: bool,
+}
+
+impl Model for OutsideDomain {
+    fn num_variables(&self) -> usize {
+        1
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![if self.root { 4.0 } else { 5.0 }]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(if self.root {
+            x[0] - x[0].sqrt() * 2.0
+        } else {
+            x[0] * x[0].ln() - x[0]
+        })
+    }
+}
+
+#[test]
+fn nan_outside_the_domain_cuts_the_step_back() {
+    for root in [false, true] {
+        let (sol, report) = run(OutsideDomain { root });
+        assert_eq!(report.status, Status::Optimal, "root = {root}");
+        assert!((sol.x[0] - 1.0).abs() < 1e-6, "x = {}", sol.x[0]);
+        assert!((sol.objective + 1.0).abs() < 1e-12);
+        // The full first step was rejected (NaN), the halved one taken.
+        assert!(report.history[1].line_search_trials >= 2, "root = {root}");
+    }
+}
+
+#[test]
+fn nan_at_the_start_point_is_a_clear_error() {
+    struct LogAtNegative;
+    impl Model for LogAtNegative {
+        fn num_variables(&self) -> usize {
+            1
+        }
+        fn start(&self) -> Vec<f64> {
+            vec![-1.0]
+        }
+        fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+            Ok(x[0].ln())
+        }
+    }
+    let Err(e) = ModelNlp::exact(LogAtNegative) else {
+        panic!("a NaN objective at the start point was accepted");
+    };
+    let e = e.to_string();
+    assert!(
+        e.contains("start point") && e.contains("objective is NaN"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_callback_sees_every_iterate_and_can_stop() {
+    let nlp = ModelNlp::exact(Hs071).unwrap();
+    let mut seen = Vec::new();
+    let mut callback = |s: &Snapshot<'_>| {
+        seen.push((s.iteration, s.phase, s.x.to_vec(), s.mu));
+        if s.iteration == 3 {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    };
+    let control = SolveControl {
+        callback: Some(&mut callback),
+        ..SolveControl::default()
+    };
+    let (sol, report) = solve_controlled(&nlp, &quiet(), control).unwrap();
+    assert_eq!(report.status, Status::UserStop);
+    assert_eq!(report.iterations, 3);
+    assert_eq!(seen.len(), 4);
+    assert!(seen.iter().all(|s| s.1 == PhaseKind::Regular));
+    assert_eq!(seen.iter().map(|s| s.0).collect::<Vec<_>>(), [0, 1, 2, 3]);
+    // The solution is the iterate the callback saw last.
+    assert_eq!(seen[3].2, sol.x);
+}
+
+#[test]
+fn the_callback_runs_in_the_restoration_phase_with_original_variables() {
+    let nlp = ModelNlp::exact(Hs065).unwrap();
+    let mut phases = Vec::new();
+    let mut callback = |s: &Snapshot<'_>| {
+        assert_eq!(s.x.len(), 3);
+        assert_eq!(s.lambda.len(), 1);
+        phases.push(s.phase);
+        Flow::Continue
+    };
+    let control = SolveControl {
+        callback: Some(&mut callback),
+        ..SolveControl::default()
+    };
+    let (_, report) = solve_controlled(&nlp, &quiet(), control).unwrap();
+    assert_eq!(report.status, Status::Optimal);
+    let resto = phases
+        .iter()
+        .filter(|p| **p == PhaseKind::Restoration)
+        .count();
+    assert!(resto > 0);
+    assert_eq!(phases.len(), report.history.len());
+}
+
+#[test]
+fn warm_start_from_a_perturbed_optimum_takes_fewer_iterations() {
+    let nlp = ModelNlp::exact(Hs071).unwrap();
+    let (cold, cold_report) = solve(&nlp, &quiet()).unwrap();
+    assert_eq!(cold_report.status, Status::Optimal);
+    let mut warm = WarmStart::from_solution(&cold);
+    for (i, x) in warm.x.iter_mut().enumerate() {
+        *x *= 1.0 + 1e-3 * if i % 2 == 0 { 1.0 } else { -1.0 };
+    }
+    let control = SolveControl {
+        warm_start: Some(&warm),
+        ..SolveControl::default()
+    };
+    let (sol, report) = solve_controlled(&nlp, &quiet(), control).unwrap();
+    assert_eq!(report.status, Status::Optimal);
+    assert!((sol.objective - cold.objective).abs() < 1e-8);
+    assert!(
+        report.iterations < cold_report.iterations,
+        "warm {} vs cold {}",
+        report.iterations,
+        cold_report.iterations
+    );
+}
+
+#[test]
+fn warm_start_of_the_wrong_length_is_rejected() {
+    let nlp = ModelNlp::exact(Hs071).unwrap();
+    let warm = WarmStart {
+        x: vec![1.0; 3],
+        ..WarmStart::default()
+    };
+    let control = SolveControl {
+        warm_start: Some(&warm),
+        ..SolveControl::default()
+    };
+    let e = solve_controlled(&nlp, &quiet(), control).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("warm start: x has length 3, expected 4"),
+        "{e}"
+    );
+}
+
+#[test]
+fn limited_memory_bfgs_works_with_finite_difference_derivatives() {
+    let nlp = ModelNlp::new(Hs071, DerivativeMode::central()).unwrap();
+    let mut settings = quiet();
+    settings
+        .set("hessian_approximation", "limited-memory")
+        .unwrap();
+    let (sol, report) = solve(&nlp, &settings).unwrap();
+    assert_eq!(report.status, Status::Optimal);
+    // f* = 17.0140173 (Hock & Schittkowski 1981, problem 71); central differences of step
+    // 6e-6 leave gradient errors of ~1e-10, far below the tolerance here.
+    assert!(
+        (sol.objective - 17.014_017_3).abs() < 1e-6,
+        "f = {}",
+        sol.objective
+    );
+    assert_eq!(
+        report.evaluations.hessian, 0,
+        "the model's Hessian was evaluated"
+    );
+}
+
+#[test]
+fn adaptive_barrier_update_goes_through_restoration_too() {
+    let mut settings = quiet();
+    settings.set("mu_strategy", "adaptive").unwrap();
+    let (sol, report) = solve(&ModelNlp::exact(Hs065).unwrap(), &settings).unwrap();
+    assert_eq!(report.status, Status::Optimal);
+    assert!(
+        (sol.objective - 0.953_528_856_7).abs() < 1e-8,
+        "f = {}",
+        sol.objective
+    );
+    let (_, report) = solve(&ModelNlp::exact(SquarePlusOne).unwrap(), &settings).unwrap();
+    assert_eq!(report.status, Status::LocalInfeasibility);
+}
