@@ -58,7 +58,7 @@ impl AdaptiveMu {
 }
 
 /// Mean complementarity (w − w_L)ᵀz_L + (w_U − w)ᵀz_U over the finite bounds (`None` if none).
-fn average_complementarity<N: Nlp>(p: &Problem<'_, N>, it: &Iterate) -> Option<f64> {
+pub(crate) fn average_complementarity<N: Nlp>(p: &Problem<'_, N>, it: &Iterate) -> Option<f64> {
     let count = p.has_lower.len() + p.has_upper.len();
     let lower = p
         .has_lower

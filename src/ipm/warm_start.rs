@@ -3,6 +3,7 @@
 //! least `warm_start_mult_bound_push`), the constraint multipliers are kept (clipped to
 //! `warm_start_mult_init_max`), and μ₀ is given or taken from the point's complementarity.
 
+use super::barrier::average_complementarity;
 use super::init::push_into;
 use super::iterate::Iterate;
 use super::problem::{EvalFailure, Problem};
@@ -128,20 +129,9 @@ pub(crate) fn warm_point<N: Nlp>(
     Ok((it, mu))
 }
 
-/// The mean of (w − w_L) z_L and (w_U − w) z_U, within [max(mu_min, tol/10), mu_init].
+/// The mean complementarity of the warm point, within [max(mu_min, tol/10), mu_init].
 fn mean_complementarity<N: Nlp>(p: &Problem<'_, N>, it: &Iterate, s: &Settings) -> f64 {
-    let lower = p
-        .has_lower
-        .iter()
-        .map(|&i| (it.w[i] - p.lower[i]) * it.zl[i]);
-    let upper = p
-        .has_upper
-        .iter()
-        .map(|&i| (p.upper[i] - it.w[i]) * it.zu[i]);
-    let count = p.has_lower.len() + p.has_upper.len();
-    if count == 0 {
-        return s.mu_init;
-    }
-    let mean = lower.chain(upper).sum::<f64>() / count as f64;
-    mean.clamp(s.mu_min.max(s.tol / 10.0), s.mu_init)
+    average_complementarity(p, it).map_or(s.mu_init, |mean| {
+        mean.clamp(s.mu_min.max(s.tol / 10.0), s.mu_init)
+    })
 }
