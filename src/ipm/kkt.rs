@@ -259,38 +259,41 @@ impl Kkt {
         }
     }
 
+    /// Computes the Woodbury factors of the low-rank term for the current factorisation (one
+    /// sparse solve per column of U) unless they are current; false if the capacitance
+    /// M − UᵀK₀⁻¹U is singular.
+    pub fn prepare_low_rank(&mut self, s: &Settings) -> Result<bool, KktFailure> {
+        let Some((low, woodbury, factored)) = self.low_rank.take() else {
+            return Ok(true);
+        };
+        if woodbury.is_some() && factored == self.stats.factorizations {
+            self.low_rank = Some((low, woodbury, factored));
+            return Ok(true);
+        }
+        let mut z = Vec::with_capacity(low.columns().len());
+        for u in low.columns() {
+            let mut column = u.clone();
+            self.solve_sparse(&mut column, s)?;
+            z.push(column);
+        }
+        let woodbury = low.woodbury(z);
+        let ready = woodbury.is_some();
+        self.low_rank = Some((low, woodbury, self.stats.factorizations));
+        Ok(ready)
+    }
+
     /// Solves the last factorised system, with its low-rank term if any, for `rhs` (in place).
-    /// The quality is that of the sparse solves; a singular Woodbury capacitance counts as
+    /// The quality is that of the sparse solve; a singular Woodbury capacitance counts as
     /// singular.
     pub fn solve(&mut self, rhs: &mut [f64], s: &Settings) -> Result<SolveQuality, KktFailure> {
-        let Some((low, mut woodbury, factored)) = self.low_rank.take() else {
-            return self.solve_sparse(rhs, s);
-        };
-        let mut quality = SolveQuality::Accurate;
-        if woodbury.is_none() || factored != self.stats.factorizations {
-            let mut z = Vec::with_capacity(low.columns().len());
-            for u in low.columns() {
-                let mut column = u.clone();
-                if self.solve_sparse(&mut column, s)? == SolveQuality::Singular {
-                    quality = SolveQuality::Singular;
-                }
-                z.push(column);
-            }
-            woodbury = low.woodbury(z);
+        if !self.prepare_low_rank(s)? {
+            return Ok(SolveQuality::Singular);
         }
-        let result = match &woodbury {
-            None => Ok(SolveQuality::Singular),
-            Some(w) => self.solve_sparse(rhs, s).map(|q| {
-                low.correct(w, rhs);
-                if q == SolveQuality::Singular {
-                    q
-                } else {
-                    quality
-                }
-            }),
-        };
-        self.low_rank = Some((low, woodbury, self.stats.factorizations));
-        result
+        let quality = self.solve_sparse(rhs, s)?;
+        if let Some((low, Some(woodbury), _)) = &self.low_rank {
+            low.correct(woodbury, rhs);
+        }
+        Ok(quality)
     }
 
     /// Solves the last factorised sparse system for `rhs` (in place) with iterative refinement,

@@ -65,6 +65,12 @@ impl Lbfgs {
         }
     }
 
+    /// Forgets the oldest pair.
+    pub fn drop_oldest(&mut self) {
+        self.steps.pop_front();
+        self.changes.pop_front();
+    }
+
     /// The low-rank part −U M⁻¹ Uᵀ of B − ξ I, with U's columns padded by zeros to length
     /// `dim` (the KKT dimension); `None` while no pair is stored.
     pub fn low_rank(&self, dim: usize) -> Option<LowRank> {

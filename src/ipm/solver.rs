@@ -427,7 +427,31 @@ impl<'a, N: Nlp> Solver<'a, N> {
             self.log_kkt_failure(&failure);
             return Err(Status::StepComputationFailed);
         }
+        self.settle_low_rank()?;
         Ok(sigma)
+    }
+
+    /// With L-BFGS: drops the oldest pairs until the Woodbury capacitance of the factorised
+    /// system is nonsingular (ill-conditioned when the stored steps become linearly dependent),
+    /// down to B = ξ I.
+    fn settle_low_rank(&mut self) -> Result<(), Status> {
+        let Some(lbfgs) = self.lbfgs.as_mut() else {
+            return Ok(());
+        };
+        let dim = self.p.nw() + self.p.m;
+        loop {
+            match self.kkt.prepare_low_rank(self.s) {
+                Ok(true) => return Ok(()),
+                Ok(false) => {
+                    lbfgs.drop_oldest();
+                    self.kkt.set_low_rank(lbfgs.low_rank(dim));
+                }
+                Err(failure) => {
+                    self.log_kkt_failure(&failure);
+                    return Err(Status::StepComputationFailed);
+                }
+            }
+        }
     }
 
     /// The Newton step of eq. (13) for barrier parameter `mu` on the factorised system.
