@@ -15,6 +15,7 @@ pub mod nlp;
 pub mod ode;
 pub mod paper;
 pub mod plot;
+pub mod sweep;
 pub mod variables;
 
 pub use stride_derive::Variables;

@@ -8,6 +8,7 @@ mod ampl;
 mod gradcheck;
 mod paper;
 mod solve;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -29,6 +30,9 @@ enum Command {
     Solve(solve::Args),
     /// Recompute the paper's study: figures, results and the report (default into paper/).
     Paper(paper::Args),
+    /// Solve a design study (any product of legs, r, V, D, costs) into JSON lines; resumable,
+    /// shardable (`--shard K/N`), and `--merge` combines shards.
+    Sweep(sweep::Args),
     /// Solve an AMPL `.nl` file (as written by AMPL, Pyomo or JuMP) and print the solution.
     Ampl(ampl::Args),
 }
@@ -73,6 +77,7 @@ pub fn main() -> ExitCode {
         Command::Solve(args) => solve::run(&args),
         Command::Paper(args) => paper::run_paper(&args),
         Command::Ampl(args) => ampl::run_human(&args),
+        Command::Sweep(args) => sweep::run(&args),
     };
     match outcome {
         Ok(code) => code,

@@ -70,21 +70,7 @@ fn setup(args: &Args) -> Result<(GaitProblem, GaitOptions), CliError> {
     if args.starts == 0 {
         return Err(invalid("--starts")("must be at least 1".into()));
     }
-    let mut settings = Settings {
-        print_level: if args.json { 0 } else { 5 },
-        ..Settings::default()
-    };
-    for option in &args.options {
-        let Some((name, value)) = option.split_once('=') else {
-            return Err(invalid("--option")(format!("'{option}' is not NAME=VALUE")));
-        };
-        settings
-            .set(name.trim(), value.trim())
-            .map_err(|e| invalid("--option")(e.to_string()))?;
-    }
-    settings
-        .validate()
-        .map_err(|e| invalid("--option")(e.to_string()))?;
+    let settings = settings_from(&args.options, if args.json { 0 } else { 5 })?;
     let options = GaitOptions {
         transcription,
         starts: args.starts,
@@ -92,6 +78,28 @@ fn setup(args: &Args) -> Result<(GaitProblem, GaitOptions), CliError> {
         ..GaitOptions::default()
     };
     Ok((problem, options))
+}
+
+/// Interior-point settings from `--option NAME=VALUE` arguments at `print_level`.
+pub(super) fn settings_from(options: &[String], print_level: usize) -> Result<Settings, CliError> {
+    let invalid = |message: String| CliError::Invalid {
+        arg: "--option",
+        message,
+    };
+    let mut settings = Settings {
+        print_level,
+        ..Settings::default()
+    };
+    for option in options {
+        let Some((name, value)) = option.split_once('=') else {
+            return Err(invalid(format!("'{option}' is not NAME=VALUE")));
+        };
+        settings
+            .set(name.trim(), value.trim())
+            .map_err(|e| invalid(e.to_string()))?;
+    }
+    settings.validate().map_err(|e| invalid(e.to_string()))?;
+    Ok(settings)
 }
 
 /// Runs `stride solve`: exit 0 when the best start is optimal (or acceptable), 1 otherwise.

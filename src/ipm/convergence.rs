@@ -1,25 +1,34 @@
-//! The optimality error E_μ with the scalings s_d and s_c (Wächter & Biegler 2006, eq. (5)),
-//! and the unscaled errors of the original problem that termination and reports use.
+//! The optimality error E_μ of the scaled problem with the factors s_d and s_c (Wächter &
+//! Biegler 2006, eq. (5)), and the unscaled errors of the original problem that termination
+//! and reports use.
 
 use super::iterate::{Evaluated, Iterate};
 use super::problem::Problem;
 use crate::nlp::Nlp;
 use serde::Serialize;
 
-/// The parts of the optimality error at one iterate.
+/// The parts of the optimality error at one iterate: those of the original problem
+/// (unscaled) and those of the scaled interior-point problem that E_μ is made of.
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct Errors {
-    /// ‖∇f + Jᵀy − z_L + z_U‖∞.
+    /// ‖∇f + Jᵀy − z_L + z_U‖∞ of the original problem (slack rows included).
     pub dual_infeasibility: f64,
     /// Violation of the constraint bounds g_L ≤ g(x) ≤ g_U (max-norm).
     pub constraint_violation: f64,
     /// Violation of the original (unrelaxed) variable bounds (max-norm); at most about
     /// `bound_relax_factor`·max(1, |bound|), as in IPOPT 3.14.
     pub bound_violation: f64,
-    /// ‖h(w)‖∞ of the interior-point form (the log's inf_pr).
+    /// ‖h(w)‖∞ of the interior-point form, unscaled (the log's inf_pr).
     pub primal_infeasibility: f64,
-    /// max |(w − w_L) z_L − μ|, |(w_U − w) z_U − μ| for the μ given.
+    /// max |(w − w_L) z_L − μ/d_f|, |(w_U − w) z_U − μ/d_f| of the original problem for the μ
+    /// given (μ is the scaled problem's barrier parameter).
     pub complementarity: f64,
+    /// Dual infeasibility of the scaled problem.
+    pub scaled_dual_infeasibility: f64,
+    /// ‖h(w)‖∞ of the scaled problem.
+    pub scaled_primal_infeasibility: f64,
+    /// Complementarity of the scaled problem for the μ given.
+    pub scaled_complementarity: f64,
     /// s_d.
     pub dual_scaling: f64,
     /// s_c.
@@ -27,11 +36,18 @@ pub struct Errors {
 }
 
 impl Errors {
-    /// E_μ = max(dual/s_d, primal, compl/s_c).
+    /// E_μ = max(dual/s_d, primal, compl/s_c) of the scaled problem.
     pub fn overall(&self) -> f64 {
-        (self.dual_infeasibility / self.dual_scaling)
-            .max(self.primal_infeasibility)
-            .max(self.complementarity / self.compl_scaling)
+        (self.scaled_dual_infeasibility / self.dual_scaling)
+            .max(self.scaled_primal_infeasibility)
+            .max(self.scaled_complementarity / self.compl_scaling)
+    }
+
+    /// max(dual, constraint violation, complementarity) of the original problem.
+    pub fn unscaled_overall(&self) -> f64 {
+        self.dual_infeasibility
+            .max(self.constraint_violation)
+            .max(self.complementarity)
     }
 }
 
@@ -44,7 +60,10 @@ impl<N: Nlp> Problem<'_, N> {
     pub fn errors(&self, it: &Iterate, ev: &Evaluated, mu: f64, s_max: f64) -> Errors {
         let mut dual = vec![0.0; self.nw()];
         self.jacobian_transpose_times(&ev.jac, &it.y, &mut dual);
-        let dual_inf = max_abs((0..self.nw()).map(|i| ev.grad[i] + dual[i] - it.zl[i] + it.zu[i]));
+        let dual_of = |i: usize| ev.grad[i] + dual[i] - it.zl[i] + it.zu[i];
+        let dual_inf = max_abs((0..self.nw()).map(dual_of));
+        let unscaled_dual_inf =
+            max_abs((0..self.nw()).map(|i| self.unscaled_dual_component(i, dual_of(i))));
         let compl_l = self
             .has_lower
             .iter()
@@ -58,24 +77,29 @@ impl<N: Nlp> Problem<'_, N> {
         let z1: f64 = it.zl.iter().chain(&it.zu).map(|v| v.abs()).sum();
         let y1: f64 = it.y.iter().map(|v| v.abs()).sum();
         let denom = (self.m + nb).max(1) as f64;
+        let dc = &self.scaling.constraints;
         Errors {
-            dual_infeasibility: dual_inf,
+            dual_infeasibility: unscaled_dual_inf,
             constraint_violation: self.constraint_violation(&it.w, &ev.h),
             bound_violation: self.bound_violation(&it.w),
-            primal_infeasibility: max_abs(ev.h.iter().copied()),
-            complementarity,
+            primal_infeasibility: max_abs(ev.h.iter().zip(dc).map(|(h, dc)| h / dc)),
+            complementarity: complementarity / self.scaling.objective,
+            scaled_dual_infeasibility: dual_inf,
+            scaled_primal_infeasibility: max_abs(ev.h.iter().copied()),
+            scaled_complementarity: complementarity,
             dual_scaling: s_max.max((y1 + z1) / denom) / s_max,
             compl_scaling: s_max.max(z1 / nb.max(1) as f64) / s_max,
         }
     }
 
-    /// Violation of g_L ≤ g(x) ≤ g_U at w with residual h(w).
+    /// Violation of g_L ≤ g(x) ≤ g_U at w with (scaled) residual h(w), unscaled.
     pub(crate) fn constraint_violation(&self, w: &[f64], h: &[f64]) -> f64 {
         let info = self.nlp.info();
         let (gl, gu) = (&info.constraint_bounds.lower, &info.constraint_bounds.upper);
+        let dc = &self.scaling.constraints;
         let g = |j: usize| match self.row_slack[j] {
-            Some(k) => h[j] + w[self.n + k],
-            None => h[j] + gl[j],
+            Some(k) => (h[j] + w[self.n + k]) / dc[j],
+            None => h[j] / dc[j] + gl[j],
         };
         max_abs((0..self.m).map(|j| {
             let gj = g(j);

@@ -36,21 +36,21 @@ pub(crate) fn push_into(v: f64, l: f64, u: f64, k1: f64, k2: f64) -> f64 {
     if u.is_finite() { v.min(u - pu) } else { v }
 }
 
+/// x pushed into its (relaxed) bounds by `push_into` with the pushes κ₁, κ₂.
+pub(crate) fn pushed_start<N: Nlp>(p: &Problem<'_, N>, x: &[f64], k1: f64, k2: f64) -> Vec<f64> {
+    x.iter()
+        .enumerate()
+        .map(|(i, &xi)| push_into(xi, p.lower[i], p.upper[i], k1, k2))
+        .collect()
+}
+
 /// The starting primal point w₀ = (x₀, s₀) and bound multipliers.
 pub(crate) fn starting_point<N: Nlp>(
     p: &Problem<'_, N>,
     s: &Settings,
 ) -> Result<Iterate, EvalFailure> {
-    let info = p.nlp.info();
-    let mut w: Vec<f64> = info
-        .start
-        .iter()
-        .copied()
-        .chain(std::iter::repeat_n(0.0, p.slack_rows.len()))
-        .collect();
-    for (i, wi) in w.iter_mut().enumerate().take(p.n) {
-        *wi = push_into(*wi, p.lower[i], p.upper[i], s.bound_push, s.bound_frac);
-    }
+    let mut w = pushed_start(p, &p.nlp.info().start, s.bound_push, s.bound_frac);
+    w.resize(p.nw(), 0.0);
     if !p.slack_rows.is_empty() {
         let mut g = vec![0.0; p.m];
         p.constraint_values(&w, &mut g)?;

@@ -3,6 +3,7 @@
 use super::callback::PhaseKind;
 use super::problem::Problem;
 use super::report::{IterationRecord, SolveReport};
+use super::scaling::Scaling;
 use crate::nlp::Nlp;
 use std::io::Write;
 
@@ -86,6 +87,29 @@ pub(crate) fn header<N: Nlp>(out: &mut dyn Write, p: &Problem<'_, N>, solver: &s
         "        inequality constraints with only upper bounds: {:>8}\n",
         count(gl, gu, &mut ineq_rows.iter().copied(), false, true)
     );
+    scaling(out, &p.scaling);
+}
+
+/// The NLP scaling line, when some factor is not 1.
+fn scaling(out: &mut dyn Write, d: &Scaling) {
+    if !d.is_active() {
+        return;
+    }
+    let scaled: Vec<f64> = d
+        .constraints
+        .iter()
+        .copied()
+        .filter(|&c| c != 1.0)
+        .collect();
+    let smallest = scaled.iter().fold(1.0f64, |a, &c| a.min(c));
+    let _ = writeln!(
+        out,
+        "NLP scaling: objective factor {:.3e}; {} of {} constraints scaled (smallest factor {:.3e})\n",
+        d.objective,
+        scaled.len(),
+        d.constraints.len(),
+        smallest
+    );
 }
 
 /// One line of the iteration log; the column header every 10 iterations.
@@ -135,17 +159,17 @@ pub(crate) fn summary(out: &mut dyn Write, r: &SolveReport) {
     let row = |out: &mut dyn Write, name: &str, scaled: f64, unscaled: f64| {
         let _ = writeln!(out, "{name:.<24}:   {scaled:<24.16e}  {unscaled:<24.16e}");
     };
-    row(out, "Objective", r.objective, r.objective);
+    row(out, "Objective", r.scaled_objective, r.objective);
     row(
         out,
         "Dual infeasibility",
-        e.dual_infeasibility / e.dual_scaling,
+        e.scaled_dual_infeasibility / e.dual_scaling,
         e.dual_infeasibility,
     );
     row(
         out,
         "Constraint violation",
-        e.primal_infeasibility,
+        e.scaled_primal_infeasibility,
         e.constraint_violation,
     );
     row(
@@ -157,16 +181,14 @@ pub(crate) fn summary(out: &mut dyn Write, r: &SolveReport) {
     row(
         out,
         "Complementarity",
-        e.complementarity / e.compl_scaling,
+        e.scaled_complementarity / e.compl_scaling,
         e.complementarity,
     );
     row(
         out,
         "Overall NLP error",
         r.overall_error,
-        e.dual_infeasibility
-            .max(e.constraint_violation)
-            .max(e.complementarity),
+        e.unscaled_overall(),
     );
     let c = &r.evaluations;
     let _ = writeln!(

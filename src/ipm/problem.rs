@@ -1,8 +1,11 @@
 //! The NLP in the interior-point form: primal w = (x, s) with slacks s for the inequality
 //! rows, bounds w_L ≤ w ≤ w_U (variable bounds relaxed by `bound_relax_factor`), and equality constraints
 //! h(w) = 0 with h_j = g_j(x) − g_L,j on equality rows and h_j = g_j(x) − s_k on inequality
-//! rows (Wächter & Biegler 2006, Sec. 3.1). Evaluations are counted and checked for NaN/Inf.
+//! rows (Wächter & Biegler 2006, Sec. 3.1), all scaled by [`Scaling`] (objective and
+//! constraint values, their derivatives and the slack bounds). Evaluations are counted and
+//! checked for NaN/Inf.
 
+use super::scaling::Scaling;
 use crate::ad::{EvalError, SparsityPattern};
 use crate::nlp::Nlp;
 use serde::Serialize;
@@ -67,6 +70,8 @@ pub(crate) struct Problem<'a, N> {
     pub has_lower: Vec<usize>,
     /// Indices of w with a finite upper bound.
     pub has_upper: Vec<usize>,
+    /// The factors d_f, d_c of the scaled problem (identity until [`Problem::set_scaling`]).
+    pub scaling: Scaling,
     counts: Cell<EvalCounts>,
     seconds: Cell<f64>,
     g: std::cell::RefCell<Vec<f64>>,
@@ -126,10 +131,22 @@ impl<'a, N: Nlp> Problem<'a, N> {
             upper,
             has_lower,
             has_upper,
+            scaling: Scaling::identity(m),
             counts: Cell::new(EvalCounts::default()),
             seconds: Cell::new(0.0),
             g: std::cell::RefCell::new(vec![0.0; m]),
         }
+    }
+
+    /// Scales the problem by `scaling` (on the unscaled problem): values, derivatives and
+    /// the slack bounds d_c,j g_L,j ≤ s ≤ d_c,j g_U,j.
+    pub fn set_scaling(&mut self, scaling: Scaling) {
+        for (k, &j) in self.slack_rows.iter().enumerate() {
+            let dc = scaling.constraints[j];
+            self.lower[self.n + k] *= dc;
+            self.upper[self.n + k] *= dc;
+        }
+        self.scaling = scaling;
     }
 
     /// Length of w = n + number of slacks.
@@ -162,35 +179,41 @@ impl<'a, N: Nlp> Problem<'a, N> {
         result
     }
 
-    /// f(x).
+    /// d_f f(x).
     pub fn objective(&self, w: &[f64]) -> Eval<f64> {
         self.count(|c| c.objective += 1);
         let f = self
             .timed(|| self.nlp.objective(&w[..self.n]))
             .map_err(|e| EvalFailure::from_error("objective", e))?;
         finite("objective", &[f])?;
-        Ok(f)
+        Ok(self.scaling.objective * f)
     }
 
-    /// ∇_w f (zero on the slacks).
+    /// d_f ∇_w f (zero on the slacks).
     pub fn gradient(&self, w: &[f64], grad: &mut [f64]) -> Eval<()> {
         self.count(|c| c.gradient += 1);
         grad.fill(0.0);
         let g = &mut grad[..self.n];
         self.timed(|| self.nlp.gradient(&w[..self.n], g))
             .map_err(|e| EvalFailure::from_error("gradient", e))?;
-        finite("objective gradient", g)
+        finite("objective gradient", g)?;
+        g.iter_mut().for_each(|v| *v *= self.scaling.objective);
+        Ok(())
     }
 
-    /// g(x) at w (model constraint values).
+    /// d_c g(x) at w (scaled model constraint values).
     pub fn constraint_values(&self, w: &[f64], g: &mut [f64]) -> Eval<()> {
         self.count(|c| c.constraints += 1);
         self.timed(|| self.nlp.constraints(&w[..self.n], g))
             .map_err(|e| EvalFailure::from_error("constraints", e))?;
-        finite("constraints", g)
+        finite("constraints", g)?;
+        for (g, dc) in g.iter_mut().zip(&self.scaling.constraints) {
+            *g *= dc;
+        }
+        Ok(())
     }
 
-    /// h(w): g_j − g_L,j on equality rows, g_j − s_k on inequality rows.
+    /// h(w): d_c,j (g_j − g_L,j) on equality rows, d_c,j g_j − s_k on inequality rows.
     pub fn residual(&self, w: &[f64], h: &mut [f64]) -> Eval<()> {
         let mut g = self.g.borrow_mut();
         self.constraint_values(w, &mut g)?;
@@ -198,7 +221,7 @@ impl<'a, N: Nlp> Problem<'a, N> {
         for j in 0..self.m {
             h[j] = match self.row_slack[j] {
                 Some(k) => g[j] - w[self.n + k],
-                None => g[j] - gl[j],
+                None => g[j] - self.scaling.constraints[j] * gl[j],
             };
         }
         Ok(())
@@ -209,12 +232,17 @@ impl<'a, N: Nlp> Problem<'a, N> {
         self.nlp.jacobian_pattern()
     }
 
-    /// Model Jacobian values at w.
+    /// Scaled model Jacobian values d_c,j ∂g_j/∂x at w.
     pub fn jacobian(&self, w: &[f64], values: &mut [f64]) -> Eval<()> {
         self.count(|c| c.jacobian += 1);
         self.timed(|| self.nlp.jacobian(&w[..self.n], values))
             .map_err(|e| EvalFailure::from_error("Jacobian", e))?;
-        finite("constraint Jacobian", values)
+        finite("constraint Jacobian", values)?;
+        let rows = &self.jacobian_pattern().rows;
+        for (v, &r) in values.iter_mut().zip(rows) {
+            *v *= self.scaling.constraints[r];
+        }
+        Ok(())
     }
 
     /// The model's lower Hessian pattern.
@@ -222,10 +250,16 @@ impl<'a, N: Nlp> Problem<'a, N> {
         self.nlp.hessian_pattern()
     }
 
-    /// Lower Hessian values of σ f + yᵀ g at w.
+    /// Lower Hessian values of σ d_f f + Σ y_j d_c,j g_j at w.
     pub fn hessian(&self, w: &[f64], sigma: f64, y: &[f64], values: &mut [f64]) -> Eval<()> {
         self.count(|c| c.hessian += 1);
-        self.timed(|| self.nlp.hessian(&w[..self.n], sigma, y, values))
+        let sigma = sigma * self.scaling.objective;
+        let y: Vec<f64> = y
+            .iter()
+            .zip(&self.scaling.constraints)
+            .map(|(y, dc)| y * dc)
+            .collect();
+        self.timed(|| self.nlp.hessian(&w[..self.n], sigma, &y, values))
             .map_err(|e| EvalFailure::from_error("Hessian", e))?;
         finite("Lagrangian Hessian", values)
     }

@@ -4,6 +4,7 @@ use super::callback::PhaseKind;
 use super::convergence::Errors;
 use super::kkt::KktStats;
 use super::problem::EvalCounts;
+use super::scaling::Scaling;
 use super::status::Status;
 use serde::Serialize;
 
@@ -33,9 +34,9 @@ pub struct IterationRecord {
     pub phase: PhaseKind,
     /// Iteration number.
     pub iter: usize,
-    /// Objective.
+    /// Objective f (unscaled).
     pub objective: f64,
-    /// ‖h‖∞.
+    /// ‖h‖∞, unscaled.
     pub inf_pr: f64,
     /// Scaled dual infeasibility.
     pub inf_du: f64,
@@ -77,17 +78,20 @@ pub struct SolveReport {
     pub iterations: usize,
     /// Iterations of the restoration phase.
     pub restoration_iterations: usize,
-    /// Final objective.
+    /// Final objective f.
     pub objective: f64,
-    /// Final errors (μ = 0), unscaled (no NLP scaling is applied yet, so scaled = unscaled
-    /// except for the s_d, s_c factors of the overall error).
+    /// Final objective of the scaled problem, d_f f.
+    pub scaled_objective: f64,
+    /// Final errors (μ = 0), of the original and of the scaled problem.
     pub errors: Errors,
     /// Final overall scaled NLP error E₀.
     pub overall_error: f64,
     /// Final barrier parameter.
     pub mu: f64,
-    /// Model evaluation counts.
+    /// Model evaluation counts (the scaling's gradient and Jacobian at x₀ included).
     pub evaluations: EvalCounts,
+    /// The NLP scaling factors used.
+    pub scaling: Scaling,
     /// Linear-algebra counts.
     pub linear_algebra: KktStats,
     /// Timings.

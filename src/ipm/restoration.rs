@@ -213,7 +213,8 @@ enum Exit {
 }
 
 /// The settings of the inner solve: start at μ_R without pushes (the start is interior), no
-/// second bound relaxation, and the limits that remain.
+/// second bound relaxation or scaling (the restoration problem is built on the scaled
+/// problem), and the limits that remain.
 fn restoration_settings(
     s: &Settings,
     mu_r: f64,
@@ -223,6 +224,8 @@ fn restoration_settings(
     Settings {
         mu_init: mu_r,
         bound_relax_factor: 0.0,
+        nlp_scaling_method: "none".to_string(),
+        obj_scaling_factor: 1.0,
         warm_start_bound_push: f64::MIN_POSITIVE,
         warm_start_bound_frac: f64::MIN_POSITIVE,
         warm_start_slack_bound_push: f64::MIN_POSITIVE,
@@ -275,7 +278,7 @@ impl<N: Nlp> Solver<'_, N> {
                     x: &w[..n],
                     z_lower: &snap.z_lower[..n],
                     z_upper: &snap.z_upper[..n],
-                    objective: f,
+                    objective: p.unscaled_objective(f),
                     constraint_violation: p.constraint_violation(w, &h),
                     ..*snap
                 };
@@ -340,7 +343,7 @@ impl<N: Nlp> Solver<'_, N> {
             (Some(Exit::Accepted), _) => None,
             (Some(Exit::UserStop), _) => Some(Status::UserStop),
             (None, Status::Optimal | Status::Acceptable) => {
-                let violation = ev.h.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                let violation = self.p.constraint_violation(&candidate.w, &ev.h);
                 Some(if violation > self.s.constr_viol_tol {
                     Status::LocalInfeasibility
                 } else {

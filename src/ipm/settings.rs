@@ -227,6 +227,15 @@ settings! {
     limited_memory_init_val_min: f64 = 1e-8, [f64::MIN_POSITIVE, f64::INFINITY];
     /// L-BFGS: upper bound of the scaling ξ.
     limited_memory_init_val_max: f64 = 1e8, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// NLP scaling: `gradient-based` (objective and each constraint scaled so that the largest
+    /// gradient entry at the start point is at most `nlp_scaling_max_gradient`) or `none`.
+    nlp_scaling_method: String = "gradient-based".to_string(), ["gradient-based", "none"];
+    /// Largest gradient entry at the start point that gradient-based scaling leaves as is.
+    nlp_scaling_max_gradient: f64 = 100.0, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// Smallest factor gradient-based scaling applies.
+    nlp_scaling_min_value: f64 = 1e-8, [0.0, 1.0];
+    /// A further factor on the objective (on top of gradient-based scaling).
+    obj_scaling_factor: f64 = 1.0, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Linear solver: `faer` (sparse LDLᵀ) or `dense` (dense LBLᵀ).
     linear_solver: String = "faer".to_string(), ["faer", "dense"];
 }

@@ -8,7 +8,7 @@ use super::barrier::AdaptiveMu;
 use super::callback::{Callback, Flow, PhaseKind, Snapshot};
 use super::convergence::Errors;
 use super::filter::Filter;
-use super::init::{least_squares_multipliers, starting_point};
+use super::init::{least_squares_multipliers, pushed_start, starting_point};
 use super::iterate::{Evaluated, Iterate, theta};
 use super::kkt::{Kkt, KktFailure, SolveQuality};
 use super::lbfgs::Lbfgs;
@@ -16,6 +16,7 @@ use super::line_search::{Direction, StepOutcome};
 use super::log;
 use super::problem::{EvalFailure, Problem};
 use super::report::{IterationRecord, Solution, SolveReport, Timings};
+use super::scaling::Scaling;
 use super::settings::{Settings, SettingsError};
 use super::status::Status;
 use super::warm_start::{WarmStart, warm_point};
@@ -224,7 +225,17 @@ impl<'a, N: Nlp> Solver<'a, N> {
         warm: Option<&WarmStart>,
     ) -> Result<Self, SolveError> {
         let started = Instant::now();
-        let p = Problem::new(nlp, s.bound_relax_factor);
+        let mut p = Problem::new(nlp, s.bound_relax_factor);
+        let x0 = match warm {
+            Some(warm) => pushed_start(
+                &p,
+                &warm.x,
+                s.warm_start_bound_push,
+                s.warm_start_bound_frac,
+            ),
+            None => pushed_start(&p, &nlp.info().start, s.bound_push, s.bound_frac),
+        };
+        p.set_scaling(Scaling::from_settings(&p, &x0, s)?);
         let choice = match s.linear_solver.as_str() {
             "dense" => LinearSolverChoice::Dense,
             _ => LinearSolverChoice::Faer,
@@ -492,10 +503,10 @@ impl<'a, N: Nlp> Solver<'a, N> {
             phase: self.kind,
             iteration: self.iter_offset + self.iter,
             x: &self.it.w[..n],
-            lambda: &self.it.y,
-            z_lower: &self.it.zl[..n],
-            z_upper: &self.it.zu[..n],
-            objective: self.ev.f,
+            lambda: &self.p.unscaled_multipliers(&self.it.y),
+            z_lower: &self.p.unscaled_bound_multipliers(&self.it.zl),
+            z_upper: &self.p.unscaled_bound_multipliers(&self.it.zu),
+            objective: self.p.unscaled_objective(self.ev.f),
             constraint_violation: e0.constraint_violation,
             dual_infeasibility: e0.dual_infeasibility,
             complementarity: e0.complementarity,
@@ -508,9 +519,9 @@ impl<'a, N: Nlp> Solver<'a, N> {
         let r = IterationRecord {
             phase: self.kind,
             iter: self.iter_offset + self.iter,
-            objective: self.ev.f,
+            objective: self.p.unscaled_objective(self.ev.f),
             inf_pr: e0.primal_infeasibility,
-            inf_du: e0.dual_infeasibility / e0.dual_scaling,
+            inf_du: e0.scaled_dual_infeasibility / e0.dual_scaling,
             mu: self.mu,
             step_norm: self.last.step_norm,
             regularization: self.last.regularization,
@@ -533,14 +544,16 @@ impl<'a, N: Nlp> Solver<'a, N> {
         if self.p.constraint_values(&self.it.w, &mut g).is_err() {
             g.fill(f64::NAN);
         }
+        self.p.unscale_constraints(&mut g);
+        let objective = self.p.unscaled_objective(self.ev.f);
         let solution = Solution {
             status,
             x: self.it.w[..n].to_vec(),
-            objective: self.ev.f,
+            objective,
             constraints: g,
-            lambda: self.it.y.clone(),
-            z_lower: self.it.zl[..n].to_vec(),
-            z_upper: self.it.zu[..n].to_vec(),
+            lambda: self.p.unscaled_multipliers(&self.it.y),
+            z_lower: self.p.unscaled_bound_multipliers(&self.it.zl),
+            z_upper: self.p.unscaled_bound_multipliers(&self.it.zu),
         };
         let restoration_iterations = self
             .history
@@ -552,11 +565,13 @@ impl<'a, N: Nlp> Solver<'a, N> {
             message: status.message().to_string(),
             iterations: self.iter,
             restoration_iterations,
-            objective: self.ev.f,
+            objective,
+            scaled_objective: self.ev.f,
             overall_error: e0.overall(),
             errors: e0,
             mu: self.mu,
             evaluations: self.p.counts(),
+            scaling: self.p.scaling.clone(),
             linear_algebra: self.kkt.stats,
             timings: Timings {
                 total: self.started.elapsed().as_secs_f64(),

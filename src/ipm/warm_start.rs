@@ -4,7 +4,7 @@
 //! `warm_start_mult_init_max`), and μ₀ is given or taken from the point's complementarity.
 
 use super::barrier::average_complementarity;
-use super::init::push_into;
+use super::init::{push_into, pushed_start};
 use super::iterate::Iterate;
 use super::problem::{EvalFailure, Problem};
 use super::report::Solution;
@@ -78,16 +78,7 @@ pub(crate) fn warm_point<N: Nlp>(
     warm: &WarmStart,
 ) -> Result<(Iterate, f64), EvalFailure> {
     let n = p.n;
-    let mut w = warm.x.clone();
-    for (i, wi) in w.iter_mut().enumerate() {
-        *wi = push_into(
-            *wi,
-            p.lower[i],
-            p.upper[i],
-            s.warm_start_bound_push,
-            s.warm_start_bound_frac,
-        );
-    }
+    let mut w = pushed_start(p, &warm.x, s.warm_start_bound_push, s.warm_start_bound_frac);
     let mut g = vec![0.0; p.m];
     if !p.slack_rows.is_empty() {
         p.constraint_values(&w, &mut g)?;
@@ -103,9 +94,14 @@ pub(crate) fn warm_point<N: Nlp>(
         ));
     }
     let clip = s.warm_start_mult_init_max;
-    let y: Vec<f64> = warm.lambda.iter().map(|v| v.clamp(-clip, clip)).collect();
+    let y: Vec<f64> = p
+        .scaled_multipliers(&warm.lambda)
+        .iter()
+        .map(|v| v.clamp(-clip, clip))
+        .collect();
     let floor = s.warm_start_mult_bound_push;
-    let given = |z: &[f64], i: usize| z.get(i).copied().unwrap_or(0.0);
+    let df = p.scaling.objective;
+    let given = |z: &[f64], i: usize| z.get(i).map_or(0.0, |z| z * df);
     let lambda = |j: usize| y.get(j).copied().unwrap_or(0.0);
     let (mut zl, mut zu) = (vec![0.0; p.nw()], vec![0.0; p.nw()]);
     for &i in &p.has_lower {

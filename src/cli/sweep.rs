@@ -1,0 +1,187 @@
+//! `stride sweep`: a design study over any product of legs, r, V, D and costs, as JSON lines;
+//! resumable, shardable, and `--merge` to combine shards.
+
+use super::CliError;
+use super::solve::settings_from;
+use crate::gait::{CostKind, GaitOptions, LegKind, Transcription};
+use crate::sweep::{Progress, ResultsFile, Shard, SweepSpec, merge, parse_grid, run_sweep};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `stride sweep`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Results file (JSON lines, one case per line). A sweep appends to it and skips the cases
+    /// it already holds; `--merge` creates it.
+    #[arg(long)]
+    out: PathBuf,
+    /// Leg geometries, comma-separated (serial, parallel, parallel-as-printed, symmetric).
+    #[arg(long, default_value = "serial")]
+    legs: String,
+    /// Leg ratios r: a list `1,2,4` or a range `start:stop:step`.
+    #[arg(long, default_value = "2")]
+    ratios: String,
+    /// Speeds V: a list or a range (e.g. `0.3:1.0:0.1`).
+    #[arg(long, default_value = "0.7")]
+    speeds: String,
+    /// Step lengths D: a list or a range.
+    #[arg(long, default_value = "0.5")]
+    steps: String,
+    /// Costs, comma-separated (mcot, mcot-leg, tcot).
+    #[arg(long, default_value = "tcot")]
+    costs: String,
+    /// Force intervals N.
+    #[arg(long, default_value_t = 40)]
+    nodes: usize,
+    /// Minimum leg length L_min.
+    #[arg(long, default_value_t = 0.8)]
+    lmin: f64,
+    /// Transcription: single or multiple shooting.
+    #[arg(long, default_value = "multiple")]
+    transcription: String,
+    /// Initial guesses per case; the best optimum is kept.
+    #[arg(long, default_value_t = 4)]
+    starts: usize,
+    /// An interior-point option, e.g. `--option mu_strategy=adaptive` (repeatable).
+    #[arg(long = "option", value_name = "NAME=VALUE")]
+    options: Vec<String>,
+    /// Run only shard K of N (1-based): the cases whose index is K−1 modulo N.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Merge the result files given as arguments into `--out` instead of solving.
+    #[arg(long)]
+    merge: bool,
+    /// The files to merge (with `--merge`).
+    inputs: Vec<PathBuf>,
+}
+
+fn invalid(arg: &'static str) -> impl Fn(String) -> CliError {
+    move |message| CliError::Invalid { arg, message }
+}
+
+fn list<T: std::str::FromStr>(arg: &'static str, text: &str) -> Result<Vec<T>, CliError>
+where
+    T::Err: std::fmt::Display,
+{
+    text.split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<T>()
+                .map_err(|e| invalid(arg)(e.to_string()))
+        })
+        .collect()
+}
+
+fn spec(args: &Args) -> Result<SweepSpec, CliError> {
+    Ok(SweepSpec {
+        legs: list::<LegKind>("--legs", &args.legs)?,
+        ratios: parse_grid(&args.ratios).map_err(invalid("--ratios"))?,
+        speeds: parse_grid(&args.speeds).map_err(invalid("--speeds"))?,
+        steps: parse_grid(&args.steps).map_err(invalid("--steps"))?,
+        costs: list::<CostKind>("--costs", &args.costs)?,
+        nodes: args.nodes,
+        lmin: args.lmin,
+    })
+}
+
+/// Runs `stride sweep`: exit 0 when every case of the shard converged, 1 otherwise.
+pub fn run(args: &Args) -> Result<ExitCode, CliError> {
+    if args.merge {
+        return run_merge(args);
+    }
+    if !args.inputs.is_empty() {
+        return Err(invalid("FILES")(
+            "input files are only read with --merge".into(),
+        ));
+    }
+    let spec = spec(args)?;
+    spec.cases().map_err(|e| CliError::Failed(e.to_string()))?;
+    let shard = match &args.shard {
+        Some(text) => text.parse::<Shard>().map_err(invalid("--shard"))?,
+        None => Shard::ALL,
+    };
+    if args.starts == 0 {
+        return Err(invalid("--starts")("must be at least 1".into()));
+    }
+    let transcription: Transcription = args
+        .transcription
+        .parse()
+        .map_err(invalid("--transcription"))?;
+    let options = GaitOptions {
+        transcription,
+        starts: args.starts,
+        settings: settings_from(&args.options, 0)?,
+        ..GaitOptions::default()
+    };
+    if args.threads == Some(0) {
+        return Err(invalid("--threads")("must be at least 1".into()));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    let (mut file, cut) =
+        ResultsFile::open(&args.out).map_err(|e| CliError::Failed(e.to_string()))?;
+    if let Some(bytes) = cut {
+        eprintln!(
+            "stride sweep: removed a cut-off last line ({bytes} bytes) of {} left by an interrupted run",
+            args.out.display()
+        );
+    }
+    let mut report = |p: &Progress<'_>| {
+        let c = &p.case.problem;
+        let what = format!(
+            "{} r = {} V = {} D = {} {}",
+            c.leg_kind().name(),
+            c.biped.leg.ratio(),
+            c.speed,
+            c.step,
+            c.biped.cost.name()
+        );
+        match p.result {
+            None => eprintln!("[{}/{}] {what}: already in the results", p.done, p.of),
+            Some(r) => eprintln!(
+                "[{}/{}] {what}: cost {:.6e}, {:?}, {} iterations, {:.2} s",
+                p.done, p.of, r.cost, r.status, r.iterations, r.solve_seconds
+            ),
+        }
+    };
+    let summary = pool
+        .install(|| {
+            let batch = 2 * rayon::current_num_threads();
+            run_sweep(&spec, &options, shard, &mut file, batch, &mut report)
+        })
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    eprintln!(
+        "stride sweep: {} of {} cases in this shard; {} solved now ({} did not converge), {} were already in {}",
+        summary.in_shard,
+        summary.total,
+        summary.solved,
+        summary.failed,
+        summary.skipped,
+        args.out.display()
+    );
+    Ok(if summary.failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn run_merge(args: &Args) -> Result<ExitCode, CliError> {
+    if args.inputs.is_empty() {
+        return Err(invalid("--merge")("give the result files to merge".into()));
+    }
+    let summary = merge(&args.inputs, &args.out).map_err(|e| CliError::Failed(e.to_string()))?;
+    eprintln!(
+        "stride sweep --merge: {} cases from {} files into {} ({} duplicate lines dropped)",
+        summary.cases,
+        args.inputs.len(),
+        args.out.display(),
+        summary.duplicates
+    );
+    Ok(ExitCode::SUCCESS)
+}
