@@ -199,6 +199,64 @@ fn padded(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     Some((lo - pad, hi + pad))
 }
 
+/// Where the legend goes: the corner whose box (40% of the width, 35% of the height) the lines
+/// cross least, sampled at their points and 16 points per segment (ties go to the first of
+/// upper left, upper right, lower right, lower left). When every corner is crossed, the y range
+/// grows by 45% at the top and the legend sits upper left in the empty band. Returns the corner
+/// and the (possibly raised) top of the y range.
+fn legend_place(
+    lines: &[Vec<(f64, f64)>],
+    x: (f64, f64),
+    (y0, y1): (f64, f64),
+) -> (SeriesLabelPosition, f64) {
+    match emptiest_corner(lines, x, (y0, y1)) {
+        (corner, 0) => (corner, y1),
+        _ => (SeriesLabelPosition::UpperLeft, y1 + 0.45 * (y1 - y0)),
+    }
+}
+
+/// The corner whose legend box the lines cross least, with the number of crossings.
+fn emptiest_corner(
+    lines: &[Vec<(f64, f64)>],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> (SeriesLabelPosition, usize) {
+    let (w, h) = (0.4 * (x1 - x0), 0.35 * (y1 - y0));
+    let corners = [
+        (SeriesLabelPosition::UpperLeft, x0, y1 - h),
+        (SeriesLabelPosition::UpperRight, x1 - w, y1 - h),
+        (SeriesLabelPosition::LowerRight, x1 - w, y0),
+        (SeriesLabelPosition::LowerLeft, x0, y0),
+    ];
+    let samples = || {
+        lines
+            .iter()
+            .flat_map(|line| {
+                line.windows(2).flat_map(|seg| {
+                    let ((ax, ay), (bx, by)) = (seg[0], seg[1]);
+                    (0..=16).map(move |k| {
+                        let t = k as f64 / 16.0;
+                        (ax + t * (bx - ax), ay + t * (by - ay))
+                    })
+                })
+            })
+            .chain(lines.iter().flatten().copied())
+    };
+    let crossings = |&(_, cx, cy): &(SeriesLabelPosition, f64, f64)| {
+        samples()
+            .filter(|&(x, y)| x >= cx && x <= cx + w && y >= cy && y <= cy + h)
+            .count()
+    };
+    let mut best = (corners[0].0.clone(), crossings(&corners[0]));
+    for corner in &corners[1..] {
+        let count = crossings(corner);
+        if count < best.1 {
+            best = (corner.0.clone(), count);
+        }
+    }
+    best
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     panel: &Panel,
@@ -219,6 +277,11 @@ fn draw_panel<DB: DrawingBackend>(
     let (Some((x0, x1)), Some((y0, y1))) = (padded(all().map(|p| p.0)), padded(all().map(|p| p.1)))
     else {
         return Err(format!("panel '{}' has no data", panel.title));
+    };
+    let (legend, y1) = if panel.series.len() > 1 {
+        legend_place(&lines, (x0, x1), (y0, y1))
+    } else {
+        (SeriesLabelPosition::UpperLeft, y1)
     };
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 18))
@@ -268,7 +331,7 @@ fn draw_panel<DB: DrawingBackend>(
             .border_style(BLACK)
             .background_style(WHITE.mix(0.9))
             .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(legend)
             .draw()
             .map_err(|x| e(&x))?;
     }
