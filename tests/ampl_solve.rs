@@ -194,10 +194,27 @@ fn chained_rosenbrock_matches_its_rust_twin() {
         "rosenbrock100: f = {} after {} iterations (.nl) vs f = {} after {} (Rust model)",
         s.objective, r.iterations, t.objective, rt.iterations
     );
-    // From this start both land in the extended Rosenbrock's local minimum f ≈ 3.98662 (x0
-    // near −1), along the same path.
+    // Both follow the same path. With IPOPT's default gradient-based scaling
+    // it ends at the global minimum f = 0, x = 1: IPOPT 3.14 (casadi 3.6.7, tol 1e-8) takes
+    // 153 iterations to f = 2.96e-26 from this start.
     assert_eq!(r.status, Status::Optimal);
     assert_eq!(rt.status, Status::Optimal);
+    assert_eq!(r.iterations, rt.iterations);
+    assert!(s.objective < 1e-20, "{}", s.objective);
+    assert!((s.objective - t.objective).abs() < 1e-12);
+    for (i, var) in nlp.info().variable_names.iter().enumerate() {
+        assert!((s.x[i] - t.x[twin_index(var)]).abs() < 1e-8);
+        assert!((s.x[i] - 1.0).abs() < 1e-8);
+    }
+    // Without scaling both land in the local minimum f ≈ 3.98662 (x0 near −1), as IPOPT does
+    // with `nlp_scaling_method none` (142 iterations, f = 3.986623854300934).
+    let unscaled = Settings {
+        nlp_scaling_method: "none".into(),
+        ..quiet()
+    };
+    let (s, r) = solve(&nlp, &unscaled).unwrap();
+    let (t, rt) = solve(&twin, &unscaled).unwrap();
+    assert_eq!(r.status, Status::Optimal);
     assert_eq!(r.iterations, rt.iterations);
     assert!(
         (s.objective - 3.986623854300933).abs() < 1e-9,
@@ -205,9 +222,6 @@ fn chained_rosenbrock_matches_its_rust_twin() {
         s.objective
     );
     assert!((s.objective - t.objective).abs() < 1e-12 * t.objective);
-    for (i, var) in nlp.info().variable_names.iter().enumerate() {
-        assert!((s.x[i] - t.x[twin_index(var)]).abs() < 1e-8);
-    }
 }
 
 #[test]

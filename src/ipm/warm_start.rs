@@ -23,8 +23,8 @@ pub struct WarmStart {
     pub z_lower: Vec<f64>,
     /// Multipliers of the upper variable bounds (length n); empty: `warm_start_mult_bound_push`.
     pub z_upper: Vec<f64>,
-    /// Initial barrier parameter; `None`: the mean complementarity of the pushed point, kept
-    /// within [`mu_min`, `mu_init`].
+    /// Initial barrier parameter of the scaled problem (as IPOPT's `mu_init`); `None`: the
+    /// mean complementarity of the pushed point, kept within [`mu_min`, `mu_init`].
     pub mu: Option<f64>,
 }
 
