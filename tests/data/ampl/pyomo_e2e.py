@@ -60,15 +60,22 @@ def main():
         duals.append(m.dual[m.c])
     check(duals[0] > 0 and abs(duals[0] + duals[1]) < 1e-7, f"hs035 duals {duals}")
 
-    # A scalable problem: from the alternating start both the Rust model ChainedRosenbrock
-    # and the .nl land in the extended Rosenbrock's local minimum f = 3.98662385430 with
-    # x[0] near -1 and the other variables near 1.
+    # A scalable problem: from the alternating start, with IPOPT's default gradient-based
+    # scaling, stride reaches the global minimum f = 0 at x = 1, as IPOPT 3.14 does (casadi
+    # 3.6.7, tol 1e-8: f = 2.93e-20). Without scaling both land in the extended Rosenbrock's
+    # local minimum f = 3.98662385430 with x[0] near -1.
     m = rosenbrock(500)
     res = solver().solve(m)
     check(res.solver.termination_condition == TerminationCondition.optimal, "rosenbrock500 optimal")
-    check(abs(value(m.f) - 3.986623854300932) < 1e-8, f"rosenbrock500 f = {value(m.f)}")
-    check(abs(m.x[0].value + 0.99326) < 1e-4, f"rosenbrock500 x[0] = {m.x[0].value}")
-    check(all(abs(m.x[i].value - 1) < 1e-2 for i in range(5, 500)), "rosenbrock500 x[5:] = 1")
+    check(value(m.f) < 1e-15, f"rosenbrock500 f = {value(m.f)}")
+    check(all(abs(m.x[i].value - 1) < 1e-6 for i in range(500)), "rosenbrock500 x = 1")
+    m = rosenbrock(500)
+    opt = solver()
+    opt.options["nlp_scaling_method"] = "none"
+    res = opt.solve(m)
+    check(res.solver.termination_condition == TerminationCondition.optimal, "rosenbrock500 unscaled")
+    check(abs(value(m.f) - 3.986623854300932) < 1e-8, f"rosenbrock500 unscaled f = {value(m.f)}")
+    check(abs(m.x[0].value + 0.99326) < 1e-4, f"rosenbrock500 unscaled x[0] = {m.x[0].value}")
 
     # stride_options reaches the solver: Pyomo sets it (and key=value arguments) from the
     # solver options; max_iter=1 must stop at the iteration limit (solve_result_num 400).
