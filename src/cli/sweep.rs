@@ -97,8 +97,9 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             "input files are only read with --merge".into(),
         ));
     }
-    let spec = spec(args)?;
-    spec.cases().map_err(|e| CliError::Failed(e.to_string()))?;
+    let cases = spec(args)?
+        .cases()
+        .map_err(|e| CliError::Failed(e.to_string()))?;
     let shard = match &args.shard {
         Some(text) => text.parse::<Shard>().map_err(invalid("--shard"))?,
         None => Shard::ALL,
@@ -152,7 +153,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let summary = pool
         .install(|| {
             let batch = 2 * rayon::current_num_threads();
-            run_sweep(&spec, &options, shard, &mut file, batch, &mut report)
+            run_sweep(&cases, &options, shard, &mut file, batch, &mut report)
         })
         .map_err(|e| CliError::Failed(e.to_string()))?;
     eprintln!(

@@ -56,18 +56,18 @@ pub struct Progress<'a> {
     pub result: Option<&'a GaitResult>,
 }
 
-/// Solves the cases of `shard` that `out` does not hold yet and appends their lines.
+/// Solves the cases (from [`SweepSpec::cases`]) of `shard` that `out` does not hold yet and
+/// appends their lines.
 /// `batch` cases are solved at a time on the current rayon pool; `progress` is called after
 /// every case in case order.
 pub fn run_sweep(
-    spec: &SweepSpec,
+    cases: &[Case],
     options: &GaitOptions,
     shard: Shard,
     out: &mut ResultsFile,
     batch: usize,
     progress: &mut dyn FnMut(&Progress<'_>),
 ) -> Result<SweepSummary, SweepError> {
-    let cases = spec.cases().map_err(|e| SweepError::Case(e.to_string()))?;
     let mine: Vec<&Case> = cases.iter().filter(|c| shard.contains(c.index)).collect();
     let mut summary = SweepSummary {
         total: cases.len(),

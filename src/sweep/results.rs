@@ -127,6 +127,10 @@ impl CaseKey {
 struct Lines {
     lines: Vec<(CaseKey, String)>,
     partial_tail: Option<u64>,
+    /// File length in bytes.
+    len: u64,
+    /// The last line is complete but has no newline (a file edited by hand).
+    missing_newline: bool,
 }
 
 fn read_lines(path: &Path) -> Result<Lines, ResultsError> {
@@ -157,9 +161,12 @@ fn read_lines(path: &Path) -> Result<Lines, ResultsError> {
             }
         }
     }
+    let missing_newline = partial_tail.is_none() && !text.is_empty() && !text.ends_with('\n');
     Ok(Lines {
         lines,
         partial_tail,
+        len: text.len() as u64,
+        missing_newline,
     })
 }
 
@@ -175,9 +182,8 @@ impl ResultsFile {
     /// run is cut off (returned as `Some(bytes)` in the second value, for a warning); any
     /// other line that is not a result is an error and the file is left untouched.
     pub fn open(path: &Path) -> Result<(Self, Option<u64>), ResultsError> {
-        let (done, cut) = if path.exists() {
+        let (done, cut, missing_newline) = if path.exists() {
             let lines = read_lines(path)?;
-            let len = std::fs::metadata(path).map_err(io_error(path))?.len();
             if let Some(tail) = lines.partial_tail {
                 let f = std::fs::OpenOptions::new()
                     .write(true)
@@ -185,32 +191,26 @@ impl ResultsFile {
                     .map_err(io_error(path))?;
                 f.set_len(tail).map_err(io_error(path))?;
             }
+            let cut = lines.partial_tail.map(|t| lines.len - t);
             let keys = lines.lines.into_iter().map(|(k, _)| k).collect();
-            (keys, lines.partial_tail.map(|t| len - t))
+            (keys, cut, lines.missing_newline)
         } else {
-            (HashSet::new(), None)
+            (HashSet::new(), None, false)
         };
-        let file = std::fs::OpenOptions::new()
+        let mut file = std::fs::OpenOptions::new()
             .create(true)
             .append(true)
             .open(path)
             .map_err(io_error(path))?;
-        let mut results = Self {
+        if missing_newline {
+            file.write_all(b"\n").map_err(io_error(path))?;
+        }
+        let results = Self {
             file,
             path: path.to_path_buf(),
             done,
         };
-        results.end_with_newline()?;
         Ok((results, cut))
-    }
-
-    /// Appends a newline if the file's last byte is not one (a file edited by hand).
-    fn end_with_newline(&mut self) -> Result<(), ResultsError> {
-        let text = std::fs::read(&self.path).map_err(io_error(&self.path))?;
-        if text.last().is_some_and(|&b| b != b'\n') {
-            self.file.write_all(b"\n").map_err(io_error(&self.path))?;
-        }
-        Ok(())
     }
 
     /// Whether the file holds a result for `key`.
