@@ -1,6 +1,7 @@
 //! Forward kinematics `g(q)` (eqs 6–10) and the inverse map `(ℓ, α) → q` (eqs 11–19).
 
 use super::{Leg, LegKind};
+use crate::ad::taylor::{InnerMap, transfer_univariate};
 use crate::ad::{Scalar, smooth_acos};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -76,22 +77,51 @@ impl Leg {
 
     /// Knee angle `φ_ℓ = cos⁻¹((ℓ1² + ℓ2² − ℓ²)/(2 ℓ1 ℓ2))`, eq (17).
     fn phi_l<D: Scalar>(&self, length: D) -> D {
-        let (l1, l2) = (self.l1, self.l2);
-        let c = (-(length * length) + (l1 * l1 + l2 * l2)) / (2.0 * l1 * l2);
-        smooth_acos(c, self.eps_acos)
+        self.triangle_angle(Corner::Knee, length)
     }
 
     /// Angle between `ℓ2` and the virtual leg, `φ_ℓ1 = cos⁻¹((ℓ² + ℓ2² − ℓ1²)/(2 ℓ2 ℓ))`, eq (18).
     fn phi_l1<D: Scalar>(&self, length: D) -> D {
-        let (l1, l2) = (self.l1, self.l2);
-        let c = (length * length + (l2 * l2 - l1 * l1)) / (length * (2.0 * l2));
-        smooth_acos(c, self.eps_acos)
+        self.triangle_angle(Corner::OppositeL1, length)
     }
 
     /// Angle between `ℓ1` and the virtual leg, `φ_ℓ2 = cos⁻¹((ℓ² + ℓ1² − ℓ2²)/(2 ℓ1 ℓ))`, eq (19).
     fn phi_l2<D: Scalar>(&self, length: D) -> D {
-        let (l1, l2) = (self.l1, self.l2);
-        let c = (length * length + (l1 * l1 - l2 * l2)) / (length * (2.0 * l1));
-        smooth_acos(c, self.eps_acos)
+        self.triangle_angle(Corner::OppositeL2, length)
+    }
+
+    /// A triangle angle as a function of the leg length alone, so its derivatives are taken in
+    /// a one-variable dual ([`transfer_univariate`]) instead of the caller's nested one.
+    fn triangle_angle<D: Scalar>(&self, corner: Corner, length: D) -> D {
+        transfer_univariate(&TriangleAngle { leg: self, corner }, length)
+    }
+}
+
+/// Which angle of the triangle with sides `ℓ1`, `ℓ2` and `ℓ` (eqs 17–19).
+#[derive(Clone, Copy)]
+enum Corner {
+    /// `φ_ℓ`, between the links (opposite `ℓ`).
+    Knee,
+    /// `φ_ℓ1`, between `ℓ2` and the virtual leg (opposite `ℓ1`).
+    OppositeL1,
+    /// `φ_ℓ2`, between `ℓ1` and the virtual leg (opposite `ℓ2`).
+    OppositeL2,
+}
+
+/// The law of cosines with the smoothed `cos⁻¹`, as a map of the leg length.
+struct TriangleAngle<'a> {
+    leg: &'a Leg,
+    corner: Corner,
+}
+
+impl InnerMap<1, 1> for TriangleAngle<'_> {
+    fn eval<E: Scalar>(&self, [length]: [E; 1]) -> [E; 1] {
+        let (l1, l2) = (self.leg.l1, self.leg.l2);
+        let c = match self.corner {
+            Corner::Knee => (-(length * length) + (l1 * l1 + l2 * l2)) / (2.0 * l1 * l2),
+            Corner::OppositeL1 => (length * length + (l2 * l2 - l1 * l1)) / (length * (2.0 * l2)),
+            Corner::OppositeL2 => (length * length + (l1 * l1 - l2 * l2)) / (length * (2.0 * l1)),
+        };
+        [smooth_acos(c, self.leg.eps_acos)]
     }
 }
