@@ -12,6 +12,7 @@ use super::drivers::{
 use super::fd::{self, Scheme};
 use super::function::VectorFn;
 use super::{EvalResult, Scalar};
+use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -26,8 +27,9 @@ pub struct Element {
     pub rows: Range<usize>,
 }
 
-/// An element-structured function, written once for every [`Scalar`].
-pub trait ElementFn {
+/// An element-structured function, written once for every [`Scalar`]. Elements are evaluated
+/// in parallel on the current rayon pool, so the function is shared between threads (`Sync`).
+pub trait ElementFn: Sync {
     /// Evaluates element `e` at its local variables `x` into its local outputs `out`
     /// (`out.len() == rows_e.len()`).
     fn eval_element<D: Scalar>(&self, e: usize, x: &[D], out: &mut [D]) -> EvalResult<()>;
@@ -207,19 +209,79 @@ impl ElementStructure {
 
     /// Sums every element's outputs, evaluated in `f64`, into `out` (length m).
     pub fn values<F: ElementFn>(&self, f: &F, x: &[f64], out: &mut [f64]) -> EvalResult<()> {
+        let local = self.per_element(
+            |e| e.rows.len(),
+            |id, e, y| f.eval_element(id, &gather(x, &e.vars), y),
+        )?;
         out.fill(0.0);
-        let mut local = Vec::new();
-        for (id, e) in self.iter() {
-            let xl: Vec<f64> = e.vars.iter().map(|&v| x[v]).collect();
-            local.clear();
-            local.resize(e.rows.len(), 0.0);
-            f.eval_element(id, &xl, &mut local)?;
-            for (r, y) in e.rows.clone().zip(&local) {
-                out[r] += y;
+        for (e, y) in self.elements.iter().zip(local.windows()) {
+            for (r, v) in e.rows.clone().zip(y) {
+                out[r] += v;
             }
         }
         Ok(())
     }
+
+    /// `work(id, element, out)` for every element in parallel on the current rayon pool, each
+    /// writing its own window of `size(element)` entries. The first error in element order is
+    /// returned, so the outcome does not depend on the number of threads.
+    fn per_element(
+        &self,
+        size: impl Fn(&Element) -> usize,
+        work: impl Fn(usize, &Element, &mut [f64]) -> EvalResult<()> + Sync,
+    ) -> EvalResult<Windows> {
+        let mut local = Windows::new(self.elements.iter().map(size));
+        let outcomes: Vec<EvalResult<()>> = local
+            .windows_mut()
+            .into_par_iter()
+            .zip(self.ids.par_iter().zip(&self.elements))
+            .map(|(out, (&id, e))| work(id, e, out))
+            .collect();
+        outcomes.into_iter().collect::<EvalResult<()>>()?;
+        Ok(local)
+    }
+}
+
+/// One flat buffer cut into consecutive windows, one per element.
+struct Windows {
+    flat: Vec<f64>,
+    ends: Vec<usize>,
+}
+
+impl Windows {
+    fn new(sizes: impl Iterator<Item = usize>) -> Self {
+        let ends: Vec<usize> = sizes
+            .scan(0, |end, len| {
+                *end += len;
+                Some(*end)
+            })
+            .collect();
+        let flat = vec![0.0; ends.last().copied().unwrap_or(0)];
+        Self { flat, ends }
+    }
+
+    fn windows(&self) -> impl Iterator<Item = &[f64]> {
+        let starts = std::iter::once(0).chain(self.ends.iter().copied());
+        starts.zip(&self.ends).map(|(a, &b)| &self.flat[a..b])
+    }
+
+    fn windows_mut(&mut self) -> Vec<&mut [f64]> {
+        let mut rest = self.flat.as_mut_slice();
+        let mut start = 0;
+        let mut out = Vec::with_capacity(self.ends.len());
+        for &end in &self.ends {
+            let (window, tail) = std::mem::take(&mut rest).split_at_mut(end - start);
+            out.push(window);
+            rest = tail;
+            start = end;
+        }
+        out
+    }
+}
+
+/// The entries of `x` at `vars`.
+fn gather(x: &[f64], vars: &[usize]) -> Vec<f64> {
+    vars.iter().map(|&v| x[v]).collect()
 }
 
 /// One element viewed as a dense [`VectorFn`] of its local variables.
@@ -278,7 +340,7 @@ impl SparseJacobian {
         &self.pattern
     }
 
-    /// Jacobian values at `x` (in pattern order) and, if asked, the function values.
+    /// Jacobian values at `x` (in pattern order).
     pub fn eval<F: ElementFn>(
         &self,
         f: &F,
@@ -286,22 +348,29 @@ impl SparseJacobian {
         how: LocalDerivatives,
         vals: &mut [f64],
     ) -> EvalResult<()> {
+        let local = self.structure.per_element(
+            |e| e.rows.len() * e.vars.len(),
+            |id, e, jac| {
+                let view = ElementView {
+                    f,
+                    id,
+                    len_out: e.rows.len(),
+                };
+                local_jacobian(&view, &gather(x, &e.vars), how, jac)
+            },
+        )?;
+        self.scatter(&local, vals);
+        Ok(())
+    }
+
+    /// Adds each element's local row-major block into the pattern-order values.
+    fn scatter(&self, local: &Windows, vals: &mut [f64]) {
         vals.fill(0.0);
-        let (mut xl, mut local) = (Vec::new(), Vec::new());
-        for ((id, e), slots) in self.structure.iter().zip(&self.slots) {
-            let view = ElementView {
-                f,
-                id,
-                len_out: e.rows.len(),
-            };
-            xl.clear();
-            xl.extend(e.vars.iter().map(|&v| x[v]));
-            local_jacobian(&view, &xl, how, &mut local)?;
-            for (slot, value) in slots.iter().zip(&local) {
+        for (slots, block) in self.slots.iter().zip(local.windows()) {
+            for (slot, value) in slots.iter().zip(block) {
                 vals[*slot] += value;
             }
         }
-        Ok(())
     }
 }
 
@@ -319,36 +388,41 @@ impl SparseJacobian {
         vals: &mut [f64],
         kept: &mut ElementHessians,
     ) -> EvalResult<()> {
-        vals.fill(0.0);
+        // Each window: the row-major Jacobian block, then (if kept) each row's packed Hessian.
+        let jacobian_len = |e: &Element| e.rows.len() * e.vars.len();
+        let kept_len = |e: &Element| fused_size(e.vars.len()).map_or(0, |p| e.rows.len() * p);
         kept.x.clear();
-        kept.local.resize(self.slots.len(), Vec::new());
-        let (mut xl, mut local, mut values) = (Vec::new(), Vec::new(), Vec::new());
-        for (((id, e), slots), hessians) in
-            self.structure.iter().zip(&self.slots).zip(&mut kept.local)
+        let local = self.structure.per_element(
+            |e| jacobian_len(e) + kept_len(e),
+            |id, e, out| {
+                let view = ElementView {
+                    f,
+                    id,
+                    len_out: e.rows.len(),
+                };
+                let xl = gather(x, &e.vars);
+                let (jac, hessians) = out.split_at_mut(jacobian_len(e));
+                if hessians.is_empty() {
+                    local_jacobian(&view, &xl, LocalDerivatives::Exact, jac)
+                } else {
+                    let mut values = vec![0.0; e.rows.len()];
+                    jacobian_and_hessians_into(&view, &xl, &mut values, jac, hessians)
+                }
+            },
+        )?;
+        vals.fill(0.0);
+        kept.local.clear();
+        for ((slots, window), e) in self
+            .slots
+            .iter()
+            .zip(local.windows())
+            .zip(self.structure.elements.iter())
         {
-            let view = ElementView {
-                f,
-                id,
-                len_out: e.rows.len(),
-            };
-            xl.clear();
-            xl.extend(e.vars.iter().map(|&v| x[v]));
-            if let Some(packed) = fused_size(xl.len()) {
-                let m = e.rows.len();
-                local.clear();
-                local.resize(m * xl.len(), 0.0);
-                values.clear();
-                values.resize(m, 0.0);
-                hessians.clear();
-                hessians.resize(m * packed, 0.0);
-                jacobian_and_hessians_into(&view, &xl, &mut values, &mut local, hessians)?;
-            } else {
-                hessians.clear();
-                local_jacobian(&view, &xl, LocalDerivatives::Exact, &mut local)?;
-            }
-            for (slot, value) in slots.iter().zip(&local) {
+            let (jac, hessians) = window.split_at(jacobian_len(e));
+            for (slot, value) in slots.iter().zip(jac) {
                 vals[*slot] += value;
             }
+            kept.local.push(hessians.to_vec());
         }
         kept.x.extend_from_slice(x);
         Ok(())
@@ -377,16 +451,14 @@ impl ElementHessians {
     }
 }
 
-/// Row-major local Jacobian of one element, into `jac` (resized).
+/// Row-major local Jacobian of one element, into `jac` (rows × vars entries).
 fn local_jacobian<F: ElementFn>(
     view: &ElementView<'_, F>,
     x: &[f64],
     how: LocalDerivatives,
-    jac: &mut Vec<f64>,
+    jac: &mut [f64],
 ) -> EvalResult<()> {
     let (m, n) = (view.len_out, x.len());
-    jac.clear();
-    jac.resize(m * n, 0.0);
     match how {
         LocalDerivatives::Exact => {
             let mut values = [0.0; 16];
@@ -558,4 +630,93 @@ fn split_slots(flat: &[usize], sizes: impl Iterator<Item = usize>) -> Vec<Vec<us
             chunk
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ad::EvalError;
+
+    /// Chained elements of uneven cost; elements listed in `fail` return an error naming them.
+    struct Chain {
+        fail: Vec<usize>,
+    }
+
+    impl ElementFn for Chain {
+        fn eval_element<D: Scalar>(&self, e: usize, x: &[D], out: &mut [D]) -> EvalResult<()> {
+            if self.fail.contains(&e) {
+                return Err(EvalError::new(format!("element {e}")));
+            }
+            let mut acc = x[0] * x[1];
+            for _ in 0..(e % 7) * 40 {
+                acc = (acc * 0.9).sin() + x[2];
+            }
+            out[0] = acc;
+            out[1] = x[0].exp() - x[2] * x[1];
+            Ok(())
+        }
+    }
+
+    fn structure(n_elements: usize) -> ElementStructure {
+        let elements = (0..n_elements)
+            .map(|e| {
+                let vars = vec![e, e + 1, e + 2];
+                (
+                    e,
+                    Element {
+                        vars,
+                        rows: e..e + 2,
+                    },
+                )
+            })
+            .collect();
+        ElementStructure::new(n_elements + 2, n_elements + 1, elements).unwrap()
+    }
+
+    fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads);
+        pool.build().unwrap().install(f)
+    }
+
+    #[test]
+    fn parallel_evaluation_gives_the_same_bits_and_the_first_error_whatever_the_threads() {
+        let jac = SparseJacobian::new(structure(40));
+        let x: Vec<f64> = (0..42).map(|i| 0.1 + 0.01 * i as f64).collect();
+        let ok = Chain { fail: vec![] };
+        let run = |threads| {
+            in_pool(threads, || {
+                let mut values = vec![0.0; jac.structure().m()];
+                jac.structure().values(&ok, &x, &mut values).unwrap();
+                let mut exact = vec![0.0; jac.pattern().nnz()];
+                let mut kept = ElementHessians::default();
+                jac.eval_keeping_hessians(&ok, &x, &mut exact, &mut kept)
+                    .unwrap();
+                let fd = LocalDerivatives::FiniteDifference {
+                    scheme: Scheme::Central,
+                    h: 1e-6,
+                };
+                let mut differenced = vec![0.0; jac.pattern().nnz()];
+                jac.eval(&ok, &x, fd, &mut differenced).unwrap();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                let kept_bits: Vec<_> = kept.local.iter().map(|h| bits(h)).collect();
+                (bits(&values), bits(&exact), bits(&differenced), kept_bits)
+            })
+        };
+        let serial = run(1);
+        assert!(serial.1.iter().any(|&b| b != 0));
+        for threads in [2, 3] {
+            assert!(run(threads) == serial, "{threads} threads differ from 1");
+        }
+        let failing = Chain { fail: vec![31, 5] };
+        for threads in [1, 2, 3] {
+            let mut values = vec![0.0; jac.structure().m()];
+            let err = in_pool(threads, || {
+                jac.structure().values(&failing, &x, &mut values)
+            });
+            assert_eq!(
+                err.unwrap_err().to_string(),
+                EvalError::new("element 5").to_string()
+            );
+        }
+    }
 }

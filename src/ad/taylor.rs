@@ -234,7 +234,10 @@ mod tests {
         let (t, d) = (transfer_univariate(&Angle, d3), Angle.eval([d3])[0]);
         close_all(&[t.re, t.v1, t.v2, t.v3], &[d.re, d.v1, d.v2, d.v3]);
         // The leg's nesting: a directional dual over a two-variable Hessian dual.
-        let (u, v) = (SymDual2::<2, 3>::variable(at, 0), SymDual2::variable(0.1, 1));
+        let (u, v) = (
+            SymDual2::<2, 3>::variable(at, 0),
+            SymDual2::variable(0.1, 1),
+        );
         let nested = Dual::new(u + u * v * 0.3, v * v - u);
         let (t, d) = (transfer_univariate(&Angle, nested), Angle.eval([nested])[0]);
         let parts = |x: &Dual<SymDual2<2, 3>>| {

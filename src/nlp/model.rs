@@ -81,7 +81,10 @@ pub struct Structure {
 /// the full [`objective`](Model::objective) and [`constraints`](Model::constraints) must equal
 /// the sum of the terms and the sum of the blocks (checked at the start point when the model
 /// is turned into an [`Nlp`](super::Nlp), and entry by entry by the derivative checker).
-pub trait Model {
+///
+/// A model is `Sync`: its terms and blocks are evaluated in parallel on the current rayon pool
+/// (always with the same result, whatever the number of threads).
+pub trait Model: Sync {
     /// A short name for logs and reports.
     fn name(&self) -> String {
         "model".into()
