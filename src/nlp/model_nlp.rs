@@ -155,14 +155,11 @@ impl<M: Model> ElementFn for Stacked<'_, M> {
     }
 }
 
-/// A [`Model`] as an `f64` [`Nlp`]: the objective from the model's full function, the
-/// constraints summed from its blocks (in parallel) when it declares a structure and from its
-/// full function otherwise, derivatives per element (exact or finite differences), sparsity
-/// patterns computed once.
+/// A [`Model`] as an `f64` [`Nlp`]: values from the model's full functions (so the derivative
+/// checker differences them independently of the elements), derivatives per element (exact or
+/// finite differences, in parallel), sparsity patterns computed once.
 pub struct ModelNlp<M> {
     model: M,
-    /// Whether the model declared its structure (else one dense element stands for it).
-    structured: bool,
     info: ProblemInfo,
     mode: DerivativeMode,
     n_terms: usize,
@@ -184,9 +181,7 @@ impl<M: Model> ModelNlp<M> {
     pub fn new(model: M, mode: DerivativeMode) -> Result<Self, ModelError> {
         let info = problem_info(&model)?;
         let (n, m) = (info.n(), info.m());
-        let declared = model.structure();
-        let structured = declared.is_some();
-        let structure = declared.unwrap_or_else(|| dense_structure(n, m));
+        let structure = model.structure().unwrap_or_else(|| dense_structure(n, m));
         check_row_coverage(&model, &info, &structure)?;
         let name = info.name.clone();
         let err = |source| ModelError::Structure {
@@ -241,7 +236,6 @@ impl<M: Model> ModelNlp<M> {
             hessian: SparseHessian::new(ElementStructure::new(n, m + 1, lagrangian).map_err(err)?),
             kept: Mutex::default(),
             model,
-            structured,
             info,
             mode,
             n_terms,
@@ -469,11 +463,7 @@ impl<M: Model> Nlp for ModelNlp<M> {
     }
 
     fn constraints(&self, x: &[f64], c: &mut [f64]) -> EvalResult<()> {
-        if self.structured {
-            self.jacobian.structure().values(&self.stacked(), x, c)
-        } else {
-            self.model.constraints(x, c)
-        }
+        self.model.constraints(x, c)
     }
 
     fn jacobian_pattern(&self) -> &SparsityPattern {
