@@ -493,24 +493,38 @@ fn virtual_leg_of_the_body_state() {
     assert!((v.angle - 0.3f64.atan2(0.9)).abs() <= 1e-16 && v.angle_rate < 0.0);
 }
 
-/// The TCOT fast path (torques without joint speeds) gives the same ΓᵀΓ as the full statics.
+/// The statics at the leg length alone (rotation equivariance) give the full statics' torques
+/// and power at every leg angle, including the printed parallel leg, for which the power is
+/// not `F ℓ̇`.
 #[test]
-fn torque_squared_fast_path_matches_full_statics() {
+fn radial_statics_match_full_statics_at_every_angle() {
     for kind in LegKind::ALL {
         for r in [1.0, 2.0, 4.0] {
             let leg = Leg::new(kind, r).unwrap();
-            for (x, y, f) in [
-                (-0.2f64, 0.97f64, 2.5f64),
-                (0.05, 0.9, 0.7),
-                (0.3, 0.85, 1.2),
+            for (x, y, vx, vy, f) in [
+                (-0.2f64, 0.97f64, 0.6, -0.1, 2.5f64),
+                (0.05, 0.9, 0.8, 0.2, 0.7),
+                (0.3, 0.85, 0.5, 0.3, 1.2),
+                (0.6, 0.79, 0.4, -0.5, 0.9),
             ] {
-                let full = leg
-                    .torques_and_speeds([x, y, 0.6, -0.1], f)
-                    .torque_squared();
-                let fast = leg.torque_squared_at([x, y], f);
+                let full = leg.torques_and_speeds([x, y, vx, vy], f);
+                let v = VirtualLeg::from_body_state([x, y, vx, vy]);
+                let radial = leg.radial_statics(v.length);
+                for k in 0..2 {
+                    let t = radial.torques[k] * f;
+                    assert!(
+                        (t - full.torques[k]).abs() <= 1e-14 * (1.0 + t.abs()),
+                        "{kind:?} r = {r}: Γ{k} {t} vs {}",
+                        full.torques[k]
+                    );
+                }
+                let power = f
+                    * (radial.per_length_rate * v.length_rate
+                        + radial.per_angle_rate * v.angle_rate);
                 assert!(
-                    (full - fast).abs() <= 1e-14 * full.max(1.0),
-                    "{kind:?} r = {r}: {full} vs {fast}"
+                    (power - full.power()).abs() <= 1e-14 * (1.0 + power.abs()),
+                    "{kind:?} r = {r}: power {power} vs {}",
+                    full.power()
                 );
             }
         }

@@ -97,27 +97,24 @@ where
 /// `map(x)` for a univariate map, its derivatives taken in the one-variable dual of the
 /// caller's order: `f(x) = f(x̄) + f′δ + ½f″δ² + ⅙f‴δ³` with `δ = x − x̄`, exact for
 /// `D::NDERIV ≤ 3` (every product of four infinitesimal parts vanishes). It costs one pass of
-/// `Dual64`, `Dual2_64` or `Dual3_64` and at most two products in `D`, whatever the map's
-/// length — worth it for a chain of transcendental functions of one input, such as the leg's
-/// triangle angles. `f64` and higher orders evaluate the map directly.
-pub fn transfer_univariate<D: Scalar>(map: &impl InnerMap<1, 1>, x: D) -> D {
+/// `Dual64`, `Dual2_64` or `Dual3_64` and at most two products in `D` per output, whatever
+/// the map's length — worth it for a chain of transcendental functions of one input, such as
+/// the leg's triangle angles. `f64` and higher orders evaluate the map directly.
+pub fn transfer_univariate<D: Scalar, const M: usize>(map: &impl InnerMap<1, M>, x: D) -> [D; M] {
     let at = x.re();
     let delta = x - D::from(at);
     match D::NDERIV {
-        1 => {
-            let y = map.eval([Dual64::from_re(at).derivative()])[0];
-            delta * y.eps + y.re
-        }
-        2 => {
-            let y = map.eval([Dual2_64::from_re(at).derivative()])[0];
-            delta * (delta * (0.5 * y.v2) + y.v1) + y.re
-        }
-        3 => {
-            let y = map.eval([Dual3_64::from_re(at).derivative()])[0];
+        1 => map
+            .eval([Dual64::from_re(at).derivative()])
+            .map(|y| delta * y.eps + y.re),
+        2 => map
+            .eval([Dual2_64::from_re(at).derivative()])
+            .map(|y| delta * (delta * (0.5 * y.v2) + y.v1) + y.re),
+        3 => map.eval([Dual3_64::from_re(at).derivative()]).map(|y| {
             let inner = delta * (y.v3 / 6.0) + 0.5 * y.v2;
             delta * (delta * inner + y.v1) + y.re
-        }
-        _ => map.eval([x])[0],
+        }),
+        _ => map.eval([x]),
     }
 }
 
@@ -217,21 +214,21 @@ mod tests {
         use crate::ad::SymDual2;
         use num_dual::{Dual, Dual3_64, HyperDual64};
         let at = 0.83;
-        assert_eq!(transfer_univariate(&Angle, at), Angle.eval([at])[0]);
+        assert_eq!(transfer_univariate(&Angle, at), Angle.eval([at]));
         // A mixed input, so the Taylor part sees every kind of infinitesimal.
         let d1 = Dual64::from_re(at).derivative() * 0.7;
-        let (t, d) = (transfer_univariate(&Angle, d1), Angle.eval([d1])[0]);
+        let (t, d) = (transfer_univariate(&Angle, d1)[0], Angle.eval([d1])[0]);
         close_all(&[t.re, t.eps], &[d.re, d.eps]);
         let h = HyperDual64::from_re(at).derivative1().derivative2();
         let h = h * h * 0.5 + h;
-        let (t, d) = (transfer_univariate(&Angle, h), Angle.eval([h])[0]);
+        let (t, d) = (transfer_univariate(&Angle, h)[0], Angle.eval([h])[0]);
         close_all(
             &[t.re, t.eps1, t.eps2, t.eps1eps2],
             &[d.re, d.eps1, d.eps2, d.eps1eps2],
         );
         let d3 = Dual3_64::from_re(at).derivative();
         let d3 = d3 * d3 * 0.25 - d3 * 0.5;
-        let (t, d) = (transfer_univariate(&Angle, d3), Angle.eval([d3])[0]);
+        let (t, d) = (transfer_univariate(&Angle, d3)[0], Angle.eval([d3])[0]);
         close_all(&[t.re, t.v1, t.v2, t.v3], &[d.re, d.v1, d.v2, d.v3]);
         // The leg's nesting: a directional dual over a two-variable Hessian dual.
         let (u, v) = (
@@ -239,7 +236,10 @@ mod tests {
             SymDual2::variable(0.1, 1),
         );
         let nested = Dual::new(u + u * v * 0.3, v * v - u);
-        let (t, d) = (transfer_univariate(&Angle, nested), Angle.eval([nested])[0]);
+        let (t, d) = (
+            transfer_univariate(&Angle, nested)[0],
+            Angle.eval([nested])[0],
+        );
         let parts = |x: &Dual<SymDual2<2, 3>>| {
             [x.re, x.eps]
                 .iter()

@@ -11,7 +11,9 @@
 //!   [`Leg::joint_angles_and_speeds`];
 //! * all of it from the biped state `(X, Y, Ẋ, Ẏ)` and the leg force `F`:
 //!   [`Leg::torques_and_speeds`], returning a [`LegState`] with the mechanical power `Γᵀ Θ̇`
-//!   (eq 4) and `ΓᵀΓ` (eq 5).
+//!   (eq 4) and `ΓᵀΓ` (eq 5);
+//! * the same statics reduced to functions of the leg length alone, by the geometries'
+//!   rotation equivariance: [`Leg::radial_statics`], what the cost integrands evaluate.
 //!
 //! # Conventions
 //!
@@ -53,7 +55,7 @@ mod statics;
 mod virtual_leg;
 
 pub use kind::LegKind;
-pub use statics::LegState;
+pub use statics::{LegState, RadialStatics};
 pub use virtual_leg::VirtualLeg;
 
 use thiserror::Error;

@@ -19,7 +19,7 @@ pub mod solve;
 pub mod start;
 
 pub use biped::{Biped, CostKind};
-pub use leg::{DEFAULT_EPS_ACOS, Leg, LegError, LegKind, LegState, VirtualLeg};
+pub use leg::{DEFAULT_EPS_ACOS, Leg, LegError, LegKind, LegState, RadialStatics, VirtualLeg};
 pub use multiple_shooting::{MultipleShooting, NodeTrajectory};
 pub use problem::{GaitError, GaitProblem, Transcription};
 pub use profile::GaitProfile;

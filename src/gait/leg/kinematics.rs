@@ -93,7 +93,7 @@ impl Leg {
     /// A triangle angle as a function of the leg length alone, so its derivatives are taken in
     /// a one-variable dual ([`transfer_univariate`]) instead of the caller's nested one.
     fn triangle_angle<D: Scalar>(&self, corner: Corner, length: D) -> D {
-        transfer_univariate(&TriangleAngle { leg: self, corner }, length)
+        transfer_univariate(&TriangleAngle { leg: self, corner }, length)[0]
     }
 }
 

@@ -2,7 +2,9 @@
 
 use super::{Leg, VirtualLeg};
 use crate::ad::Scalar;
-use num_dual::Dual;
+use crate::ad::taylor::{InnerMap, transfer_univariate};
+use nalgebra::{Const, U1};
+use num_dual::{Dual, DualSVec};
 
 /// Joint angles, speeds and torques of a leg in one instant of stance.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,19 +29,37 @@ impl<D: Scalar> LegState<D> {
     }
 }
 
+/// The statics of a leg at the leg length `ℓ`, per unit compressive leg force `F`.
+///
+/// None of it depends on the leg angle α, because every geometry is equivariant under
+/// rotation: eqs (11)–(16) add α to θ1 (serial) or to α1 (five-bars, so to both joints),
+/// `q(ℓ, α) = q(ℓ, 0) + α s`, and eqs (6)–(8) rotate the foot by θ1 or α1,
+/// `g(q + α s) = R(α) g(q)`, so `J(q + α s) = R(α) J(q)`. The force acts along the leg,
+/// `F_vec = F R(α) (0, −1)`, so `Γ = Jᵀ F_vec` is the same at every α, and so are
+/// `Γᵀ ∂q/∂ℓ` and `Γᵀ ∂q/∂α`. The motor power is `Γᵀ Θ̇ = F (p_ℓ ℓ̇ + p_α α̇)`; for a
+/// consistent leg eq (20) gives `p_ℓ = 1`, `p_α = 0` up to the `cos⁻¹` smoothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RadialStatics<D> {
+    /// `Γ/F`, eq (22).
+    pub torques: [D; 2],
+    /// `p_ℓ = Γᵀ (∂q/∂ℓ) / F`, the motor power per unit leg force and unit `ℓ̇`.
+    pub per_length_rate: D,
+    /// `p_α = Γᵀ (∂q/∂α) / F`, the motor power per unit leg force and unit `α̇`.
+    pub per_angle_rate: D,
+}
+
 impl Leg {
     /// `J = ∂g/∂q` (row `i`, column `j` is `∂g_i/∂q_j`) of [`Leg::forward`], by forward-mode AD:
-    /// one directional pass per joint with the inner dual `Dual<D>` over the caller's scalar
-    /// `D`, so derivatives of `J` with respect to whatever `D` carries are exact too. (Two
-    /// scalar-dual passes copy less than one two-direction `DualSVec<D, 2>` pass when `D` is
-    /// itself a wide dual, as inside a Hessian.)
+    /// one pass with the two-direction inner dual `DualSVec<D, 2>` over the caller's scalar
+    /// `D`, so derivatives of `J` with respect to whatever `D` carries are exact too. (The cost
+    /// integrands call it with narrow one-variable duals, see [`RadialStatics`].)
     pub fn jacobian<D: Scalar>(&self, q: [D; 2]) -> [[D; 2]; 2] {
-        let column = |j: usize| {
-            let seeded = [0, 1].map(|k| Dual::new(q[k], D::from(if k == j { 1.0 } else { 0.0 })));
-            self.forward(seeded).map(|g| g.eps)
-        };
-        let (c0, c1) = (column(0), column(1));
-        [[c0[0], c1[0]], [c0[1], c1[1]]]
+        let seeded: [DualSVec<D, 2>; 2] =
+            std::array::from_fn(|k| DualSVec::from_re(q[k]).derivative(k));
+        self.forward(seeded).map(|g| {
+            let d = g.eps.unwrap_generic(Const::<2>, U1);
+            [d[0], d[1]]
+        })
     }
 
     /// Joint torques `Γ = Jᵀ(q) F_vec`, eq (22), for the force `F_vec` the foot exerts on the
@@ -60,36 +80,54 @@ impl Leg {
         (q.map(|qi| qi.re), q.map(|qi| qi.eps))
     }
 
+    /// `Γ/F` at the leg length `ℓ` for the leg pointing straight down, which by rotation
+    /// equivariance are the torques per unit leg force at every leg angle (see
+    /// [`RadialStatics`]).
+    pub fn radial_torques<D: Scalar>(&self, length: D) -> [D; 2] {
+        // At α = 0 the leg points down, g/ℓ = (0, −1).
+        let q = self.inverse(length, D::from(0.0));
+        self.torques(q, [D::from(0.0), D::from(-1.0)])
+    }
+
+    /// The statics at the leg length `ℓ` per unit leg force, which hold at every leg angle α
+    /// (see [`RadialStatics`]): the torques for the leg pointing straight down and the power
+    /// per unit `ℓ̇` and per unit `α̇`.
+    pub fn radial_statics<D: Scalar>(&self, length: D) -> RadialStatics<D> {
+        let (zero, one) = (D::from(0.0), D::from(1.0));
+        // (ℓ, α) seeded in two directions: one pass gives q, ∂q/∂ℓ and ∂q/∂α.
+        let seeded: [DualSVec<D, 2>; 2] =
+            std::array::from_fn(|k| DualSVec::from_re([length, zero][k]).derivative(k));
+        let q = self.inverse(seeded[0], seeded[1]);
+        let dq = q.map(|qi| qi.eps.unwrap_generic(Const::<2>, U1));
+        let torques = self.torques(q.map(|qi| qi.re), [zero, -one]);
+        let along = |k: usize| torques[0] * dq[0][k] + torques[1] * dq[1][k];
+        RadialStatics {
+            torques,
+            per_length_rate: along(0),
+            per_angle_rate: along(1),
+        }
+    }
+
     /// `ΓᵀΓ` for the body position `(X, Y)` and compressive leg force `F` (the TCOT integrand,
-    /// eq 5): the same torques as [`Leg::torques_and_speeds`] without the joint speeds, which
-    /// TCOT does not need.
+    /// eq 5): `F² |Γ/F|²(ℓ)` from [`Leg::radial_torques`], whose derivatives are taken in a
+    /// one-variable dual ([`transfer_univariate`]).
     pub fn torque_squared_at<D: Scalar>(&self, position: [D; 2], force: D) -> D {
         let [x, y] = position;
-        let length = (x * x + y * y).sqrt();
-        let angle = (-x).atan2(y);
-        let q = self.inverse(length, angle);
-        // F_vec = F g/ℓ with g = −(X, Y), as in VirtualLeg::force_vector.
-        let scale = -force / length;
-        let [g0, g1] = self.torques(q, [x * scale, y * scale]);
-        g0 * g0 + g1 * g1
+        let [w] = transfer_univariate(&RadialTorqueSquared(self), (x * x + y * y).sqrt());
+        w * force * force
     }
 
     /// The motor power per unit leg force and unit body velocity at the body position
     /// `(X, Y)`: `Γᵀ Θ̇ = F (a Ẋ + b Ẏ)` with `[a, b]` returned, since the torques are linear in
-    /// `F` and the joint speeds linear in `(Ẋ, Ẏ)`. The map of the MCOT integrand that depends
-    /// on the position only (so its derivatives can be taken in a narrow dual).
+    /// `F` and the joint speeds linear in `(Ẋ, Ẏ)`. From `Γᵀ Θ̇ = F (p_ℓ ℓ̇ + p_α α̇)`
+    /// ([`RadialStatics`]), with `(p_ℓ, p_α)(ℓ)` taken in a one-variable dual
+    /// ([`transfer_univariate`]); the map of the MCOT integrand that depends on the position
+    /// only, so its derivatives can be taken in a narrow dual.
     pub fn power_coefficients<D: Scalar>(&self, position: [D; 2]) -> [D; 2] {
         let [x, y] = position;
         let length_sq = x * x + y * y;
         let length = length_sq.sqrt();
-        let angle = (-x).atan2(y);
-        // q with ∂q/∂ℓ, then ∂q/∂α: one directional pass of the inverse map each.
-        let by_length = self.inverse(Dual::new(length, D::from(1.0)), Dual::from_re(angle));
-        let by_angle = self.inverse(Dual::from_re(length), Dual::new(angle, D::from(1.0)));
-        let q = by_length.map(|qi| qi.re);
-        let torques = self.torques(q, [-x / length, -y / length]);
-        let along = |dq: [Dual<D>; 2]| torques[0] * dq[0].eps + torques[1] * dq[1].eps;
-        let (p_length, p_angle) = (along(by_length), along(by_angle));
+        let [p_length, p_angle] = transfer_univariate(&RadialPower(self), length);
         // ℓ̇ = (X Ẋ + Y Ẏ)/ℓ and α̇ = (X Ẏ − Y Ẋ)/ℓ².
         let (p_length, p_angle) = (p_length / length, p_angle / length_sq);
         [p_length * x - p_angle * y, p_length * y + p_angle * x]
@@ -110,5 +148,25 @@ impl Leg {
             speeds,
             torques: self.torques(angles, leg.force_vector(force)),
         }
+    }
+}
+
+/// `|Γ/F|²(ℓ)`, the TCOT integrand per unit leg force squared.
+struct RadialTorqueSquared<'a>(&'a Leg);
+
+impl InnerMap<1, 1> for RadialTorqueSquared<'_> {
+    fn eval<E: Scalar>(&self, [length]: [E; 1]) -> [E; 1] {
+        let [g0, g1] = self.0.radial_torques(length);
+        [g0 * g0 + g1 * g1]
+    }
+}
+
+/// `(p_ℓ, p_α)(ℓ)`, the motor power per unit leg force and unit `ℓ̇`, `α̇`.
+struct RadialPower<'a>(&'a Leg);
+
+impl InnerMap<1, 2> for RadialPower<'_> {
+    fn eval<E: Scalar>(&self, [length]: [E; 1]) -> [E; 2] {
+        let s = self.0.radial_statics(length);
+        [s.per_length_rate, s.per_angle_rate]
     }
 }
