@@ -163,6 +163,26 @@ fn arenstorf_dual_same_steps_and_tangent_matches_fd() {
     }
 }
 
+/// A span in plain numbers takes the same steps and gives the same state and tangents as the
+/// same span lifted into the dual: only the last step's length changes type.
+#[test]
+fn real_span_matches_dual_span() {
+    for tend in [AR_T / 2.0, -AR_T / 3.0] {
+        let start: [DualSVec64<4>; 4] = std::array::from_fn(|i| seed(AR_Y0[i], i));
+        let mut ode = Dop853::<DualSVec64<4>>::new(Options::with_tol(1e-10, 1e-10));
+        let (mut dual, mut real) = (start, start);
+        let sd = ode
+            .integrate(arenstorf, konst(0.0), konst(tend), &mut dual)
+            .unwrap();
+        let sr = ode.integrate_span(arenstorf, 0.0, tend, &mut real).unwrap();
+        assert_eq!(sd, sr, "T = {tend}: the same steps");
+        for (d, r) in dual.iter().zip(&real) {
+            assert_eq!(d.re, r.re, "T = {tend}");
+            assert_eq!(tangent(d), tangent(r), "T = {tend}");
+        }
+    }
+}
+
 // ---------------------------------------------------------------- linear 3x3
 
 const LA: [[f64; 3]; 3] = [[-0.1, 2.0, 0.0], [-2.0, -0.1, 0.5], [0.0, 0.0, -0.3]];

@@ -90,8 +90,9 @@ impl Biped {
         let length = (y[0] * y[0] + y[1] * y[1]).sqrt();
         dy[0] = y[2];
         dy[1] = y[3];
-        dy[2] = force * y[0] / length;
-        dy[3] = force * y[1] / length - 1.0;
+        let per_length = force / length;
+        dy[2] = per_length * y[0];
+        dy[3] = per_length * y[1] - 1.0;
         dy[4] = self.integrand(state, force);
     }
 
@@ -130,10 +131,11 @@ impl Biped {
         let mut y = [start[0], start[1], start[2], start[3], D::from(0.0)];
         let mut ode = Dop853::new(Options::with_tol(self.tol, self.tol));
         let slope = (f1 - f0) * (1.0 / h);
-        ode.integrate(
-            |t: D, y: &[D], dy: &mut [D]| self.rhs(y, f0 + slope * t, dy),
-            D::from(0.0),
-            D::from(h),
+        // The span is a plain number, so the time is real: the force ramp needs no dual product.
+        ode.integrate_span(
+            |t: D, y: &[D], dy: &mut [D]| self.rhs(y, f0 + slope * t.re(), dy),
+            0.0,
+            h,
             &mut y,
         )
         .map_err(|e| EvalError::new(format!("stance integration: {e}")))?;

@@ -77,6 +77,22 @@ struct Ctrl {
     stats: Stats,
 }
 
+/// The end time of a segment: a dual whose derivatives the last step must carry, or a plain
+/// number lifted into `D` (the last step's length is then an `f64`).
+#[derive(Clone, Copy)]
+enum SegmentEnd<D> {
+    Dual(D),
+    Real(D),
+}
+
+impl<D: Copy> SegmentEnd<D> {
+    fn time(self) -> D {
+        match self {
+            SegmentEnd::Dual(t) | SegmentEnd::Real(t) => t,
+        }
+    }
+}
+
 /// `out = y + h (Σ_j a_j k_j)`, summed left to right as `dop853.f` does.
 #[inline(always)]
 fn combo<D, H: Copy, const M: usize>(out: &mut [D], y: &[D], h: H, a: &[f64; M], ks: [&[D]; M])
@@ -357,7 +373,7 @@ impl<D: Scalar> Dop853<D> {
         rhs: &mut F,
         c: &mut Ctrl,
         t: &mut D,
-        t_end: D,
+        end: SegmentEnd<D>,
         on_accept: &mut O,
     ) -> Result<(), OdeError>
     where
@@ -367,6 +383,7 @@ impl<D: Scalar> Dop853<D> {
         let o = self.options;
         let (facc1, facc2) = (1.0 / o.fac1, 1.0 / o.fac2);
         let expo1 = 0.125 - o.beta * 0.2;
+        let t_end = end.time();
         let te = t_end.re();
         loop {
             if c.stats.nstep >= o.max_steps {
@@ -380,11 +397,13 @@ impl<D: Scalar> Dop853<D> {
                 return Err(OdeError::StepTooSmall { t: t.re(), h: c.h });
             }
             let last = (t.re() + 1.01 * c.h - te) * c.posneg > 0.0;
-            let (h, h_d) = if last {
-                let h_d = t_end - *t;
-                (h_d.re(), Some(h_d))
-            } else {
-                (c.h, None)
+            let (h, h_d) = match end {
+                SegmentEnd::Dual(_) if last => {
+                    let h_d = t_end - *t;
+                    (h_d.re(), Some(h_d))
+                }
+                SegmentEnd::Real(_) if last => (te - t.re(), None),
+                _ => (c.h, None),
             };
             c.stats.nstep += 1;
             let err = match h_d {
@@ -410,10 +429,7 @@ impl<D: Scalar> Dop853<D> {
             if err <= 1.0 {
                 c.facold = err.max(1e-4);
                 c.stats.naccept += 1;
-                let t_new = match h_d {
-                    Some(_) => t_end,
-                    None => *t + h,
-                };
+                let t_new = if last { t_end } else { *t + h };
                 rhs(t_new, &self.y1, &mut self.k[12]);
                 c.stats.nfev += 1;
                 if self.k[12].iter().any(|v| !v.re().is_finite()) {
@@ -478,6 +494,24 @@ impl<D: Scalar> Dop853<D> {
         self.integrate_observed(rhs, t0, t1, y, |_| {})
     }
 
+    /// [`Dop853::integrate`] over a span given as plain numbers, the usual case: the end time
+    /// carries no derivatives, so every step length is an `f64`, the last one included.
+    /// [`Dop853::integrate`] must take the last step as `t1 − t` in `D`, which costs a full
+    /// dual product per stage and component when `D` is a wide dual. The result is the same.
+    pub fn integrate_span<F>(
+        &mut self,
+        mut rhs: F,
+        t0: f64,
+        t1: f64,
+        y: &mut [D],
+    ) -> Result<Stats, OdeError>
+    where
+        F: FnMut(D, &[D], &mut [D]),
+    {
+        let end = SegmentEnd::Real(D::from(t1));
+        self.integrate_to_end(&mut rhs, D::from(t0), end, y, &mut |_| {})
+    }
+
     /// [`Dop853::integrate`] with an observer called after every accepted step (Hairer's
     /// SOLOUT): its times, new state and, with `options.dense`, its interpolant. Use it to
     /// record trajectories or the step sequence.
@@ -493,13 +527,29 @@ impl<D: Scalar> Dop853<D> {
         F: FnMut(D, &[D], &mut [D]),
         O: FnMut(&AcceptedStep<'_, D>),
     {
+        self.integrate_to_end(&mut rhs, t0, SegmentEnd::Dual(t1), y, &mut observer)
+    }
+
+    fn integrate_to_end<F, O>(
+        &mut self,
+        rhs: &mut F,
+        t0: D,
+        end: SegmentEnd<D>,
+        y: &mut [D],
+        observer: &mut O,
+    ) -> Result<Stats, OdeError>
+    where
+        F: FnMut(D, &[D], &mut [D]),
+        O: FnMut(&AcceptedStep<'_, D>),
+    {
         self.load(y)?;
+        let t1 = end.time();
         if t1.re() == t0.re() {
             return Ok(Stats::default());
         }
-        let mut c = self.start(&mut rhs, t0, t1)?;
+        let mut c = self.start(rhs, t0, t1)?;
         let mut t = t0;
-        let r = self.segment(&mut rhs, &mut c, &mut t, t1, &mut observer);
+        let r = self.segment(rhs, &mut c, &mut t, end, observer);
         self.h_last = c.h;
         r?;
         y.copy_from_slice(&self.y);
@@ -546,23 +596,29 @@ impl<D: Scalar> Dop853<D> {
         let mut t = t0;
         let r = if self.options.dense {
             let mut tmp = vec![D::zero(); self.n];
-            self.segment(&mut rhs, &mut c, &mut t, t_last, &mut |st| {
-                while next < times.len() && (times[next].re() - st.t.re()) * posneg <= 0.0 {
-                    if times[next].re() == st.t.re() {
-                        out(next, times[next], st.y);
-                    } else if let Some(dense) = st.dense {
-                        dense.eval(times[next], &mut tmp);
-                        out(next, times[next], &tmp);
+            self.segment(
+                &mut rhs,
+                &mut c,
+                &mut t,
+                SegmentEnd::Dual(t_last),
+                &mut |st| {
+                    while next < times.len() && (times[next].re() - st.t.re()) * posneg <= 0.0 {
+                        if times[next].re() == st.t.re() {
+                            out(next, times[next], st.y);
+                        } else if let Some(dense) = st.dense {
+                            dense.eval(times[next], &mut tmp);
+                            out(next, times[next], &tmp);
+                        }
+                        next += 1;
                     }
-                    next += 1;
-                }
-            })
+                },
+            )
         } else {
             let mut res = Ok(());
             while next < times.len() {
                 let te = times[next];
                 if te.re() != t.re() {
-                    res = self.segment(&mut rhs, &mut c, &mut t, te, &mut |_| {});
+                    res = self.segment(&mut rhs, &mut c, &mut t, SegmentEnd::Dual(te), &mut |_| {});
                     if res.is_err() {
                         break;
                     }
