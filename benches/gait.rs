@@ -5,7 +5,9 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use stride::gait::MultipleShooting;
-use stride::gait::{CostKind, GaitOptions, GaitProblem, Leg, LegKind, Transcription, solve_gait};
+use stride::gait::{
+    CostKind, GaitOptions, GaitProblem, Leg, LegKind, Transcription, gait_settings, solve_gait,
+};
 use stride::ipm::{Settings, Status};
 use stride::nlp::{ModelNlp, Nlp};
 
@@ -21,7 +23,7 @@ fn gait_solve(c: &mut Criterion) {
                 starts: 1,
                 settings: Settings {
                     print_level: 0,
-                    ..Settings::default()
+                    ..gait_settings()
                 },
                 ..GaitOptions::default()
             };

@@ -2,7 +2,8 @@
 //! the MCOT of the headline case matches the paper, and the optimal gait has its shape.
 
 use stride::gait::{
-    CostKind, GaitOptions, GaitProblem, GaitResult, Leg, LegKind, Transcription, solve_gait,
+    CostKind, GaitOptions, GaitProblem, GaitResult, Leg, LegKind, Transcription, gait_settings,
+    solve_gait,
 };
 use stride::ipm::{Settings, Status};
 
@@ -14,7 +15,7 @@ fn solve(kind: LegKind, cost: CostKind, nodes: usize, transcription: Transcripti
         starts: 1,
         settings: Settings {
             print_level: 0,
-            ..Settings::default()
+            ..gait_settings()
         },
         ..GaitOptions::default()
     };

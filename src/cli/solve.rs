@@ -2,7 +2,8 @@
 
 use super::CliError;
 use crate::gait::{
-    CostKind, GaitOptions, GaitProblem, GaitResult, Leg, LegKind, Transcription, solve_gait,
+    CostKind, GaitOptions, GaitProblem, GaitResult, Leg, LegKind, Transcription, gait_settings,
+    solve_gait,
 };
 use crate::ipm::Settings;
 use std::process::ExitCode;
@@ -80,7 +81,8 @@ fn setup(args: &Args) -> Result<(GaitProblem, GaitOptions), CliError> {
     Ok((problem, options))
 }
 
-/// Interior-point settings from `--option NAME=VALUE` arguments at `print_level`.
+/// The gait's interior-point settings ([`gait_settings`]) at `print_level`, changed by
+/// `--option NAME=VALUE` arguments.
 pub(super) fn settings_from(options: &[String], print_level: usize) -> Result<Settings, CliError> {
     let invalid = |message: String| CliError::Invalid {
         arg: "--option",
@@ -88,7 +90,7 @@ pub(super) fn settings_from(options: &[String], print_level: usize) -> Result<Se
     };
     let mut settings = Settings {
         print_level,
-        ..Settings::default()
+        ..gait_settings()
     };
     for option in options {
         let Some((name, value)) = option.split_once('=') else {

@@ -24,4 +24,4 @@ pub use multiple_shooting::{MultipleShooting, NodeTrajectory};
 pub use problem::{GaitError, GaitProblem, Transcription};
 pub use profile::GaitProfile;
 pub use single_shooting::{InitialStateAndForces, SingleShooting};
-pub use solve::{GaitOptions, GaitResult, solve_gait, solve_gait_with};
+pub use solve::{GaitOptions, GaitResult, gait_settings, solve_gait, solve_gait_with};

@@ -3,7 +3,7 @@
 
 use crate::gait::{
     CostKind, GaitError, GaitOptions, GaitProblem, GaitProfile, GaitResult, Leg, LegKind,
-    NodeTrajectory, solve_gait_with,
+    NodeTrajectory, gait_settings, solve_gait_with,
 };
 use crate::ipm::Settings;
 use rayon::prelude::*;
@@ -190,7 +190,7 @@ pub(crate) fn quiet_options(starts: usize) -> GaitOptions {
         starts,
         settings: Settings {
             print_level: 0,
-            ..Settings::default()
+            ..gait_settings()
         },
         ..GaitOptions::default()
     }
