@@ -3,7 +3,7 @@
 use super::CliError;
 use crate::gait::CostKind;
 use crate::paper::sensitivity::{Parameter, full_variations};
-use crate::paper::study::{Case, StudyOptions, Sweep, describe};
+use crate::paper::study::{Case, Progress, StudyOptions, Sweep, describe};
 use crate::paper::{PaperOptions, run};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -81,11 +81,11 @@ pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
         .num_threads(args.threads.unwrap_or(0))
         .build()
         .map_err(|e| CliError::Failed(e.to_string()))?;
-    let sweeps = options.study.sweeps().len() as u64;
+    let (sweeps, solves) = (options.study.sweeps().len(), options.study.solves() as u64);
     let bar = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(sweeps);
+        let bar = ProgressBar::new(solves);
         if let Ok(style) =
-            ProgressStyle::with_template("{bar:40} {pos}/{len} sweeps {msg} [{elapsed}]")
+            ProgressStyle::with_template("{bar:40} {pos}/{len} solves {msg} [{elapsed}]")
         {
             bar.set_style(style);
         }
@@ -94,31 +94,23 @@ pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
         None
     };
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let on_sweep = |sweep: &Sweep, cases: &[Case]| {
-        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-        let line = format!(
-            "{}: {} speeds, best {:.5} at V = {}",
-            describe(sweep),
-            cases.len(),
-            cases
-                .iter()
-                .map(|c| c.result.cost)
-                .fold(f64::INFINITY, f64::min),
-            cases
-                .iter()
-                .min_by(|a, b| a.result.cost.total_cmp(&b.result.cost))
-                .map_or(0.0, |c| c.result.speed),
-        );
-        match &bar {
-            Some(bar) => {
-                bar.set_message(line);
+    let on_progress = |progress: Progress| match progress {
+        Progress::Solve => {
+            if let Some(bar) = &bar {
                 bar.inc(1);
             }
-            None => eprintln!("[{k}/{sweeps}] {line}"),
+        }
+        Progress::Sweep(sweep, cases) => {
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            let line = sweep_line(sweep, cases);
+            match &bar {
+                Some(bar) => bar.set_message(line),
+                None => eprintln!("[{k}/{sweeps}] {line}"),
+            }
         }
     };
     let outcome = pool
-        .install(|| run(&options, &on_sweep))
+        .install(|| run(&options, &on_progress))
         .map_err(|e| CliError::Failed(e.to_string()))?;
     if let Some(bar) = bar {
         bar.finish_and_clear();
@@ -142,4 +134,18 @@ pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// `tcot serial r = 2: 8 speeds, best 0.00469 at V = 0.3`.
+fn sweep_line(sweep: &Sweep, cases: &[Case]) -> String {
+    let best = cases
+        .iter()
+        .min_by(|a, b| a.result.cost.total_cmp(&b.result.cost));
+    format!(
+        "{}: {} speeds, best {:.5} at V = {}",
+        describe(sweep),
+        cases.len(),
+        best.map_or(f64::NAN, |c| c.result.cost),
+        best.map_or(0.0, |c| c.result.speed),
+    )
 }

@@ -24,4 +24,7 @@ pub use multiple_shooting::{MultipleShooting, NodeTrajectory};
 pub use problem::{GaitError, GaitProblem, Transcription};
 pub use profile::GaitProfile;
 pub use single_shooting::{InitialStateAndForces, SingleShooting};
-pub use solve::{GaitOptions, GaitResult, gait_settings, solve_gait, solve_gait_with};
+pub use solve::{
+    GaitOptions, GaitResult, StartOutcome, best_of, gait_settings, solve_gait, solve_gait_with,
+    solve_guess, solve_start,
+};

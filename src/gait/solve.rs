@@ -128,40 +128,87 @@ pub fn solve_gait_with(
     out: &mut dyn Write,
 ) -> Result<GaitResult, GaitError> {
     problem.validate()?;
-    if options.starts + warm.len() == 0 {
-        return Err(GaitError("starts must be at least 1".into()));
-    }
-    let started = std::time::Instant::now();
-    let mut runs = Vec::new();
+    let mut starts = Vec::new();
     for k in 0..options.starts {
-        let nodes = guess(problem, k).map_err(|e| GaitError(format!("guess {k}: {e}")))?;
-        runs.push(solve_from(problem, options, &nodes, out)?);
+        starts.push(solve_guess(problem, options, k, out)?);
     }
     for nodes in warm {
-        runs.push(solve_from(problem, options, nodes, out)?);
+        starts.push(solve_start(problem, options, nodes, out)?);
     }
-    let best = best_run(&runs);
-    let agreed = runs
+    best_of(problem, options, starts)
+}
+
+/// One start of a multi-start solve: where the solver ended, its report and its wall time.
+#[derive(Debug, Clone)]
+pub struct StartOutcome {
+    run: Run,
+    report: SolveReport,
+    seconds: f64,
+}
+
+impl StartOutcome {
+    /// The node trajectory the start ended at.
+    pub fn trajectory(&self) -> &NodeTrajectory<f64> {
+        &self.run.nodes
+    }
+}
+
+/// Solves `problem` from guess `k` of [`super::start`].
+pub fn solve_guess(
+    problem: &GaitProblem,
+    options: &GaitOptions,
+    k: usize,
+    out: &mut dyn Write,
+) -> Result<StartOutcome, GaitError> {
+    let nodes = guess(problem, k).map_err(|e| GaitError(format!("guess {k}: {e}")))?;
+    solve_start(problem, options, &nodes, out)
+}
+
+/// Solves `problem` from the node trajectory `nodes`.
+pub fn solve_start(
+    problem: &GaitProblem,
+    options: &GaitOptions,
+    nodes: &NodeTrajectory<f64>,
+    out: &mut dyn Write,
+) -> Result<StartOutcome, GaitError> {
+    let started = std::time::Instant::now();
+    let (run, report) = solve_from(problem, options, nodes, out)?;
+    Ok(StartOutcome {
+        run,
+        report,
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// The result of a multi-start solve from its starts: the first `options.starts` from the
+/// guesses, the rest warm starts. Keeps the best successful start (the best failed one if
+/// none succeeded) and counts the successful starts within `options.agreement` of it;
+/// `solve_seconds` is the starts' time summed.
+pub fn best_of(
+    problem: &GaitProblem,
+    options: &GaitOptions,
+    starts: Vec<StartOutcome>,
+) -> Result<GaitResult, GaitError> {
+    let index = best_start(&starts).ok_or_else(|| GaitError("starts must be at least 1".into()))?;
+    let best_cost = starts[index].run.cost;
+    let agreed = starts
         .iter()
-        .filter(|r| successful(r.1.status))
-        .filter(|r| (r.0.cost - best.0.cost).abs() <= options.agreement * best.0.cost.abs())
+        .filter(|s| successful(s.report.status))
+        .filter(|s| (s.run.cost - best_cost).abs() <= options.agreement * best_cost.abs())
         .count();
-    let index = runs.iter().position(|r| std::ptr::eq(r, best)).unwrap_or(0);
     let best_start = if index < options.starts {
         format!("guess {index}")
     } else {
         format!("warm {}", index - options.starts)
     };
-    let (run, report) = best.clone();
-    let mut result = summarise(
-        problem,
-        options,
-        run,
-        report,
-        agreed,
-        started.elapsed().as_secs_f64(),
-    )?;
-    result.starts = runs.len();
+    let seconds = starts.iter().map(|s| s.seconds).sum();
+    let count = starts.len();
+    let best = starts
+        .into_iter()
+        .nth(index)
+        .ok_or_else(|| GaitError("no best start".into()))?;
+    let mut result = summarise(problem, options, best.run, best.report, agreed, seconds)?;
+    result.starts = count;
     result.best_start = best_start;
     Ok(result)
 }
@@ -175,15 +222,17 @@ struct Run {
     nodes: NodeTrajectory<f64>,
 }
 
-fn best_run(runs: &[(Run, SolveReport)]) -> &(Run, SolveReport) {
-    let key = |r: &(Run, SolveReport)| (!successful(r.1.status), r.0.cost);
-    let mut best = &runs[0];
-    for r in &runs[1..] {
-        if key(r).partial_cmp(&key(best)) == Some(std::cmp::Ordering::Less) {
-            best = r;
+/// Index of the best start: successful before failed, then the lowest cost, the first of
+/// equals (`None` without starts).
+fn best_start(starts: &[StartOutcome]) -> Option<usize> {
+    let key = |s: &StartOutcome| (!successful(s.report.status), s.run.cost);
+    let mut best = 0;
+    for (i, s) in starts.iter().enumerate().skip(1) {
+        if key(s).partial_cmp(&key(&starts[best])) == Some(std::cmp::Ordering::Less) {
+            best = i;
         }
     }
-    best
+    (!starts.is_empty()).then_some(best)
 }
 
 fn solve_from(

@@ -2,8 +2,8 @@
 //! TCOT (Figs 6–8) minimisation over the speed grid for every leg — with figures, results
 //! and an honest report written to one folder.
 //!
-//! [`study`] runs the sweeps (multi-start plus continuation along V, in parallel over the
-//! sweeps), [`sensitivity`] varies the choices the paper leaves open, [`figures`] draws the
+//! [`study`] runs the sweeps (multi-start plus continuation along V, every cold start a
+//! parallel job), [`sensitivity`] varies the choices the paper leaves open, [`figures`] draws the
 //! paper's figures and [`report`] writes `README.md`.
 
 pub mod figures;
@@ -15,7 +15,7 @@ use crate::gait::GaitError;
 use crate::plot::PlotError;
 use sensitivity::Parameter;
 use std::path::{Path, PathBuf};
-use study::{Case, StudyOptions, Sweep};
+use study::{Case, Progress, StudyOptions};
 
 /// A paper run could not finish.
 #[derive(Debug, thiserror::Error)]
@@ -74,10 +74,10 @@ fn write(path: &Path, text: &str) -> Result<PathBuf, PaperError> {
     Ok(path.to_path_buf())
 }
 
-/// Runs the study and writes its outputs; `on_sweep` reports progress.
+/// Runs the study and writes its outputs; `on_progress` reports the study's progress.
 pub fn run(
     options: &PaperOptions,
-    on_sweep: &(dyn Fn(&Sweep, &[Case]) + Sync),
+    on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<PaperRun, PaperError> {
     let started = std::time::Instant::now();
     options.study.validate()?;
@@ -85,7 +85,7 @@ pub fn run(
     for dir in [&figures_dir, &results_dir] {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
     }
-    let cases = study::run_sweeps(&options.study, on_sweep)?;
+    let cases = study::run_sweeps(&options.study, on_progress)?;
     let sens = sensitivity::run(&options.study, &cases, &options.variations)?;
     let solves = cases.iter().map(|c| c.result.starts).sum::<usize>()
         + sens.iter().map(|s| s.solves).sum::<usize>();

@@ -2,9 +2,11 @@
 //! and ε_acos, one at a time from the defaults.
 
 use super::figures::find;
-use super::study::{Case, StudyOptions, quiet_options};
-use crate::gait::{CostKind, GaitError, GaitProblem, Leg, LegKind, solve_gait_with};
-use rayon::prelude::*;
+use super::study::{Case, StudyOptions, parallel_jobs, quiet_options};
+use crate::gait::{
+    CostKind, GaitError, GaitProblem, Leg, LegKind, NodeTrajectory, StartOutcome, best_of,
+    solve_guess, solve_start,
+};
 
 /// A parameter the paper leaves open.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,51 +69,105 @@ pub struct Sensitivity {
     pub solves: usize,
 }
 
-/// Solves each variation of the serial leg's detail case, warm-started from the study's own
-/// optimum where the grid is the same (plus the cold starts), in parallel.
+/// Solves each variation of the serial leg's detail case from the cold starts plus, where the
+/// grid is the same, a warm start from the study's own optimum: every start of every variation
+/// is one parallel job.
 pub fn run(
     options: &StudyOptions,
     cases: &[Case],
     variations: &[(CostKind, Parameter, f64)],
 ) -> Result<Vec<Sensitivity>, GaitError> {
-    variations
-        .par_iter()
-        .map(|&(cost, parameter, value)| {
-            let (r, v) = (options.mcot_ratio, options.detail_speed);
-            let base = find(cases, cost, LegKind::Serial, r, v)
-                .ok_or_else(|| GaitError(format!("no {cost} serial case at r = {r}, V = {v}")))?;
-            let leg = Leg::new(LegKind::Serial, r).map_err(|e| GaitError(e.to_string()))?;
-            let mut problem = GaitProblem::paper(leg, cost);
-            problem.speed = v;
-            problem.step = options.step;
-            problem.nodes = options.nodes;
-            problem.lmin = options.lmin;
-            let mut warm = vec![base.result.trajectory.clone()];
-            match parameter {
-                Parameter::Nodes => {
-                    problem.nodes = value as usize;
-                    warm.clear();
-                }
-                Parameter::Lmin => problem.lmin = value,
-                Parameter::EpsAbs => problem.biped.eps_abs = value,
-                Parameter::EpsAcos => {
-                    problem.biped.leg = problem
-                        .biped
-                        .leg
-                        .with_eps_acos(value)
-                        .map_err(|e| GaitError(e.to_string()))?;
-                }
-            }
-            let gait = quiet_options(options.starts);
-            let result = solve_gait_with(&problem, &gait, &warm, &mut std::io::sink())?;
-            Ok(Sensitivity {
-                cost,
-                parameter,
-                value,
-                optimum: result.cost,
-                baseline: base.result.cost,
-                solves: result.starts,
-            })
-        })
-        .collect()
+    let gait = quiet_options(options.starts);
+    let set_up: Vec<(GaitProblem, Option<&Case>)> = variations
+        .iter()
+        .map(|&variation| varied(options, cases, variation))
+        .collect::<Result<_, _>>()?;
+    let mut jobs = Vec::new();
+    for (i, (_, base)) in set_up.iter().enumerate() {
+        jobs.extend((0..options.starts).map(|k| (i, Start::Guess(k))));
+        if let Some(base) = base {
+            jobs.push((i, Start::Warm(&base.result.trajectory)));
+        }
+    }
+    let solved: Vec<Result<StartOutcome, GaitError>> = parallel_jobs(&jobs, |(i, start)| {
+        let problem = &set_up[*i].0;
+        match start {
+            Start::Guess(k) => solve_guess(problem, &gait, *k, &mut std::io::sink()),
+            Start::Warm(nodes) => solve_start(problem, &gait, nodes, &mut std::io::sink()),
+        }
+    });
+    let mut starts: Vec<Vec<StartOutcome>> = vec![Vec::new(); variations.len()];
+    for ((i, _), start) in jobs.iter().zip(solved) {
+        starts[*i].push(start?);
+    }
+    let mut out = Vec::new();
+    for ((&(cost, parameter, value), (problem, _)), starts) in
+        variations.iter().zip(&set_up).zip(starts)
+    {
+        let solves = starts.len();
+        let result = best_of(problem, &gait, starts)?;
+        let baseline = baseline(options, cases, cost)?;
+        out.push(Sensitivity {
+            cost,
+            parameter,
+            value,
+            optimum: result.cost,
+            baseline: baseline.result.cost,
+            solves,
+        });
+    }
+    Ok(out)
+}
+
+/// Where a sensitivity solve starts.
+enum Start<'a> {
+    /// A guess of [`crate::gait::solve_guess`].
+    Guess(usize),
+    /// The study's optimum.
+    Warm(&'a NodeTrajectory<f64>),
+}
+
+/// The study's serial case the variations of `cost` start from.
+fn baseline<'a>(
+    options: &StudyOptions,
+    cases: &'a [Case],
+    cost: CostKind,
+) -> Result<&'a Case, GaitError> {
+    let (r, v) = (options.mcot_ratio, options.detail_speed);
+    find(cases, cost, LegKind::Serial, r, v)
+        .ok_or_else(|| GaitError(format!("no {cost} serial case at r = {r}, V = {v}")))
+}
+
+/// The problem of one variation, and the study's case to warm-start from (none when the
+/// variation changes the grid).
+fn varied<'a>(
+    options: &StudyOptions,
+    cases: &'a [Case],
+    (cost, parameter, value): (CostKind, Parameter, f64),
+) -> Result<(GaitProblem, Option<&'a Case>), GaitError> {
+    let base = baseline(options, cases, cost)?;
+    let leg =
+        Leg::new(LegKind::Serial, options.mcot_ratio).map_err(|e| GaitError(e.to_string()))?;
+    let mut problem = GaitProblem::paper(leg, cost);
+    problem.speed = options.detail_speed;
+    problem.step = options.step;
+    problem.nodes = options.nodes;
+    problem.lmin = options.lmin;
+    let mut warm = Some(base);
+    match parameter {
+        Parameter::Nodes => {
+            problem.nodes = value as usize;
+            warm = None;
+        }
+        Parameter::Lmin => problem.lmin = value,
+        Parameter::EpsAbs => problem.biped.eps_abs = value,
+        Parameter::EpsAcos => {
+            problem.biped.leg = problem
+                .biped
+                .leg
+                .with_eps_acos(value)
+                .map_err(|e| GaitError(e.to_string()))?;
+        }
+    }
+    Ok((problem, warm))
 }

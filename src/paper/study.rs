@@ -1,13 +1,14 @@
 //! The study of the paper: which cases are solved, and how — multi-start plus continuation
-//! along the speed grid, the chains of speeds run in parallel.
+//! along the speed grid. Every cold start is a parallel job; then the chains of warm starts
+//! along the speeds run in parallel over the sweeps.
 
 use crate::gait::{
     CostKind, GaitError, GaitOptions, GaitProblem, GaitProfile, GaitResult, Leg, LegKind,
-    NodeTrajectory, gait_settings, solve_gait_with,
+    NodeTrajectory, StartOutcome, best_of, gait_settings, solve_guess, solve_start,
 };
 use crate::ipm::Settings;
-use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// What the study solves.
 #[derive(Debug, Clone)]
@@ -122,6 +123,13 @@ impl StudyOptions {
         Ok(p)
     }
 
+    /// The study's NLP solves: every cold start, plus a warm start at each speed after a
+    /// sweep's first.
+    pub fn solves(&self) -> usize {
+        let speeds = self.sorted_speeds().len();
+        self.sweeps().len() * (speeds * self.starts + speeds.saturating_sub(1))
+    }
+
     /// The speeds in sweep order: ascending, without repeats.
     pub fn sorted_speeds(&self) -> Vec<f64> {
         let mut v = self.speeds.clone();
@@ -156,21 +164,69 @@ pub struct Case {
 /// Samples per interval of the detailed profiles.
 const PROFILE_SAMPLES: usize = 8;
 
-/// Solves one sweep: at each speed the cold starts plus (after the first speed) a warm start
-/// from the previous speed's optimum with its velocities rescaled; keeps the best.
-pub fn solve_sweep(options: &StudyOptions, sweep: &Sweep) -> Result<Vec<Case>, GaitError> {
+/// What the study reports while it runs.
+pub enum Progress<'a> {
+    /// One NLP solve finished.
+    Solve,
+    /// A sweep finished, with its cases.
+    Sweep(&'a Sweep, &'a [Case]),
+}
+
+/// The cold starts of one sweep, by speed (in [`StudyOptions::sorted_speeds`] order).
+type ColdStarts = Vec<Vec<StartOutcome>>;
+
+/// Solves the cold starts of every sweep: one parallel job per (sweep, speed, guess), so the
+/// two cores stay busy whatever the sweeps cost. In sweep order.
+fn solve_cold_starts(
+    options: &StudyOptions,
+    sweeps: &[Sweep],
+    on_progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Vec<ColdStarts>, GaitError> {
+    let speeds = options.sorted_speeds();
+    let gait = quiet_options(options.starts);
+    let mut jobs = Vec::new();
+    for (i, sweep) in sweeps.iter().enumerate() {
+        for (j, &speed) in speeds.iter().enumerate() {
+            jobs.extend((0..options.starts).map(|k| (i, j, speed, k, sweep)));
+        }
+    }
+    let solved: Vec<Result<StartOutcome, GaitError>> =
+        parallel_jobs(&jobs, |&(_, _, speed, k, sweep)| {
+            let mut problem = options.problem(sweep)?;
+            problem.speed = speed;
+            let start = solve_guess(&problem, &gait, k, &mut std::io::sink())
+                .map_err(|e| GaitError(format!("{} at V = {speed}: {e}", describe(sweep))));
+            on_progress(Progress::Solve);
+            start
+        });
+    let mut cold: Vec<ColdStarts> = vec![vec![Vec::new(); speeds.len()]; sweeps.len()];
+    for (&(i, j, ..), start) in jobs.iter().zip(solved) {
+        cold[i][j].push(start?);
+    }
+    Ok(cold)
+}
+
+/// Finishes one sweep from its cold starts: along the speeds, a warm start from the previous
+/// speed's optimum with its velocities rescaled (continuation), then the best of all starts.
+fn finish_sweep(
+    options: &StudyOptions,
+    sweep: &Sweep,
+    cold: ColdStarts,
+    on_progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Vec<Case>, GaitError> {
     let mut problem = options.problem(sweep)?;
     let gait = quiet_options(options.starts);
     let mut cases: Vec<Case> = Vec::new();
-    for speed in options.sorted_speeds() {
+    for (speed, mut starts) in options.sorted_speeds().into_iter().zip(cold) {
         problem.speed = speed;
-        let warm: Vec<NodeTrajectory<f64>> = cases
-            .last()
-            .map(|c| rescaled(&c.result.trajectory, speed / c.result.speed))
-            .into_iter()
-            .collect();
-        let result = solve_gait_with(&problem, &gait, &warm, &mut std::io::sink())
-            .map_err(|e| GaitError(format!("{} at V = {speed}: {e}", describe(sweep))))?;
+        let context = |e: GaitError| GaitError(format!("{} at V = {speed}: {e}", describe(sweep)));
+        if let Some(previous) = cases.last() {
+            let warm = rescaled(&previous.result.trajectory, speed / previous.result.speed);
+            starts
+                .push(solve_start(&problem, &gait, &warm, &mut std::io::sink()).map_err(context)?);
+            on_progress(Progress::Solve);
+        }
+        let result = best_of(&problem, &gait, starts).map_err(context)?;
         let profile = if speed == options.detail_speed {
             Some(
                 GaitProfile::sample(&problem, &result.trajectory, PROFILE_SAMPLES)
@@ -181,6 +237,7 @@ pub fn solve_sweep(options: &StudyOptions, sweep: &Sweep) -> Result<Vec<Case>, G
         };
         cases.push(Case { result, profile });
     }
+    on_progress(Progress::Sweep(sweep, &cases));
     Ok(cases)
 }
 
@@ -216,26 +273,60 @@ pub fn describe(sweep: &Sweep) -> String {
     )
 }
 
-/// Runs every sweep, in parallel over the threads of the current rayon pool; `on_done` is
-/// called after each sweep (from the worker thread). The result is in sweep order, so it does
-/// not depend on the number of threads.
+/// Runs every sweep: first every cold start in parallel, then the sweeps' continuations in
+/// parallel over the sweeps (each along its speeds). `on_progress` is called from the worker
+/// threads. The result is in sweep order and does not depend on the number of threads.
 pub fn run_sweeps(
     options: &StudyOptions,
-    on_done: &(dyn Fn(&Sweep, &[Case]) + Sync),
+    on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<Case>, GaitError> {
     options.validate()?;
     let sweeps = options.sweeps();
-    let solved: Vec<Result<Vec<Case>, GaitError>> = sweeps
-        .par_iter()
-        .map(|s| {
-            let cases = solve_sweep(options, s)?;
-            on_done(s, &cases);
-            Ok(cases)
-        })
-        .collect();
+    let cold = solve_cold_starts(options, &sweeps, on_progress)?;
+    let jobs: Vec<(&Sweep, ColdStarts)> = sweeps.iter().zip(cold).collect();
+    let solved = parallel_jobs(&jobs, |(sweep, cold)| {
+        finish_sweep(options, sweep, cold.clone(), on_progress)
+    });
     let mut all = Vec::new();
     for cases in solved {
         all.extend(cases?);
     }
     Ok(all)
+}
+
+/// `work` on every job, in job order, on as many worker threads as the current rayon pool
+/// has; each worker takes the next job when done with one. A worker runs its jobs on a rayon
+/// pool of one thread, so the model evaluations inside a job stay sequential: the jobs
+/// already keep every core busy, and rayon's nested parallelism would suspend whole jobs on
+/// each other's stacks and leave cores idle at the end.
+pub(crate) fn parallel_jobs<J: Sync, T: Send>(jobs: &[J], work: impl Fn(&J) -> T + Sync) -> Vec<T> {
+    let next = AtomicUsize::new(0);
+    let worker = || {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().ok();
+        let mut done = Vec::new();
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(job) = jobs.get(i) else { break };
+            let out = match &pool {
+                Some(pool) => pool.install(|| work(job)),
+                None => work(job),
+            };
+            done.push((i, out));
+        }
+        done
+    };
+    let workers = rayon::current_num_threads().clamp(1, jobs.len().max(1));
+    let mut done: Vec<(usize, T)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers).map(|_| scope.spawn(worker)).collect();
+        let mut all = Vec::new();
+        for handle in handles {
+            match handle.join() {
+                Ok(done) => all.extend(done),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        }
+        all
+    });
+    done.sort_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, out)| out).collect()
 }
