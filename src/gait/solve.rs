@@ -146,13 +146,6 @@ pub struct StartOutcome {
     seconds: f64,
 }
 
-impl StartOutcome {
-    /// The node trajectory the start ended at.
-    pub fn trajectory(&self) -> &NodeTrajectory<f64> {
-        &self.run.nodes
-    }
-}
-
 /// Solves `problem` from guess `k` of [`super::start`].
 pub fn solve_guess(
     problem: &GaitProblem,
