@@ -2,10 +2,10 @@
 //! and ε_acos, one at a time from the defaults.
 
 use super::figures::find;
-use super::study::{Case, StudyOptions, parallel_jobs, quiet_options};
+use super::study::{Case, StudyOptions, Sweep, parallel_jobs, quiet_options};
 use crate::gait::{
-    CostKind, GaitError, GaitProblem, Leg, LegKind, NodeTrajectory, StartOutcome, best_of,
-    solve_guess, solve_start,
+    CostKind, GaitError, GaitProblem, LegKind, NodeTrajectory, StartOutcome, best_of, solve_guess,
+    solve_start,
 };
 
 /// A parameter the paper leaves open.
@@ -78,14 +78,16 @@ pub fn run(
     variations: &[(CostKind, Parameter, f64)],
 ) -> Result<Vec<Sensitivity>, GaitError> {
     let gait = quiet_options(options.starts);
-    let set_up: Vec<(GaitProblem, Option<&Case>)> = variations
-        .iter()
-        .map(|&variation| varied(options, cases, variation))
-        .collect::<Result<_, _>>()?;
+    let mut set_up = Vec::new();
+    for &(cost, parameter, value) in variations {
+        let base = baseline(options, cases, cost)?;
+        let (problem, warm) = varied(options, cost, parameter, value)?;
+        set_up.push((problem, base, warm));
+    }
     let mut jobs = Vec::new();
-    for (i, (_, base)) in set_up.iter().enumerate() {
+    for (i, (_, base, warm)) in set_up.iter().enumerate() {
         jobs.extend((0..options.starts).map(|k| (i, Start::Guess(k))));
-        if let Some(base) = base {
+        if *warm {
             jobs.push((i, Start::Warm(&base.result.trajectory)));
         }
     }
@@ -101,18 +103,17 @@ pub fn run(
         starts[*i].push(start?);
     }
     let mut out = Vec::new();
-    for ((&(cost, parameter, value), (problem, _)), starts) in
+    for ((&(cost, parameter, value), (problem, base, _)), starts) in
         variations.iter().zip(&set_up).zip(starts)
     {
         let solves = starts.len();
         let result = best_of(problem, &gait, starts)?;
-        let baseline = baseline(options, cases, cost)?;
         out.push(Sensitivity {
             cost,
             parameter,
             value,
             optimum: result.cost,
-            baseline: baseline.result.cost,
+            baseline: base.result.cost,
             solves,
         });
     }
@@ -138,26 +139,25 @@ fn baseline<'a>(
         .ok_or_else(|| GaitError(format!("no {cost} serial case at r = {r}, V = {v}")))
 }
 
-/// The problem of one variation, and the study's case to warm-start from (none when the
-/// variation changes the grid).
-fn varied<'a>(
+/// The problem of one variation of the serial detail case, and whether the study's optimum
+/// can warm-start it (not when the variation changes the grid).
+fn varied(
     options: &StudyOptions,
-    cases: &'a [Case],
-    (cost, parameter, value): (CostKind, Parameter, f64),
-) -> Result<(GaitProblem, Option<&'a Case>), GaitError> {
-    let base = baseline(options, cases, cost)?;
-    let leg =
-        Leg::new(LegKind::Serial, options.mcot_ratio).map_err(|e| GaitError(e.to_string()))?;
-    let mut problem = GaitProblem::paper(leg, cost);
+    cost: CostKind,
+    parameter: Parameter,
+    value: f64,
+) -> Result<(GaitProblem, bool), GaitError> {
+    let mut problem = options.problem(&Sweep {
+        cost,
+        leg: LegKind::Serial,
+        ratio: options.mcot_ratio,
+    })?;
     problem.speed = options.detail_speed;
-    problem.step = options.step;
-    problem.nodes = options.nodes;
-    problem.lmin = options.lmin;
-    let mut warm = Some(base);
+    let mut warm = true;
     match parameter {
         Parameter::Nodes => {
             problem.nodes = value as usize;
-            warm = None;
+            warm = false;
         }
         Parameter::Lmin => problem.lmin = value,
         Parameter::EpsAbs => problem.biped.eps_abs = value,

@@ -113,7 +113,7 @@ impl StudyOptions {
     }
 
     /// The problem of one sweep (at the first speed).
-    fn problem(&self, sweep: &Sweep) -> Result<GaitProblem, GaitError> {
+    pub(crate) fn problem(&self, sweep: &Sweep) -> Result<GaitProblem, GaitError> {
         let leg = Leg::new(sweep.leg, sweep.ratio).map_err(|e| GaitError(e.to_string()))?;
         let mut p = GaitProblem::paper(leg, sweep.cost);
         p.step = self.step;
