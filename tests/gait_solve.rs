@@ -86,7 +86,7 @@ fn headline_mcot_matches_the_paper_and_has_its_shape() {
 fn gait_derivatives_match_central_differences() {
     use stride::ad::check::{CheckOptions, CheckPoint, check_derivatives};
     use stride::ad::fd::Scheme;
-    use stride::gait::{MultipleShooting, SingleShooting};
+    use stride::gait::{CondensedSingleShooting, MultipleShooting, SingleShooting};
     use stride::nlp::ModelNlp;
     let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), CostKind::Tcot);
     problem.nodes = 6;
@@ -102,10 +102,12 @@ fn gait_derivatives_match_central_differences() {
         sweep: false,
     };
     let multiple = ModelNlp::exact(MultipleShooting::new(problem.clone()).unwrap()).unwrap();
-    let single = ModelNlp::exact(SingleShooting::new(problem).unwrap()).unwrap();
+    let single = ModelNlp::exact(SingleShooting::new(problem.clone()).unwrap()).unwrap();
+    let condensed = CondensedSingleShooting::new(SingleShooting::new(problem).unwrap()).unwrap();
     for report in [
         check_derivatives(&multiple, &options).unwrap(),
         check_derivatives(&single, &options).unwrap(),
+        check_derivatives(&condensed, &options).unwrap(),
     ] {
         println!(
             "{}: {} entries, max rel error {:.2e}",

@@ -4,7 +4,8 @@ use super::CliError;
 use crate::ad::check::{CheckOptions, CheckPoint, CheckReport, EntryCheck, check_derivatives};
 use crate::ad::fd::Scheme;
 use crate::gait::{
-    CostKind, GaitError, GaitProblem, Leg, LegKind, MultipleShooting, SingleShooting,
+    CondensedSingleShooting, CostKind, GaitError, GaitProblem, Leg, LegKind, MultipleShooting,
+    SingleShooting,
 };
 use crate::models::{
     self, Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, Hs071, MinimalSurface,
@@ -171,12 +172,15 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
                 .map_err(failed)?,
             options,
         ),
-        "gait-single" => check_model(
-            gait_problem(n)
+        "gait-single" => {
+            let model = gait_problem(n)
                 .and_then(SingleShooting::new)
-                .map_err(failed)?,
-            options,
-        ),
+                .map_err(failed)?;
+            let nlp =
+                CondensedSingleShooting::new(model).map_err(|e| CliError::Failed(e.to_string()))?;
+            check_derivatives(&nlp, options)
+                .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
+        }
         "hanging-chain" => {
             let chain = HangingChain::new(n, 1.5).map_err(|e| CliError::Failed(e.to_string()))?;
             check_model(chain, options)

@@ -10,6 +10,7 @@
 //! [`single_shooting`] (the paper's) or [`multiple_shooting`]; [`solve`] runs the multi-start.
 
 pub mod biped;
+pub mod condensed;
 pub mod leg;
 pub mod multiple_shooting;
 pub mod problem;
@@ -19,6 +20,7 @@ pub mod solve;
 pub mod start;
 
 pub use biped::{Biped, CostKind};
+pub use condensed::CondensedSingleShooting;
 pub use leg::{DEFAULT_EPS_ACOS, Leg, LegError, LegKind, LegState, RadialStatics, VirtualLeg};
 pub use multiple_shooting::{MultipleShooting, NodeTrajectory};
 pub use problem::{GaitError, GaitProblem, Transcription};

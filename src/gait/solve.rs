@@ -1,13 +1,14 @@
 //! Solving a gait: multi-start over the guesses of [`super::start`], keeping the best optimum,
 //! and the summary a user (or `stride solve --json`) reads.
 
+use super::condensed::CondensedSingleShooting;
 use super::multiple_shooting::{MultipleShooting, NodeTrajectory};
 use super::problem::{GaitError, GaitProblem, Transcription};
 use super::profile::GaitProfile;
 use super::single_shooting::SingleShooting;
 use super::start::guess;
 use crate::ipm::{Settings, SolveReport, Status, solve_with_output};
-use crate::nlp::{Model, ModelNlp};
+use crate::nlp::{ModelNlp, Nlp};
 use crate::variables::Variables;
 use serde::Serialize;
 use std::io::Write;
@@ -238,14 +239,17 @@ fn solve_from(
         Transcription::Multiple => {
             let model = MultipleShooting::new(problem.clone())?;
             let x0 = model.pack(nodes)?;
-            let model = model.with_start(x0)?;
-            solve_model(model, options, out, |m, x| m.unpack(x).map_err(failed))
+            let nlp = ModelNlp::exact(model.with_start(x0)?).map_err(failed)?;
+            solve_nlp(&nlp, options, out, |x| {
+                nlp.model().unpack(x).map_err(failed)
+            })
         }
         Transcription::Single => {
             let model = SingleShooting::new(problem.clone())?;
             let model = model.with_start(SingleShooting::from_nodes(nodes).to_vec())?;
-            solve_model(model, options, out, |m, x| {
-                single_to_nodes(m, x).map_err(failed)
+            let nlp = CondensedSingleShooting::new(model).map_err(failed)?;
+            solve_nlp(&nlp, options, out, |x| {
+                single_to_nodes(nlp.model(), x).map_err(failed)
             })
         }
     }
@@ -256,20 +260,18 @@ fn failed(e: impl std::fmt::Display) -> GaitError {
 }
 
 /// Solves one transcription from its start and maps the solution back to node form.
-fn solve_model<M: Model + Clone>(
-    model: M,
+fn solve_nlp(
+    nlp: &impl Nlp,
     options: &GaitOptions,
     out: &mut dyn Write,
-    to_nodes: impl Fn(&M, &[f64]) -> Result<NodeTrajectory<f64>, GaitError>,
+    to_nodes: impl Fn(&[f64]) -> Result<NodeTrajectory<f64>, GaitError>,
 ) -> Result<(Run, SolveReport), GaitError> {
-    let names = model.variable_names();
-    let nlp = ModelNlp::exact(model.clone()).map_err(failed)?;
-    let (sol, report) = solve_with_output(&nlp, &options.settings, out).map_err(failed)?;
+    let (sol, report) = solve_with_output(nlp, &options.settings, out).map_err(failed)?;
     let run = Run {
         cost: sol.objective,
-        nodes: to_nodes(&model, &sol.x)?,
+        nodes: to_nodes(&sol.x)?,
         x: sol.x,
-        names,
+        names: nlp.info().variable_names.clone(),
     };
     Ok((run, report))
 }

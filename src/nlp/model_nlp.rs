@@ -323,6 +323,14 @@ fn dense_structure(n: usize, m: usize) -> super::Structure {
     }
 }
 
+impl ProblemInfo {
+    /// The dimensions, bounds, start and names of `model`, validated: every length matches,
+    /// no bound pair is crossed or NaN, the start is finite.
+    pub fn of_model<M: Model>(model: &M) -> Result<Self, ModelError> {
+        problem_info(model)
+    }
+}
+
 fn problem_info<M: Model>(model: &M) -> Result<ProblemInfo, ModelError> {
     let name = model.name();
     let (n, m) = (model.num_variables(), model.num_constraints());
