@@ -28,6 +28,9 @@ pub struct Args {
     /// Cold starts per case (default 4; 2 with --quick).
     #[arg(long)]
     starts: Option<usize>,
+    /// Transcription: multiple (default) or single shooting (the paper's).
+    #[arg(long)]
+    transcription: Option<String>,
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -47,6 +50,12 @@ fn options(args: &Args) -> Result<PaperOptions, CliError> {
     }
     if let Some(k) = args.starts {
         study.starts = k;
+    }
+    if let Some(t) = &args.transcription {
+        study.transcription = t.parse().map_err(|message| CliError::Invalid {
+            arg: "--transcription",
+            message,
+        })?;
     }
     study
         .validate()

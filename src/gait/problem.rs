@@ -10,7 +10,8 @@ use serde::Serialize;
 #[serde(rename_all = "kebab-case")]
 pub enum Transcription {
     /// The paper's: the initial state and the forces are the variables; one integration over
-    /// the whole step (grid point to grid point) gives every constraint. Dense derivatives.
+    /// the whole step (grid point to grid point) gives every constraint. Dense derivatives,
+    /// condensed from the intervals' ([`CondensedSingleShooting`](super::CondensedSingleShooting)).
     Single,
     /// Node states are variables too, with continuity constraints per interval: sparse,
     /// element-structured derivatives, one short integration per element.

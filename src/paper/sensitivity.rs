@@ -2,7 +2,7 @@
 //! and ε_acos, one at a time from the defaults.
 
 use super::figures::find;
-use super::study::{Case, StudyOptions, Sweep, parallel_jobs, quiet_options};
+use super::study::{Case, StudyOptions, Sweep, parallel_jobs};
 use crate::gait::{
     CostKind, GaitError, GaitProblem, LegKind, NodeTrajectory, StartOutcome, best_of, solve_guess,
     solve_start,
@@ -77,7 +77,7 @@ pub fn run(
     cases: &[Case],
     variations: &[(CostKind, Parameter, f64)],
 ) -> Result<Vec<Sensitivity>, GaitError> {
-    let gait = quiet_options(options.starts);
+    let gait = options.gait_options();
     let mut set_up = Vec::new();
     for &(cost, parameter, value) in variations {
         let base = baseline(options, cases, cost)?;

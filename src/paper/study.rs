@@ -4,7 +4,7 @@
 
 use crate::gait::{
     CostKind, GaitError, GaitOptions, GaitProblem, GaitProfile, GaitResult, Leg, LegKind,
-    NodeTrajectory, StartOutcome, best_of, gait_settings, solve_guess, solve_start,
+    NodeTrajectory, StartOutcome, Transcription, best_of, gait_settings, solve_guess, solve_start,
 };
 use crate::ipm::Settings;
 use serde::Serialize;
@@ -32,6 +32,10 @@ pub struct StudyOptions {
     pub detail_speed: f64,
     /// Leg geometries (all four).
     pub legs: Vec<LegKind>,
+    /// Transcription of every solve (multiple shooting; the paper's single shooting needs
+    /// fewer iterations on the low-speed MCOT cases but as many solve-seconds over the study,
+    /// and one sensitivity start of it stalls, see `benches/README.md`).
+    pub transcription: Transcription,
 }
 
 impl Default for StudyOptions {
@@ -46,6 +50,7 @@ impl Default for StudyOptions {
             mcot_ratio: 2.0,
             detail_speed: 0.7,
             legs: LegKind::ALL.to_vec(),
+            transcription: Transcription::Multiple,
         }
     }
 }
@@ -183,7 +188,7 @@ fn solve_cold_starts(
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<ColdStarts>, GaitError> {
     let speeds = options.sorted_speeds();
-    let gait = quiet_options(options.starts);
+    let gait = options.gait_options();
     let mut jobs = Vec::new();
     for (i, sweep) in sweeps.iter().enumerate() {
         for (j, &speed) in speeds.iter().enumerate() {
@@ -215,7 +220,7 @@ fn finish_sweep(
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<Case>, GaitError> {
     let mut problem = options.problem(sweep)?;
-    let gait = quiet_options(options.starts);
+    let gait = options.gait_options();
     let mut cases: Vec<Case> = Vec::new();
     for (speed, mut starts) in options.sorted_speeds().into_iter().zip(cold) {
         problem.speed = speed;
@@ -241,15 +246,19 @@ fn finish_sweep(
     Ok(cases)
 }
 
-/// Gait options with `starts` guesses and no solver log (the study's cases run unattended).
-pub(crate) fn quiet_options(starts: usize) -> GaitOptions {
-    GaitOptions {
-        starts,
-        settings: Settings {
-            print_level: 0,
-            ..gait_settings()
-        },
-        ..GaitOptions::default()
+impl StudyOptions {
+    /// The gait options of every solve: the study's starts and transcription, no solver log
+    /// (the cases run unattended).
+    pub(crate) fn gait_options(&self) -> GaitOptions {
+        GaitOptions {
+            starts: self.starts,
+            transcription: self.transcription,
+            settings: Settings {
+                print_level: 0,
+                ..gait_settings()
+            },
+            ..GaitOptions::default()
+        }
     }
 }
 
