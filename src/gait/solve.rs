@@ -37,15 +37,23 @@ impl Default for GaitOptions {
     }
 }
 
-/// The interior-point settings gait solves start from: IPOPT's defaults except the adaptive
-/// barrier update (`mu_strategy = adaptive`). On the paper's low-speed MCOT cases the monotone
-/// update stalls for hundreds of iterations at one μ; with 4 starts at N = 40, V = 0.3 the
-/// adaptive update needs 4.8 s instead of 17.6 s (serial), 4.5 s instead of 39.6 s (parallel),
-/// 6.8 s instead of 58.0 s (symmetric), reaching the same optima, and about the same time at
-/// the headline speed.
+/// The interior-point settings gait solves start from: IPOPT's defaults except two.
+///
+/// * The adaptive barrier update (`mu_strategy = adaptive`). On the paper's low-speed MCOT
+///   cases the monotone update stalls for hundreds of iterations at one μ; with 4 starts at
+///   N = 40, V = 0.3 the adaptive update needs 4.8 s instead of 17.6 s (serial), 4.5 s instead
+///   of 39.6 s (parallel), 6.8 s instead of 58.0 s (symmetric), reaching the same optima, and
+///   about the same time at the headline speed.
+/// * `backtrack_perturbation_trigger = 4` (stride's own heuristic): a floor on δ_w rises
+///   after steps cut by four or more halvings. In low-speed MCOT the Newton step swings the
+///   mid-stance forces node to node, a direction of little curvature (ℓ̇ ≈ 0 there), and the
+///   filter cut such steps to α ≈ 1e-3 for hundreds of iterations. Over `stride paper`'s 690
+///   solves the longest start falls from 774 iterations to 275 and the total from 21190 to
+///   20736; every optimum stays the same (to 3.4e-9 relative).
 pub fn gait_settings() -> Settings {
     Settings {
         mu_strategy: "adaptive".to_string(),
+        backtrack_perturbation_trigger: 4,
         ..Settings::default()
     }
 }

@@ -62,6 +62,8 @@ pub(crate) struct Kkt {
     slack_start: usize,
     solver: Box<dyn SymmetricSolver>,
     delta_w_last: f64,
+    /// Smallest δ_w of the next factorisations (raised after heavy backtracking).
+    pub delta_w_floor: f64,
     /// δ_w and δ_c of the current factorisation.
     pub delta_w: f64,
     pub delta_c: f64,
@@ -113,6 +115,7 @@ impl Kkt {
             slack_start,
             solver,
             delta_w_last: 0.0,
+            delta_w_floor: 0.0,
             delta_w: 0.0,
             delta_c: 0.0,
             stats: KktStats::default(),
@@ -174,7 +177,7 @@ impl Kkt {
         } else {
             0.0
         };
-        let inertia = self.factor_with(sigma, 0.0, first_c)?;
+        let inertia = self.factor_with(sigma, self.delta_w_floor, first_c)?;
         if self.is_correct(inertia) {
             return Ok(());
         }
@@ -189,7 +192,8 @@ impl Kkt {
         } else {
             s.min_hessian_perturbation
                 .max(s.perturb_dec_fact * self.delta_w_last)
-        };
+        }
+        .max(self.delta_w_floor);
         loop {
             self.stats.inertia_corrections += 1;
             let inertia = self.factor_with(sigma, delta_w, delta_c)?;

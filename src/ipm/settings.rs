@@ -159,6 +159,11 @@ settings! {
     perturb_inc_fact: f64 = 8.0, [1.0, f64::INFINITY];
     /// Decrease factor of δ_w relative to the last iteration's.
     perturb_dec_fact: f64 = 1.0 / 3.0, [0.0, 1.0];
+    /// stride's own, not IPOPT's: after a step cut by this many backtracks or more, the
+    /// next factorisations use δ_w ≥ a floor raised tenfold (from
+    /// first_hessian_perturbation); a step taken without backtracking lowers it tenfold.
+    /// 0 (the default) turns it off.
+    backtrack_perturbation_trigger: usize = 0, [0, usize::MAX];
     /// δ_c = jacobian_regularization_value · μ^jacobian_regularization_exponent.
     jacobian_regularization_value: f64 = 1e-8, [0.0, f64::INFINITY];
     /// Exponent of μ in δ_c.

@@ -339,10 +339,33 @@ impl<'a, N: Nlp> Solver<'a, N> {
         match self.line_search(&direction) {
             StepOutcome::Accepted => {
                 self.iter += 1;
+                self.adapt_perturbation_floor();
                 Phase::Regular
             }
             StepOutcome::NeedsRestoration => Phase::Restoration,
             StepOutcome::EvaluationFailed => Phase::Done(Status::EvaluationError),
+        }
+    }
+
+    /// Raises the floor of δ_w tenfold (from first_hessian_perturbation, at most a tenth of
+    /// max_hessian_perturbation) after a step cut by `backtrack_perturbation_trigger`
+    /// backtracks or more; lowers it tenfold after a step taken without backtracking, to 0
+    /// below 1e-3 first_hessian_perturbation. Like a trust region, a larger δ_w shortens the
+    /// Newton step along directions of little curvature, where the filter keeps cutting it.
+    fn adapt_perturbation_floor(&mut self) {
+        let s = self.s;
+        let floor = &mut self.kkt.delta_w_floor;
+        let backtracks = self.last.trials.saturating_sub(1);
+        if s.backtrack_perturbation_trigger > 0 && backtracks >= s.backtrack_perturbation_trigger {
+            *floor = (10.0 * *floor)
+                .max(s.first_hessian_perturbation)
+                .min(0.1 * s.max_hessian_perturbation);
+        } else if backtracks == 0 {
+            *floor = if *floor > 1e-3 * s.first_hessian_perturbation {
+                0.1 * *floor
+            } else {
+                0.0
+            };
         }
     }
 

@@ -323,18 +323,18 @@ fn conclusion(
         let order = ranked(&consistent, |leg| tcot(leg, rr));
         let _ = writeln!(
             s,
-            "- TCOT at r = {rr}: {} — the most efficient leg is **{}**.",
+            "- TCOT at r = {rr}: {} — the most efficient leg is {}.",
             listing(&order),
-            order.first().map_or("—".into(), |b| b.0.to_string())
+            best(&order)
         );
     }
     let peaks = ranked(&consistent, peak);
     let _ = writeln!(
         s,
-        "- Peak torque of the MCOT optimum at r = {}: {} — the lowest is **{}**.",
+        "- Peak torque of the MCOT optimum at r = {}: {} — the lowest is {}.",
         o.mcot_ratio,
         listing(&peaks),
-        peaks.first().map_or("—".into(), |b| b.0.to_string())
+        best(&peaks)
     );
     let serial: Vec<String> = o
         .tcot_ratios
@@ -363,11 +363,35 @@ fn conclusion(
     );
 }
 
+/// Values within this relative difference count as equal (the starts' agreement tolerance).
+const TIE: f64 = 1e-6;
+
+fn tied(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TIE * a.abs().max(b.abs())
+}
+
+/// The ranked legs as `a 0.1 < b 0.2 = c 0.2`.
 fn listing(v: &[(LegKind, f64)]) -> String {
+    let mut out = String::new();
+    for (k, (l, x)) in v.iter().enumerate() {
+        if k > 0 {
+            out.push_str(if tied(v[k - 1].1, *x) { " = " } else { " < " });
+        }
+        let _ = write!(out, "{l} {x:.4}");
+    }
+    out
+}
+
+/// The legs tied for the lowest value, as `**a**` or `**a** and **b**`.
+fn best(v: &[(LegKind, f64)]) -> String {
+    let Some(&(_, low)) = v.first() else {
+        return "—".into();
+    };
     v.iter()
-        .map(|(l, x)| format!("{l} {x:.4}"))
+        .filter(|(_, x)| tied(low, *x))
+        .map(|(l, _)| format!("**{l}**"))
         .collect::<Vec<_>>()
-        .join(" < ")
+        .join(" and ")
 }
 
 /// The legs with a value, lowest first.
