@@ -125,3 +125,40 @@ fn gait_derivatives_match_central_differences() {
         assert_eq!(report.missing_from_pattern, 0);
     }
 }
+
+#[test]
+fn backtrack_perturbation_unsticks_the_low_speed_mcot_start() {
+    // MCOT, serial leg, V = 0.4, N = 40, guess 1: with IPOPT's δ_w rule the filter cuts the
+    // steps along the flat mid-stance force direction for hundreds of iterations (774 in the
+    // paper study); the δ_w floor of `gait_settings` shortens them (249). Same optimum.
+    let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), CostKind::Mcot);
+    problem.speed = 0.4;
+    let solve = |trigger: usize| {
+        let options = GaitOptions {
+            starts: 1,
+            settings: Settings {
+                print_level: 0,
+                backtrack_perturbation_trigger: trigger,
+                ..gait_settings()
+            },
+            ..GaitOptions::default()
+        };
+        let start = stride::gait::solve_guess(&problem, &options, 1, &mut std::io::sink()).unwrap();
+        stride::gait::best_of(&problem, &options, vec![start]).unwrap()
+    };
+    let (plain, floored) = (solve(0), solve(4));
+    println!(
+        "trigger 0: {} it, {:.10}; trigger 4: {} it, {:.10}",
+        plain.iterations, plain.cost, floored.iterations, floored.cost
+    );
+    for r in [&plain, &floored] {
+        assert_eq!(r.status, Status::Optimal);
+    }
+    assert!((plain.cost - floored.cost).abs() <= 1e-6 * plain.cost);
+    assert!(
+        2 * floored.iterations < plain.iterations,
+        "{} vs {} iterations",
+        floored.iterations,
+        plain.iterations
+    );
+}
