@@ -14,7 +14,8 @@
 //!   its input Jacobian sandwiching its output Hessians weighted by the adjoints of its
 //!   outputs, `∇²L = Σ_i V_iᵀ (Σ_r p_{i+1,r} ∇²φ_{i,r} + σ ∇²c_i) V_i + Σ_i λ_ℓ,i S_iᵀ ∇²ℓ S_i`,
 //!   where the adjoints of the states run backwards, `p_N = λ_per + λ_ℓ,N ∇ℓ(s_N)`,
-//!   `p_i = A_iᵀ p_{i+1} + σ ∇_s c_i + λ_ℓ,i ∇ℓ(s_i)` (− λ_per at i = 0).
+//!   `p_i = A_iᵀ p_{i+1} + σ ∇_s c_i + λ_ℓ,i ∇ℓ(s_i)` for i = N − 1, …, 1 (`p_0` is not
+//!   needed: s_0 is a variable, not the output of a map).
 //!
 //! These are the exact derivatives of the same discrete function (the same interval
 //! integrations at the same states), at the cost of N element passes and O(N n²) arithmetic.
@@ -371,13 +372,13 @@ impl Nlp for CondensedSingleShooting {
         self.with_sweep(x, |sweep| {
             let nodes = sweep.intervals.len();
             let (first, last) = (&sweep.sensitivities[0], &sweep.sensitivities[nodes]);
+            let grads: Vec<[f64; 4]> = sweep.states.iter().map(|s| length_gradient(s).0).collect();
             for col in 0..n {
                 let column = &mut values[col * m..(col + 1) * m];
                 for r in 0..4 {
                     column[r] = last[r * n + col] - first[r * n + col];
                 }
-                for (i, s) in sweep.sensitivities.iter().enumerate() {
-                    let (grad, _) = length_gradient(&sweep.states[i]);
+                for (i, (s, grad)) in sweep.sensitivities.iter().zip(&grads).enumerate() {
                     column[4 + i] = grad[0] * s[col] + grad[1] * s[n + col];
                 }
             }
