@@ -78,13 +78,7 @@ impl VectorFn for IntervalMap<'_> {
         OUTPUTS
     }
     fn eval<D: Scalar>(&self, v: &[D], out: &mut [D]) -> EvalResult<()> {
-        let p = &self.0.problem;
-        let end = p
-            .biped
-            .interval([v[0], v[1], v[2], v[3]], v[4], v[5], p.interval())?;
-        out[..4].copy_from_slice(&end.state);
-        out[4] = end.cost * (1.0 / p.step);
-        Ok(())
+        self.0.problem.interval_element(v, out)
     }
 }
 

@@ -246,13 +246,7 @@ impl Model for MultipleShooting {
     fn constraint_block<D: Scalar>(&self, k: usize, x: &[D], g: &mut [D]) -> EvalResult<()> {
         let p = &self.problem;
         match self.block_kind(k) {
-            BlockKind::Integrate(_) => {
-                let end = p
-                    .biped
-                    .interval([x[0], x[1], x[2], x[3]], x[4], x[5], p.interval())?;
-                g[..4].copy_from_slice(&end.state);
-                g[4] = end.cost * (1.0 / p.step);
-            }
+            BlockKind::Integrate(_) => p.interval_element(x, g)?,
             BlockKind::Join(_) => {
                 for (gi, xi) in g.iter_mut().zip(x) {
                     *gi = -*xi;

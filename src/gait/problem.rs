@@ -3,6 +3,7 @@
 
 use super::biped::{Biped, CostKind};
 use super::leg::{Leg, LegKind};
+use crate::ad::{EvalError, Scalar};
 use serde::Serialize;
 
 /// How the NLP is transcribed.
@@ -116,6 +117,17 @@ impl GaitProblem {
     /// Interval length h = T/N.
     pub fn interval(&self) -> f64 {
         self.duration() / self.nodes as f64
+    }
+
+    /// One interval as an element of six inputs: `v` = (X, Y, Ẋ, Ẏ) at its start and the
+    /// forces at its two ends; `out` = (X, Y, Ẋ, Ẏ) at its end and its cost (1/D) ∫.
+    pub fn interval_element<D: Scalar>(&self, v: &[D], out: &mut [D]) -> Result<(), EvalError> {
+        let end = self
+            .biped
+            .interval([v[0], v[1], v[2], v[3]], v[4], v[5], self.interval())?;
+        out[..4].copy_from_slice(&end.state);
+        out[4] = end.cost * (1.0 / self.step);
+        Ok(())
     }
 
     /// The leg geometry.
