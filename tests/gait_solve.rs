@@ -127,10 +127,12 @@ fn gait_derivatives_match_central_differences() {
 }
 
 #[test]
-fn backtrack_perturbation_unsticks_the_low_speed_mcot_start() {
-    // MCOT, serial leg, V = 0.4, N = 40, guess 1: with IPOPT's δ_w rule the filter cuts the
-    // steps along the flat mid-stance force direction for hundreds of iterations (774 in the
-    // paper study); the δ_w floor of `gait_settings` shortens them (249). Same optimum.
+fn low_speed_mcot_start_converges_without_stalling() {
+    // MCOT, serial leg, V = 0.4, N = 40, guess 1. When the interval costs were variables tied
+    // to the integration by equality rows, the iterates traded violation of those rows for a
+    // negative objective and this start took 774 iterations (249 with the δ_w floor of
+    // `gait_settings`). With the costs computed by the interval blocks it takes 60, with or
+    // without the floor, to the same optimum.
     let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), CostKind::Mcot);
     problem.speed = 0.4;
     let solve = |trigger: usize| {
@@ -153,12 +155,12 @@ fn backtrack_perturbation_unsticks_the_low_speed_mcot_start() {
     );
     for r in [&plain, &floored] {
         assert_eq!(r.status, Status::Optimal);
+        assert!(r.iterations <= 100, "{} iterations", r.iterations);
+        // The multi-start optimum of this case (4 starts, all agreeing).
+        assert!(
+            (r.cost - 0.036980259574).abs() <= 1e-8 * r.cost,
+            "{}",
+            r.cost
+        );
     }
-    assert!((plain.cost - floored.cost).abs() <= 1e-6 * plain.cost);
-    assert!(
-        2 * floored.iterations < plain.iterations,
-        "{} vs {} iterations",
-        floored.iterations,
-        plain.iterations
-    );
 }

@@ -185,6 +185,7 @@ impl Model for ForgetfulBlock {
             constraint_blocks: vec![Block {
                 vars: vec![0, 1],
                 rows: 0..1,
+                objective: false,
             }],
         })
     }

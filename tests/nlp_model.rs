@@ -195,10 +195,12 @@ impl Model for Faulty {
                 Block {
                     vars: vec![0, 1],
                     rows: 0..1,
+                    objective: false,
                 },
                 Block {
                     vars: vec![1, 2],
                     rows: second,
+                    objective: false,
                 },
             ],
         })
@@ -344,4 +346,124 @@ fn hessians_kept_by_the_jacobian_match_a_fresh_evaluation() {
     let x = gait.start();
     let x2: Vec<f64> = x.iter().map(|v| v * 0.999).collect();
     kept_hessians_match_fresh_evaluation(gait, &x, &x2);
+}
+
+/// A chain whose blocks compute, next to their constraint row, a term of the objective (as an
+/// integrator's block computes a running cost next to its state): block k reads (x_k, x_{k+1}),
+/// gives the row x_k² − x_{k+1} sin x_k and the objective term exp(x_k x_{k+1} / 2); one more
+/// objective term x_0⁴. `wrong_term` breaks the blocks' objective output, `past_m` makes the
+/// last block name a row past m.
+#[derive(Clone, Default)]
+struct Quadrature {
+    wrong_term: bool,
+    past_m: bool,
+}
+
+impl Quadrature {
+    const N: usize = 6;
+
+    fn row<D: Scalar>(a: D, b: D) -> D {
+        a * a - b * a.sin()
+    }
+
+    fn term<D: Scalar>(a: D, b: D) -> D {
+        (a * b * 0.5).exp()
+    }
+}
+
+impl Model for Quadrature {
+    fn num_variables(&self) -> usize {
+        Self::N
+    }
+    fn num_constraints(&self) -> usize {
+        Self::N - 1
+    }
+    fn start(&self) -> Vec<f64> {
+        (0..Self::N).map(|i| 0.3 + 0.11 * i as f64).collect()
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        let chain = x.windows(2).map(|w| Self::term(w[0], w[1]));
+        Ok(chain.fold(x[0].powi(4), |acc, t| acc + t))
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        for (gk, w) in g.iter_mut().zip(x.windows(2)) {
+            *gk = Self::row(w[0], w[1]);
+        }
+        Ok(())
+    }
+    fn structure(&self) -> Option<Structure> {
+        let m = Self::N - 1;
+        let blocks = (0..m).map(|k| Block {
+            vars: vec![k, k + 1],
+            rows: if self.past_m && k == m - 1 {
+                k..k + 2
+            } else {
+                k..k + 1
+            },
+            objective: true,
+        });
+        Some(Structure {
+            objective_terms: vec![vec![0]],
+            constraint_blocks: blocks.collect(),
+        })
+    }
+    fn objective_term<D: Scalar>(&self, _k: usize, x: &[D]) -> EvalResult<D> {
+        Ok(x[0].powi(4))
+    }
+    fn constraint_block<D: Scalar>(&self, _k: usize, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = Self::row(x[0], x[1]);
+        g[1] = Self::term(x[0], x[1]) * if self.wrong_term { 1.01 } else { 1.0 };
+        Ok(())
+    }
+}
+
+/// A block's objective output enters the gradient and the Hessian (weighted by σ) exactly as
+/// the same term written in the full objective: the element path matches the dense path, at a
+/// point where the Jacobian kept the Hessians and at a point where it did not; and data errors
+/// in such blocks are named.
+#[test]
+fn objective_outputs_of_blocks_match_the_dense_path() {
+    let sparse = ModelNlp::exact(Quadrature::default()).unwrap();
+    let full = ModelNlp::exact(Dense(Quadrature::default())).unwrap();
+    assert_eq!(sparse.jacobian_pattern().nnz(), 2 * (Quadrature::N - 1));
+    let lambda = [0.4, -1.1, 0.25, 0.9, -0.3];
+    for shift in [0.0, 0.07] {
+        let x: Vec<f64> = (0..Quadrature::N)
+            .map(|i| 0.5 - 0.13 * i as f64 + shift)
+            .collect();
+        assert!(max_rel(&gradient(&sparse, &x), &gradient(&full, &x)) <= 1e-14);
+        let (js, jd) = (jacobian(&sparse, &x), jacobian(&full, &x));
+        assert!(max_rel(js.as_slice(), jd.as_slice()) <= 1e-14);
+        let (hs, hd) = (
+            hessian(&sparse, &x, 0.7, &lambda),
+            hessian(&full, &x, 0.7, &lambda),
+        );
+        assert!(max_rel(hs.as_slice(), hd.as_slice()) <= 1e-13, "{hs} {hd}");
+        // σ = 0 drops the blocks' objective outputs from the Hessian.
+        let (hs, hd) = (
+            hessian(&sparse, &x, 0.0, &lambda),
+            hessian(&full, &x, 0.0, &lambda),
+        );
+        assert!(max_rel(hs.as_slice(), hd.as_slice()) <= 1e-13);
+    }
+    let x2: Vec<f64> = sparse.info().start.iter().map(|v| v * 0.9).collect();
+    kept_hessians_match_fresh_evaluation(Quadrature::default(), &sparse.info().start, &x2);
+
+    let error = |q: Quadrature| match ModelNlp::exact(q) {
+        Ok(_) => panic!("expected a validation error"),
+        Err(e) => e.to_string(),
+    };
+    let msg = error(Quadrature {
+        wrong_term: true,
+        ..Default::default()
+    });
+    assert!(msg.contains("elements give objective"), "{msg}");
+    let msg = error(Quadrature {
+        past_m: true,
+        ..Default::default()
+    });
+    assert!(
+        msg.contains("element 5: output row 5 out of range (m = 5)"),
+        "{msg}"
+    );
 }

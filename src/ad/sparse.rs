@@ -1,7 +1,7 @@
 //! Sparse Jacobians and Hessians of element-structured functions.
 //!
 //! A function `y = Σ_e P_e f_e(x[vars_e])` is a sum of elements; element `e` reads only its
-//! variables `vars_e` and adds into its output rows `rows_e`. Each element is differentiated
+//! variables `vars_e` and adds into its output rows `rows_e` (any rows, in any order). Each element is differentiated
 //! with duals sized to its own variables (see [`super::drivers`]), so the cost of a Jacobian or
 //! Hessian follows the element sizes, not n. Patterns and the scatter maps from each element's
 //! dense local block into the global sparse values are computed once.
@@ -15,7 +15,6 @@ use super::{EvalResult, Scalar};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::ops::Range;
 use thiserror::Error;
 
 /// One element: the variables it reads (in its local order) and the output rows it adds into.
@@ -23,8 +22,8 @@ use thiserror::Error;
 pub struct Element {
     /// Global indices of the variables, in the order the element function receives them.
     pub vars: Vec<usize>,
-    /// Output rows the element's local outputs are added into.
-    pub rows: Range<usize>,
+    /// Output rows the element's local outputs are added into, in local output order.
+    pub rows: Vec<usize>,
 }
 
 /// An element-structured function, written once for every [`Scalar`]. Elements are evaluated
@@ -104,17 +103,23 @@ pub enum StructureError {
         /// Number of variables.
         n: usize,
     },
-    /// An element's rows reach past the number of outputs.
-    #[error("element {element}: rows {start}..{end} out of range (m = {m})")]
-    RowsOutOfRange {
+    /// An element names an output row ≥ m.
+    #[error("element {element}: output row {row} out of range (m = {m})")]
+    RowOutOfRange {
         /// Element index.
         element: usize,
-        /// First row.
-        start: usize,
-        /// One past the last row.
-        end: usize,
+        /// Offending row.
+        row: usize,
         /// Number of outputs.
         m: usize,
+    },
+    /// An element lists an output row twice.
+    #[error("element {element}: output row {row} listed twice")]
+    DuplicateRow {
+        /// Element index.
+        element: usize,
+        /// Repeated row.
+        row: usize,
     },
     /// An element lists a variable twice.
     #[error("element {element}: variable {var} listed twice")]
@@ -158,13 +163,19 @@ impl ElementStructure {
         elements: Vec<(usize, Element)>,
     ) -> Result<Self, StructureError> {
         for (id, e) in &elements {
-            if e.rows.end > m || e.rows.start > e.rows.end {
-                let (start, end) = (e.rows.start, e.rows.end);
-                return Err(StructureError::RowsOutOfRange {
+            let mut rows = e.rows.clone();
+            rows.sort_unstable();
+            if let Some(&row) = rows.iter().find(|&&r| r >= m) {
+                return Err(StructureError::RowOutOfRange {
                     element: *id,
-                    start,
-                    end,
+                    row,
                     m,
+                });
+            }
+            if let Some(w) = rows.windows(2).find(|w| w[0] == w[1]) {
+                return Err(StructureError::DuplicateRow {
+                    element: *id,
+                    row: w[0],
                 });
             }
             let mut seen = e.vars.clone();
@@ -215,7 +226,7 @@ impl ElementStructure {
         )?;
         out.fill(0.0);
         for (e, y) in self.elements.iter().zip(local.windows()) {
-            for (r, v) in e.rows.clone().zip(y) {
+            for (&r, v) in e.rows.iter().zip(y) {
                 out[r] += v;
             }
         }
@@ -314,7 +325,7 @@ impl SparseJacobian {
     pub fn new(structure: ElementStructure) -> Self {
         let mut entries = Vec::new();
         for (_, e) in structure.iter() {
-            for r in e.rows.clone() {
+            for &r in &e.rows {
                 entries.extend(e.vars.iter().map(|&v| (r, v)));
             }
         }
@@ -544,8 +555,10 @@ impl SparseHessian {
     ) -> EvalResult<()> {
         vals.fill(0.0);
         let (mut xl, mut local, mut grad) = (Vec::new(), Vec::new(), Vec::new());
+        let mut we = Vec::new();
         for (k, ((id, e), slots)) in self.structure.iter().zip(&self.slots).enumerate() {
-            let we = &w[e.rows.clone()];
+            we.clear();
+            we.extend(e.rows.iter().map(|&r| w[r]));
             if we.iter().all(|&wr| wr == 0.0) {
                 continue;
             }
@@ -568,7 +581,7 @@ impl SparseHessian {
             };
             xl.clear();
             xl.extend(e.vars.iter().map(|&v| x[v]));
-            local_hessian(&view, &xl, we, how, &mut local, &mut grad)?;
+            local_hessian(&view, &xl, &we, how, &mut local, &mut grad)?;
             let lower = (0..n).flat_map(|a| (0..=a).map(move |b| (a, b)));
             for ((a, b), slot) in lower.zip(slots) {
                 vals[*slot] += local[a * n + b];
@@ -665,7 +678,7 @@ mod tests {
                     e,
                     Element {
                         vars,
-                        rows: e..e + 2,
+                        rows: vec![e, e + 1],
                     },
                 )
             })

@@ -4,9 +4,11 @@
 
 use super::problem::GaitProblem;
 use crate::Variables;
-use crate::ad::{EvalResult, Scalar};
+use crate::ad::{EvalError, EvalResult, Scalar};
 use crate::nlp::{Block, Bounds, Model, Structure};
 use crate::variables::{Layout, LayoutError};
+use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// The decision variables of the multiple-shooting NLP.
 #[derive(Variables, Debug, Clone)]
@@ -26,28 +28,51 @@ pub struct NodeTrajectory<D> {
     /// Leg force F at the nodes, in body weights (upper bound set by `fmax`).
     #[var(lower = 0.0, upper = 3.0, start = 1.0)]
     pub force: Vec<D>,
-    /// Cost of each interval, (1/D) ∫ integrand dτ, tied to the integration by a constraint.
-    pub cost: Vec<D>,
 }
 
 /// The multiple-shooting transcription of a [`GaitProblem`].
 ///
-/// Rows: per interval i, four continuity rows φ(z_i, F_i, F_{i+1}) − z_{i+1} = 0 and the cost
-/// row c_i(z_i, F_i, F_{i+1}) − c_i = 0; then periodicity z_N − z_0 − (D, 0, 0, 0) = 0; then
-/// L_min ≤ √(X_i² + Y_i²) ≤ L_max at every node. Objective Σ c_i.
+/// Rows: per interval i, four continuity rows φ(z_i, F_i, F_{i+1}) − z_{i+1} = 0; then
+/// periodicity z_N − z_0 − (D, 0, 0, 0) = 0; then L_min ≤ √(X_i² + Y_i²) ≤ L_max at every node.
+/// Objective Σ c_i(z_i, F_i, F_{i+1}), each interval's cost (1/D) ∫ integrand dτ integrated
+/// with its state, so the interval's block computes it next to its continuity rows.
+///
+/// The costs are not variables tied to the integration by equality rows: an iterate that
+/// violates such rows can lower Σ c_i below every feasible cost (the MCOT integrand is
+/// non-negative, its variables were not), and the line search then trades that violation for
+/// objective, which made the low-speed MCOT solves take two to three times the iterations.
 #[derive(Debug, Clone)]
 pub struct MultipleShooting {
     /// The problem.
     pub problem: GaitProblem,
     layout: Layout,
     initial: Option<Vec<f64>>,
+    values: LastValues,
+}
+
+/// The intervals' end states and costs at the last point whose values were asked for, so the
+/// objective and the constraints at one trial point share one integration.
+#[derive(Debug, Default)]
+struct LastValues(Mutex<Option<IntervalValues>>);
+
+/// A point and every interval's (φ, c_i) there.
+#[derive(Debug)]
+struct IntervalValues {
+    x: Vec<f64>,
+    ends: Vec<[f64; 5]>,
+}
+
+impl Clone for LastValues {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
 }
 
 /// Which kind of element a constraint block is.
 enum BlockKind {
     /// The integration of interval i: reads (z_i, F_i, F_{i+1}).
     Integrate(usize),
-    /// The linear part of interval i's rows: reads (z_{i+1}, c_i).
+    /// The linear part of interval i's rows: reads z_{i+1}.
     Join(usize),
     /// Periodicity: reads z_0 and z_N.
     Periodic,
@@ -60,12 +85,13 @@ impl MultipleShooting {
     pub fn new(problem: GaitProblem) -> Result<Self, super::GaitError> {
         problem.validate()?;
         let n = problem.nodes;
-        let layout = NodeTrajectory::<f64>::layout_for(&[n + 1, n + 1, n + 1, n + 1, n + 1, n])
+        let layout = NodeTrajectory::<f64>::layout_for(&[n + 1; 5])
             .map_err(|e| super::GaitError(e.to_string()))?;
         Ok(Self {
             problem,
             layout,
             initial: None,
+            values: LastValues::default(),
         })
     }
 
@@ -83,7 +109,7 @@ impl MultipleShooting {
         &self.layout
     }
 
-    /// Index of entry `k` of field `field` (0 x, 1 y, 2 vx, 3 vy, 4 force, 5 cost).
+    /// Index of entry `k` of field `field` (0 x, 1 y, 2 vx, 3 vy, 4 force).
     fn var(&self, field: usize, k: usize) -> usize {
         self.layout.fields()[field].range().start + k
     }
@@ -112,25 +138,73 @@ impl MultipleShooting {
                     &[self.var(4, i), self.var(4, i + 1)],
                 ]
                 .concat(),
-                rows: 5 * i..5 * i + 5,
+                rows: 4 * i..4 * i + 4,
+                objective: true,
             },
             BlockKind::Join(i) => Block {
-                vars: [&self.state_vars(i + 1)[..], &[self.var(5, i)]].concat(),
-                rows: 5 * i..5 * i + 5,
+                vars: self.state_vars(i + 1).to_vec(),
+                rows: 4 * i..4 * i + 4,
+                objective: false,
             },
             BlockKind::Periodic => Block {
                 vars: [self.state_vars(0), self.state_vars(n)].concat(),
-                rows: 5 * n..5 * n + 4,
+                rows: 4 * n..4 * n + 4,
+                objective: false,
             },
             BlockKind::Length(i) => Block {
                 vars: vec![self.var(0, i), self.var(1, i)],
-                rows: 5 * n + 4 + i..5 * n + 5 + i,
+                rows: 4 * n + 4 + i..4 * n + 5 + i,
+                objective: false,
             },
         }
     }
 
     fn num_blocks(&self) -> usize {
         3 * self.problem.nodes + 2
+    }
+
+    /// Calls `each(i, out)` with interval i's end state and cost `out` = (φ, c_i) at `x`, in
+    /// order. Values (`f64`) come from one parallel integration per point, kept for the next
+    /// call at the same point; dual numbers are integrated here.
+    fn for_each_interval<D: Scalar>(
+        &self,
+        x: &[D],
+        mut each: impl FnMut(usize, [D; 5]),
+    ) -> EvalResult<()> {
+        let inputs = |i: usize| self.block(i).vars.into_iter().map(|v| x[v]);
+        if D::NDERIV > 0 {
+            for i in 0..self.problem.nodes {
+                let mut out = [D::from(0.0); 5];
+                self.problem
+                    .interval_element(&inputs(i).collect::<Vec<_>>(), &mut out)?;
+                each(i, out);
+            }
+            return Ok(());
+        }
+        let at: Vec<f64> = x.iter().map(|v| v.re()).collect();
+        let mut last = self.values.0.lock().unwrap_or_else(|e| e.into_inner());
+        if last.as_ref().is_none_or(|kept| kept.x != at) {
+            let ends = self.interval_values(&at)?;
+            *last = Some(IntervalValues { x: at, ends });
+        }
+        let kept = last.as_ref().expect("values just stored");
+        for (i, end) in kept.ends.iter().enumerate() {
+            each(i, end.map(D::from));
+        }
+        Ok(())
+    }
+
+    /// Every interval's (φ, c_i) at `x`, integrated in parallel.
+    fn interval_values(&self, x: &[f64]) -> Result<Vec<[f64; 5]>, EvalError> {
+        (0..self.problem.nodes)
+            .into_par_iter()
+            .map(|i| {
+                let v: Vec<f64> = self.block(i).vars.iter().map(|&k| x[k]).collect();
+                let mut out = [0.0; 5];
+                self.problem.interval_element(&v, &mut out)?;
+                Ok(out)
+            })
+            .collect()
     }
 
     /// Packs a trajectory into the flat variable vector.
@@ -164,7 +238,7 @@ impl Model for MultipleShooting {
         self.layout.len()
     }
     fn num_constraints(&self) -> usize {
-        6 * self.problem.nodes + 5
+        5 * self.problem.nodes + 5
     }
     fn variable_bounds(&self) -> Bounds {
         let mut b = Bounds {
@@ -179,7 +253,7 @@ impl Model for MultipleShooting {
     fn constraint_bounds(&self) -> Bounds {
         let n = self.problem.nodes;
         let mut b = Bounds::equal(self.num_constraints(), 0.0);
-        for row in 5 * n + 4..self.num_constraints() {
+        for row in 4 * n + 4..self.num_constraints() {
             b.lower[row] = self.problem.lmin;
             b.upper[row] = self.problem.lmax;
         }
@@ -201,7 +275,7 @@ impl Model for MultipleShooting {
         let n = self.problem.nodes;
         let mut names = Vec::with_capacity(self.num_constraints());
         for i in 0..n {
-            for what in ["x", "y", "vx", "vy", "cost"] {
+            for what in ["x", "y", "vx", "vy"] {
                 names.push(format!("continuity_{what}[{i}]"));
             }
         }
@@ -212,36 +286,30 @@ impl Model for MultipleShooting {
         names
     }
     fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
-        let costs = (0..self.problem.nodes).map(|i| x[self.var(5, i)]);
-        Ok(costs.fold(D::from(0.0), |acc, c| acc + c))
+        let mut f = D::from(0.0);
+        self.for_each_interval(x, |_, out| f += out[4])?;
+        Ok(f)
     }
     fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
-        g.fill(D::from(0.0));
-        let mut local = Vec::new();
-        let mut out = Vec::new();
-        for k in 0..self.num_blocks() {
-            let block = self.block(k);
-            local.clear();
-            local.extend(block.vars.iter().map(|&v| x[v]));
-            out.clear();
-            out.resize(block.rows.len(), D::from(0.0));
-            self.constraint_block(k, &local, &mut out)?;
-            for (gi, oi) in g[block.rows].iter_mut().zip(&out) {
-                *gi += *oi;
+        let n = self.problem.nodes;
+        self.for_each_interval(x, |i, out| {
+            let next = self.state_vars(i + 1).map(|v| x[v]);
+            for r in 0..4 {
+                g[4 * i + r] = out[r] - next[r];
             }
+        })?;
+        for k in 2 * n..self.num_blocks() {
+            let block = self.block(k);
+            let local: Vec<D> = block.vars.iter().map(|&v| x[v]).collect();
+            self.constraint_block(k, &local, &mut g[block.rows])?;
         }
         Ok(())
     }
     fn structure(&self) -> Option<Structure> {
         Some(Structure {
-            objective_terms: (0..self.problem.nodes)
-                .map(|i| vec![self.var(5, i)])
-                .collect(),
+            objective_terms: Vec::new(),
             constraint_blocks: (0..self.num_blocks()).map(|k| self.block(k)).collect(),
         })
-    }
-    fn objective_term<D: Scalar>(&self, _k: usize, x: &[D]) -> EvalResult<D> {
-        Ok(x[0])
     }
     fn constraint_block<D: Scalar>(&self, k: usize, x: &[D], g: &mut [D]) -> EvalResult<()> {
         let p = &self.problem;

@@ -50,6 +50,11 @@ impl Default for GaitOptions {
 ///   filter cut such steps to α ≈ 1e-3 for hundreds of iterations. Over `stride paper`'s 690
 ///   solves the longest start falls from 774 iterations to 275 and the total from 21190 to
 ///   20736; every optimum stays the same (to 3.4e-9 relative).
+///
+/// Both were measured with the earlier multiple shooting whose interval costs were variables
+/// tied to the integration by equality rows. Without those rows the stalls they addressed are
+/// mostly gone: the δ_w floor no longer changes the V = 0.4 start above (60 iterations either
+/// way), and the whole study takes 16608 iterations instead of 20736.
 pub fn gait_settings() -> Settings {
     Settings {
         mu_strategy: "adaptive".to_string(),
@@ -284,28 +289,18 @@ fn solve_nlp(
     Ok((run, report))
 }
 
-/// The node trajectory of a single-shooting point (states by integration, costs per interval).
+/// The node trajectory of a single-shooting point (states by integration).
 fn single_to_nodes(
     model: &SingleShooting,
     x: &[f64],
 ) -> Result<NodeTrajectory<f64>, crate::ad::EvalError> {
     let (states, _) = model.simulate(x)?;
-    let p = &model.problem;
-    let force = x[4..].to_vec();
-    let mut cost = Vec::with_capacity(p.nodes);
-    for i in 0..p.nodes {
-        let end = p
-            .biped
-            .interval(states[i], force[i], force[i + 1], p.interval())?;
-        cost.push(end.cost / p.step);
-    }
     Ok(NodeTrajectory {
         x: states.iter().map(|s| s[0]).collect(),
         y: states.iter().map(|s| s[1]).collect(),
         vx: states.iter().map(|s| s[2]).collect(),
         vy: states.iter().map(|s| s[3]).collect(),
-        force,
-        cost,
+        force: x[4..].to_vec(),
     })
 }
 

@@ -11,7 +11,7 @@ const FORCES: [f64; 3] = [1.0, 0.9, 1.1];
 
 /// Guess `k`: the body moves at constant horizontal speed V from X = −D/2 to D/2 on an arc of
 /// a leg slightly shorter than L_max, lowered at mid-stance by a parabolic dip; constant
-/// force; interval costs by integrating each interval from its node.
+/// force.
 pub fn guess(p: &GaitProblem, k: usize) -> Result<NodeTrajectory<f64>, EvalError> {
     let (n, half) = (p.nodes, 0.5 * p.step);
     let (dip, force) = (DIPS[k % 4], FORCES[(k / 4) % 3]);
@@ -22,7 +22,6 @@ pub fn guess(p: &GaitProblem, k: usize) -> Result<NodeTrajectory<f64>, EvalError
         vx: Vec::new(),
         vy: Vec::new(),
         force: vec![force; n + 1],
-        cost: Vec::new(),
     };
     for i in 0..=n {
         let x = -half + p.step * i as f64 / n as f64;
@@ -35,13 +34,6 @@ pub fn guess(p: &GaitProblem, k: usize) -> Result<NodeTrajectory<f64>, EvalError
         t.y.push(height);
         t.vx.push(p.speed);
         t.vy.push(slope * p.speed);
-    }
-    for i in 0..n {
-        let z = [t.x[i], t.y[i], t.vx[i], t.vy[i]];
-        let end = p
-            .biped
-            .interval(z, t.force[i], t.force[i + 1], p.interval())?;
-        t.cost.push(end.cost / p.step);
     }
     Ok(t)
 }

@@ -145,6 +145,7 @@ impl Model for Brachistochrone {
         let intervals = (0..self.intervals).map(|i| Block {
             vars: (4 * i..4 * i + 8).chain([t]).collect(),
             rows: 3 * i..3 * i + 3,
+            objective: false,
         });
         let boundary = self
             .boundary()
@@ -155,6 +156,7 @@ impl Model for Brachistochrone {
                 Block {
                     vars: vec![var],
                     rows: row..row + 1,
+                    objective: false,
                 }
             });
         Some(Structure {

@@ -133,6 +133,7 @@ impl Model for EllipticControl {
                         .chain([2 * k + 1])
                         .collect(),
                     rows: k..k + 1,
+                    objective: false,
                 })
                 .collect(),
         })

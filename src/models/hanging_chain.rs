@@ -122,6 +122,7 @@ impl Model for HangingChain {
                 .map(|k| Block {
                     vars: self.segment_vars(k),
                     rows: 0..1,
+                    objective: false,
                 })
                 .collect(),
         })

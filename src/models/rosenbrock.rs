@@ -61,6 +61,7 @@ impl Model for ChainedRosenbrock {
                 .map(|i| Block {
                     vars: vec![i, i + 2],
                     rows: i..i + 1,
+                    objective: false,
                 })
                 .collect(),
         })

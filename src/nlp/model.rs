@@ -56,10 +56,15 @@ pub struct Block {
     pub vars: Vec<usize>,
     /// The constraint rows the block computes.
     pub rows: Range<usize>,
+    /// The block also computes a term of the objective, as one more output after its rows —
+    /// for a value that comes out of the same work as the rows, such as an integrator's
+    /// quadrature of a running cost next to the state it integrates.
+    pub objective: bool,
 }
 
-/// The element structure of a model: the objective as a sum of terms and the constraints as
-/// blocks of rows, each reading only a few variables. Derivatives are then taken per element
+/// The element structure of a model: the objective as a sum of terms (and of the objective
+/// outputs of blocks with [`Block::objective`]) and the constraints as blocks of rows, each
+/// reading only a few variables. Derivatives are then taken per element
 /// with duals sized to the element, so their cost follows element size, not n.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Structure {
@@ -79,7 +84,7 @@ pub struct Structure {
 /// A model with an element [`structure`](Model::structure) also implements
 /// [`objective_term`](Model::objective_term) and [`constraint_block`](Model::constraint_block);
 /// the full [`objective`](Model::objective) and [`constraints`](Model::constraints) must equal
-/// the sum of the terms and the sum of the blocks (checked at the start point when the model
+/// the sum of the terms (with the blocks' objective outputs) and the sum of the blocks (checked at the start point when the model
 /// is turned into an [`Nlp`](super::Nlp), and entry by entry by the derivative checker).
 ///
 /// A model is `Sync`: its terms and blocks are evaluated in parallel on the current rayon pool
@@ -138,7 +143,8 @@ pub trait Model: Sync {
             self.name()
         )))
     }
-    /// Constraint block `k` at its variables `x` into its rows `g` (in block order).
+    /// Constraint block `k` at its variables `x` into its rows `g` (in block order), followed
+    /// by its objective term when the block has [`Block::objective`].
     fn constraint_block<D: Scalar>(&self, k: usize, x: &[D], g: &mut [D]) -> EvalResult<()> {
         if k == 0 && x.len() == self.num_variables() && g.len() == self.num_constraints() {
             return self.constraints(x, g);

@@ -138,7 +138,8 @@ pub enum ModelError {
     },
 }
 
-/// The objective terms followed by the constraint blocks, as one [`ElementFn`].
+/// The objective terms followed by the constraint blocks, as one [`ElementFn`] whose outputs
+/// are the m constraint rows and, as row m, the objective.
 struct Stacked<'a, M> {
     model: &'a M,
     n_terms: usize,
@@ -155,19 +156,70 @@ impl<M: Model> ElementFn for Stacked<'_, M> {
     }
 }
 
+/// Where each entry of the stacked (m + 1)-row Jacobian goes: the constraint Jacobian's
+/// entries in its pattern order, then the objective gradient's.
+#[derive(Debug, Clone)]
+struct Split {
+    /// The constraint Jacobian's pattern (rows < m of the stacked pattern).
+    pattern: SparsityPattern,
+    /// For each constraint Jacobian entry, its position among the stacked entries.
+    jacobian: Vec<usize>,
+    /// For each gradient entry (row m), its column and position among the stacked entries.
+    gradient: Vec<(usize, usize)>,
+}
+
+impl Split {
+    fn new(stacked: &SparsityPattern, m: usize) -> Self {
+        let mut pattern = SparsityPattern {
+            nrows: m,
+            ncols: stacked.ncols,
+            rows: Vec::new(),
+            cols: Vec::new(),
+        };
+        let (mut jacobian, mut gradient) = (Vec::new(), Vec::new());
+        for (k, (&row, &col)) in stacked.rows.iter().zip(&stacked.cols).enumerate() {
+            if row < m {
+                pattern.rows.push(row);
+                pattern.cols.push(col);
+                jacobian.push(k);
+            } else {
+                gradient.push((col, k));
+            }
+        }
+        Self {
+            pattern,
+            jacobian,
+            gradient,
+        }
+    }
+}
+
+/// The first derivatives of every element at one point, and (exact mode) the element
+/// Hessians taken along, for the gradient, Jacobian and Hessian at that point.
+#[derive(Debug, Default)]
+struct Derivatives {
+    x: Option<Vec<f64>>,
+    stacked: Vec<f64>,
+    kept: ElementHessians,
+}
+
 /// A [`Model`] as an `f64` [`Nlp`]: values from the model's full functions (so the derivative
 /// checker differences them independently of the elements), derivatives per element (exact or
 /// finite differences, in parallel), sparsity patterns computed once.
+///
+/// The objective terms and the constraint blocks are one element structure with the objective
+/// as row m, so one pass over the elements gives the gradient and the Jacobian at a point — a
+/// block's objective output ([`Block::objective`](super::Block::objective)) comes from the
+/// same evaluation as its rows — and in exact mode the element Hessians as well.
 pub struct ModelNlp<M> {
     model: M,
     info: ProblemInfo,
     mode: DerivativeMode,
     n_terms: usize,
-    gradient: SparseJacobian,
-    jacobian: SparseJacobian,
+    stacked: SparseJacobian,
+    split: Split,
     hessian: SparseHessian,
-    /// Exact mode: the element Hessians the last Jacobian evaluation took along.
-    kept: Mutex<ElementHessians>,
+    at: Mutex<Derivatives>,
 }
 
 impl<M: Model> ModelNlp<M> {
@@ -183,58 +235,27 @@ impl<M: Model> ModelNlp<M> {
         let (n, m) = (info.n(), info.m());
         let structure = model.structure().unwrap_or_else(|| dense_structure(n, m));
         check_row_coverage(&model, &info, &structure)?;
-        let name = info.name.clone();
-        let err = |source| ModelError::Structure {
-            model: name.clone(),
-            source,
-        };
         let n_terms = structure.objective_terms.len();
-        let terms: Vec<(usize, Element)> = structure
-            .objective_terms
-            .iter()
-            .enumerate()
-            .map(|(k, vars)| {
-                (
-                    k,
-                    Element {
-                        vars: vars.clone(),
-                        rows: 0..1,
-                    },
-                )
-            })
-            .collect();
-        let blocks: Vec<(usize, Element)> = structure
-            .constraint_blocks
-            .iter()
-            .enumerate()
-            .map(|(k, b)| {
-                (
-                    n_terms + k,
-                    Element {
-                        vars: b.vars.clone(),
-                        rows: b.rows.clone(),
-                    },
-                )
-            })
-            .collect();
-        let lagrangian = blocks
-            .iter()
-            .cloned()
-            .chain(terms.iter().map(|(k, e)| {
-                (
-                    *k,
-                    Element {
-                        vars: e.vars.clone(),
-                        rows: m..m + 1,
-                    },
-                )
-            }))
-            .collect();
+        let terms = structure.objective_terms.iter().map(|vars| Element {
+            vars: vars.clone(),
+            rows: vec![m],
+        });
+        let blocks = structure.constraint_blocks.iter().map(|b| Element {
+            vars: b.vars.clone(),
+            rows: b.rows.clone().chain(b.objective.then_some(m)).collect(),
+        });
+        let elements = terms.chain(blocks).enumerate().collect();
+        let elements =
+            ElementStructure::new(n, m + 1, elements).map_err(|source| ModelError::Structure {
+                model: info.name.clone(),
+                source,
+            })?;
+        let stacked = SparseJacobian::new(elements.clone());
         let nlp = Self {
-            gradient: SparseJacobian::new(ElementStructure::new(n, 1, terms).map_err(err)?),
-            jacobian: SparseJacobian::new(ElementStructure::new(n, m, blocks).map_err(err)?),
-            hessian: SparseHessian::new(ElementStructure::new(n, m + 1, lagrangian).map_err(err)?),
-            kept: Mutex::default(),
+            split: Split::new(stacked.pattern(), m),
+            hessian: SparseHessian::new(elements),
+            stacked,
+            at: Mutex::default(),
             model,
             info,
             mode,
@@ -254,14 +275,15 @@ impl<M: Model> ModelNlp<M> {
         self.mode
     }
 
-    fn stacked(&self) -> Stacked<'_, M> {
+    fn stacked_fn(&self) -> Stacked<'_, M> {
         Stacked {
             model: &self.model,
             n_terms: self.n_terms,
         }
     }
 
-    /// At x0: Σ terms = f and the blocks = g, to 1e-10 relative.
+    /// At x0: the elements' objective (terms and block outputs) = f and their rows = g, to
+    /// 1e-10 relative.
     fn check_consistency(&self) -> Result<(), ModelError> {
         let x0 = &self.info.start;
         let model = self.info.name.clone();
@@ -269,21 +291,17 @@ impl<M: Model> ModelNlp<M> {
             model: model.clone(),
             source,
         };
+        let m = self.info.m();
         let full_f = self.objective(x0).map_err(fail)?;
-        let mut terms_f = [0.0];
-        self.gradient
-            .structure()
-            .values(&self.stacked(), x0, &mut terms_f)
-            .map_err(fail)?;
-        let mut full_g = vec![0.0; self.info.m()];
+        let mut full_g = vec![0.0; m];
         self.model.constraints(x0, &mut full_g).map_err(fail)?;
-        let mut blocks_g = vec![0.0; self.info.m()];
-        self.jacobian
+        let mut elements = vec![0.0; m + 1];
+        self.stacked
             .structure()
-            .values(&self.stacked(), x0, &mut blocks_g)
+            .values(&self.stacked_fn(), x0, &mut elements)
             .map_err(fail)?;
-        let pairs = std::iter::once(("objective".to_string(), terms_f[0], full_f)).chain(
-            blocks_g
+        let pairs = std::iter::once(("objective".to_string(), elements[m], full_f)).chain(
+            elements
                 .iter()
                 .zip(&full_g)
                 .zip(&self.info.constraint_names)
@@ -305,6 +323,37 @@ impl<M: Model> ModelNlp<M> {
         }
         Ok(())
     }
+
+    /// Runs `use_at` on the elements' derivatives at `x`, computing them unless the last call
+    /// was at the same point: in exact mode the elements are differentiated to second order
+    /// where they are small, and their Hessians kept for [`hessian`](Nlp::hessian).
+    fn with_derivatives<T>(
+        &self,
+        x: &[f64],
+        use_at: impl FnOnce(&Derivatives) -> T,
+    ) -> EvalResult<T> {
+        let mut at = self.at.lock().unwrap_or_else(|e| e.into_inner());
+        if at.x.as_deref() != Some(x) {
+            at.x = None;
+            let d = &mut *at;
+            d.stacked.resize(self.stacked.pattern().nnz(), 0.0);
+            match self.mode {
+                DerivativeMode::Exact => self.stacked.eval_keeping_hessians(
+                    &self.stacked_fn(),
+                    x,
+                    &mut d.stacked,
+                    &mut d.kept,
+                )?,
+                DerivativeMode::FiniteDifference { .. } => {
+                    d.kept = ElementHessians::default();
+                    self.stacked
+                        .eval(&self.stacked_fn(), x, self.mode.first(), &mut d.stacked)?
+                }
+            }
+            at.x = Some(x.to_vec());
+        }
+        Ok(use_at(&at))
+    }
 }
 
 fn dense_structure(n: usize, m: usize) -> super::Structure {
@@ -313,6 +362,7 @@ fn dense_structure(n: usize, m: usize) -> super::Structure {
         vec![super::Block {
             vars: all.clone(),
             rows: 0..m,
+            objective: false,
         }]
     } else {
         vec![]
@@ -424,12 +474,11 @@ fn check_row_coverage<M: Model>(
 ) -> Result<(), ModelError> {
     let m = info.m();
     let mut covered = vec![false; m];
-    for block in &structure.constraint_blocks {
+    for (k, block) in structure.constraint_blocks.iter().enumerate() {
         if block.rows.end > m {
-            let source = StructureError::RowsOutOfRange {
-                element: 0,
-                start: block.rows.start,
-                end: block.rows.end,
+            let source = StructureError::RowOutOfRange {
+                element: structure.objective_terms.len() + k,
+                row: block.rows.start.max(m),
                 m,
             };
             return Err(ModelError::Structure {
@@ -460,14 +509,12 @@ impl<M: Model> Nlp for ModelNlp<M> {
     }
 
     fn gradient(&self, x: &[f64], g: &mut [f64]) -> EvalResult<()> {
-        let mut values = vec![0.0; self.gradient.pattern().nnz()];
-        self.gradient
-            .eval(&self.stacked(), x, self.mode.first(), &mut values)?;
-        g.fill(0.0);
-        for (&col, v) in self.gradient.pattern().cols.iter().zip(&values) {
-            g[col] = *v;
-        }
-        Ok(())
+        self.with_derivatives(x, |d| {
+            g.fill(0.0);
+            for &(col, k) in &self.split.gradient {
+                g[col] = d.stacked[k];
+            }
+        })
     }
 
     fn constraints(&self, x: &[f64], c: &mut [f64]) -> EvalResult<()> {
@@ -475,34 +522,29 @@ impl<M: Model> Nlp for ModelNlp<M> {
     }
 
     fn jacobian_pattern(&self) -> &SparsityPattern {
-        self.jacobian.pattern()
+        &self.split.pattern
     }
 
-    /// In exact mode the small constraint blocks are differentiated to second order and their
-    /// Hessians kept for [`hessian`](Nlp::hessian) at the same point.
     fn jacobian(&self, x: &[f64], values: &mut [f64]) -> EvalResult<()> {
-        match self.mode {
-            DerivativeMode::Exact => {
-                let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
-                self.jacobian
-                    .eval_keeping_hessians(&self.stacked(), x, values, &mut kept)
+        self.with_derivatives(x, |d| {
+            for (v, &k) in values.iter_mut().zip(&self.split.jacobian) {
+                *v = d.stacked[k];
             }
-            DerivativeMode::FiniteDifference { .. } => {
-                self.jacobian
-                    .eval(&self.stacked(), x, self.mode.first(), values)
-            }
-        }
+        })
     }
 
     fn hessian_pattern(&self) -> &SparsityPattern {
         self.hessian.pattern()
     }
 
+    /// The element Hessians kept by the last gradient or Jacobian evaluation at `x` are
+    /// weighted by (λ, σ); the others are differentiated here.
     fn hessian(&self, x: &[f64], sigma: f64, lambda: &[f64], values: &mut [f64]) -> EvalResult<()> {
         let mut w = lambda.to_vec();
         w.push(sigma);
-        let kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+        let at = self.at.lock().unwrap_or_else(|e| e.into_inner());
+        let stacked = self.stacked_fn();
         self.hessian
-            .eval_kept(&self.stacked(), x, &w, self.mode.second(), &kept, values)
+            .eval_kept(&stacked, x, &w, self.mode.second(), &at.kept, values)
     }
 }
