@@ -53,8 +53,10 @@ impl Default for GaitOptions {
 ///
 /// Both were measured with the earlier multiple shooting whose interval costs were variables
 /// tied to the integration by equality rows. Without those rows the stalls they addressed are
-/// mostly gone: the δ_w floor no longer changes the V = 0.4 start above (60 iterations either
-/// way), and the whole study takes 16608 iterations instead of 20736.
+/// mostly gone (the whole study takes 16608 iterations instead of 20736), and measured again
+/// over the study: without the δ_w floor the MCOT solves take 8923 iterations instead of 8726
+/// and the longest start 212 instead of 125; the monotone update takes 9239 and stops with a
+/// larger final μ, so 80 of the 128 optima come out 1e-6 to 1e-3 relative higher.
 pub fn gait_settings() -> Settings {
     Settings {
         mu_strategy: "adaptive".to_string(),
