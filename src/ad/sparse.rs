@@ -1,9 +1,9 @@
 //! Sparse Jacobians and Hessians of element-structured functions.
 //!
 //! A function `y = Σ_e P_e f_e(x[vars_e])` is a sum of elements; element `e` reads only its
-//! variables `vars_e` and adds into its output rows `rows_e` (any rows, in any order). Each element is differentiated
-//! with duals sized to its own variables (see [`super::drivers`]), so the cost of a Jacobian or
-//! Hessian follows the element sizes, not n. Patterns and the scatter maps from each element's
+//! variables `vars_e` and adds into its output rows `rows_e` (any rows, in any order). Each
+//! element is differentiated with duals sized to its own variables (see [`super::drivers`]),
+//! so the cost of a Jacobian or Hessian follows the element sizes, not n. Patterns and the scatter maps from each element's
 //! dense local block into the global sparse values are computed once.
 
 use super::drivers::{
