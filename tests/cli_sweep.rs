@@ -24,13 +24,13 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// Two legs × two speeds, small and quick.
+/// Two legs × two speeds (0.6 listed twice, solved once), small and quick.
 const STUDY: &[&str] = &[
     "sweep",
     "--legs",
     "serial,symmetric",
     "--speeds",
-    "0.6:0.7:0.1",
+    "0.6:0.7:0.1,0.6",
     "--nodes",
     "10",
     "--starts",

@@ -18,7 +18,7 @@ pub struct Args {
     /// Leg geometries, comma-separated (serial, parallel, parallel-as-printed, symmetric).
     #[arg(long, default_value = "serial")]
     legs: String,
-    /// Leg ratios r: a list `1,2,4` or a range `start:stop:step`.
+    /// Leg ratios r: a list `1,2,4`, whose items may be ranges `start:stop:step`.
     #[arg(long, default_value = "2")]
     ratios: String,
     /// Speeds V: a list or a range (e.g. `0.3:1.0:0.1`).

@@ -120,38 +120,51 @@ impl std::str::FromStr for Shard {
     }
 }
 
-/// A list of numbers: `a,b,c` or the range `start:stop:step` (stop included when the grid
-/// reaches it; points rounded to 12 decimals so 0.3:1.0:0.1 gives 0.7, not 0.7000000000000001).
+/// A list of numbers, comma-separated, each item a number or a range `start:stop:step` (stop
+/// included when the grid reaches it; range points rounded to 12 decimals so 0.3:1.0:0.1 gives
+/// 0.7, not 0.7000000000000001). `0.3:0.5:0.1,0.8` is 0.3, 0.4, 0.5, 0.8.
 pub fn parse_grid(text: &str) -> Result<Vec<f64>, String> {
-    let number = |t: &str| {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("'{}' is not a finite number", t.trim()))
-    };
-    let parts: Vec<&str> = text.split(':').collect();
-    match parts.as_slice() {
-        [single] => single.split(',').map(number).collect(),
-        [start, stop, step] => {
-            let (a, b, h) = (number(start)?, number(stop)?, number(step)?);
-            if h <= 0.0 || b < a {
-                return Err(format!(
-                    "range '{text}' needs start ≤ stop and a positive step"
-                ));
-            }
-            let count = ((b - a) / h + 1e-9).floor() as usize + 1;
-            if count > 100_000 {
-                return Err(format!("range '{text}' has more than 100000 points"));
-            }
-            Ok((0..count)
-                .map(|k| ((a + k as f64 * h) * 1e12).round() / 1e12)
-                .collect())
+    let mut values = Vec::new();
+    for item in text.split(',') {
+        if item.contains(':') {
+            values.extend(parse_range(item)?);
+        } else {
+            values.push(parse_number(item)?);
         }
-        _ => Err(format!(
-            "'{text}' is neither a list a,b,c nor a range start:stop:step"
-        )),
     }
+    Ok(values)
+}
+
+fn parse_number(text: &str) -> Result<f64, String> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("'{}' is not a finite number", text.trim()))
+}
+
+fn parse_range(text: &str) -> Result<Vec<f64>, String> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let [start, stop, step] = parts.as_slice() else {
+        return Err(format!("'{text}' is not a range start:stop:step"));
+    };
+    let (a, b, h) = (
+        parse_number(start)?,
+        parse_number(stop)?,
+        parse_number(step)?,
+    );
+    if h <= 0.0 || b < a {
+        return Err(format!(
+            "range '{text}' needs start ≤ stop and a positive step"
+        ));
+    }
+    let count = ((b - a) / h + 1e-9).floor() as usize + 1;
+    if count > 100_000 {
+        return Err(format!("range '{text}' has more than 100000 points"));
+    }
+    Ok((0..count)
+        .map(|k| ((a + k as f64 * h) * 1e12).round() / 1e12)
+        .collect())
 }
 
 #[cfg(test)]
@@ -169,6 +182,10 @@ mod tests {
         assert!(parse_grid("1:0:0.1").is_err());
         assert!(parse_grid("0:1:0").is_err());
         assert!(parse_grid("0:1").is_err());
+        assert_eq!(
+            parse_grid("0.3:0.5:0.1,0.8").unwrap(),
+            vec![0.3, 0.4, 0.5, 0.8]
+        );
     }
 
     #[test]

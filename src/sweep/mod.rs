@@ -75,8 +75,11 @@ pub fn run_sweep(
         ..SweepSummary::default()
     };
     let key = |c: &Case| CaseKey::of(&c.problem, options.transcription);
-    let (done, pending): (Vec<&Case>, Vec<&Case>) =
-        mine.into_iter().partition(|c| out.contains(&key(c)));
+    // A case repeated in the lists (e.g. `--speeds 0.5,0.5`) is solved once.
+    let mut seen = std::collections::HashSet::new();
+    let (done, pending): (Vec<&Case>, Vec<&Case>) = mine
+        .into_iter()
+        .partition(|c| out.contains(&key(c)) || !seen.insert(key(c)));
     for case in done {
         summary.skipped += 1;
         progress(&Progress {
