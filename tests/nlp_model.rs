@@ -219,7 +219,7 @@ impl Model for Faulty {
     }
 }
 
-fn error_of(model: Faulty) -> String {
+fn error_of<M: Model>(model: M) -> String {
     match ModelNlp::exact(model) {
         Ok(_) => panic!("expected a validation error"),
         Err(e) => e.to_string(),
@@ -449,16 +449,12 @@ fn objective_outputs_of_blocks_match_the_dense_path() {
     let x2: Vec<f64> = sparse.info().start.iter().map(|v| v * 0.9).collect();
     kept_hessians_match_fresh_evaluation(Quadrature::default(), &sparse.info().start, &x2);
 
-    let error = |q: Quadrature| match ModelNlp::exact(q) {
-        Ok(_) => panic!("expected a validation error"),
-        Err(e) => e.to_string(),
-    };
-    let msg = error(Quadrature {
+    let msg = error_of(Quadrature {
         wrong_term: true,
         ..Default::default()
     });
     assert!(msg.contains("elements give objective"), "{msg}");
-    let msg = error(Quadrature {
+    let msg = error_of(Quadrature {
         past_m: true,
         ..Default::default()
     });
