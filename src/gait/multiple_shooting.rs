@@ -4,7 +4,7 @@
 
 use super::problem::GaitProblem;
 use crate::Variables;
-use crate::ad::{EvalError, EvalResult, Scalar};
+use crate::ad::{EvalResult, Scalar};
 use crate::nlp::{Block, Bounds, Model, Structure};
 use crate::variables::{Layout, LayoutError};
 use rayon::prelude::*;
@@ -171,13 +171,9 @@ impl MultipleShooting {
         x: &[D],
         mut each: impl FnMut(usize, [D; 5]),
     ) -> EvalResult<()> {
-        let inputs = |i: usize| self.block(i).vars.into_iter().map(|v| x[v]);
         if D::NDERIV > 0 {
             for i in 0..self.problem.nodes {
-                let mut out = [D::from(0.0); 5];
-                self.problem
-                    .interval_element(&inputs(i).collect::<Vec<_>>(), &mut out)?;
-                each(i, out);
+                each(i, self.interval_end(x, i)?);
             }
             return Ok(());
         }
@@ -195,16 +191,19 @@ impl MultipleShooting {
     }
 
     /// Every interval's (φ, c_i) at `x`, integrated in parallel.
-    fn interval_values(&self, x: &[f64]) -> Result<Vec<[f64; 5]>, EvalError> {
+    fn interval_values(&self, x: &[f64]) -> EvalResult<Vec<[f64; 5]>> {
         (0..self.problem.nodes)
             .into_par_iter()
-            .map(|i| {
-                let v: Vec<f64> = self.block(i).vars.iter().map(|&k| x[k]).collect();
-                let mut out = [0.0; 5];
-                self.problem.interval_element(&v, &mut out)?;
-                Ok(out)
-            })
+            .map(|i| self.interval_end(x, i))
             .collect()
+    }
+
+    /// Interval i's (φ, c_i) at `x`: its integration block at the block's variables.
+    fn interval_end<D: Scalar>(&self, x: &[D], i: usize) -> EvalResult<[D; 5]> {
+        let inputs: Vec<D> = self.block(i).vars.iter().map(|&v| x[v]).collect();
+        let mut out = [D::from(0.0); 5];
+        self.problem.interval_element(&inputs, &mut out)?;
+        Ok(out)
     }
 
     /// Packs a trajectory into the flat variable vector.
