@@ -262,10 +262,8 @@ impl Model for MultipleShooting {
         if let Some(x) = &self.initial {
             return x.clone();
         }
-        super::start::guess(&self.problem, 0)
-            .ok()
-            .and_then(|t| self.pack(&t).ok())
-            .unwrap_or_else(|| self.layout.start())
+        self.pack(&super::start::guess(&self.problem, 0))
+            .unwrap_or_else(|_| self.layout.start())
     }
     fn variable_names(&self) -> Vec<String> {
         self.layout.names()

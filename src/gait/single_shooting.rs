@@ -131,9 +131,7 @@ impl Model for SingleShooting {
         if let Some(x) = &self.initial {
             return x.clone();
         }
-        super::start::guess(&self.problem, 0)
-            .map(|t| Self::from_nodes(&t).to_vec())
-            .unwrap_or_else(|_| self.layout.start())
+        Self::from_nodes(&super::start::guess(&self.problem, 0)).to_vec()
     }
     fn variable_names(&self) -> Vec<String> {
         self.layout.names()

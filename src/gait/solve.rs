@@ -169,8 +169,7 @@ pub fn solve_guess(
     k: usize,
     out: &mut dyn Write,
 ) -> Result<StartOutcome, GaitError> {
-    let nodes = guess(problem, k).map_err(|e| GaitError(format!("guess {k}: {e}")))?;
-    solve_start(problem, options, &nodes, out)
+    solve_start(problem, options, &guess(problem, k), out)
 }
 
 /// Solves `problem` from the node trajectory `nodes`.

@@ -2,7 +2,6 @@
 
 use super::multiple_shooting::NodeTrajectory;
 use super::problem::GaitProblem;
-use crate::ad::EvalError;
 
 /// Mid-stance dips of the guesses, in leg lengths: guess k uses `DIPS[k % 4]` (and the force
 /// level `FORCES[k / 4 % 3]`), so the first four guesses differ in how much the leg shortens.
@@ -12,7 +11,7 @@ const FORCES: [f64; 3] = [1.0, 0.9, 1.1];
 /// Guess `k`: the body moves at constant horizontal speed V from X = −D/2 to D/2 on an arc of
 /// a leg slightly shorter than L_max, lowered at mid-stance by a parabolic dip; constant
 /// force.
-pub fn guess(p: &GaitProblem, k: usize) -> Result<NodeTrajectory<f64>, EvalError> {
+pub fn guess(p: &GaitProblem, k: usize) -> NodeTrajectory<f64> {
     let (n, half) = (p.nodes, 0.5 * p.step);
     let (dip, force) = (DIPS[k % 4], FORCES[(k / 4) % 3]);
     let radius = 0.995 * p.lmax;
@@ -35,5 +34,5 @@ pub fn guess(p: &GaitProblem, k: usize) -> Result<NodeTrajectory<f64>, EvalError
         t.vx.push(p.speed);
         t.vy.push(slope * p.speed);
     }
-    Ok(t)
+    t
 }
