@@ -13,7 +13,7 @@ use stride::nlp::{Model, ModelNlp};
 fn settings(linear_solver: &str) -> Settings {
     Settings {
         print_level: 0,
-        linear_solver: linear_solver.into(),
+        linear_solver: linear_solver.parse().unwrap(),
         ..Settings::default()
     }
 }

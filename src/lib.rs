@@ -6,6 +6,7 @@ extern crate self as stride;
 
 pub mod ad;
 pub mod ampl;
+#[cfg(feature = "app")]
 pub mod cli;
 pub mod gait;
 pub mod ipm;
@@ -13,8 +14,12 @@ pub mod linsol;
 pub mod models;
 pub mod nlp;
 pub mod ode;
+#[cfg(feature = "app")]
 pub mod paper;
+#[cfg(feature = "app")]
 pub mod plot;
+pub mod solve;
+#[cfg(feature = "app")]
 pub mod sweep;
 pub mod variables;
 

@@ -1,8 +1,7 @@
 //! Automatic differentiation: the [`Scalar`] bound, smooth replacements for non-smooth
-//! functions, derivative drivers (dense and element-sparse), finite differences and the
-//! derivative checker.
+//! functions, derivative drivers (dense and element-sparse), and finite
+//! differences. It knows no problem: the derivative checker of an NLP lives in `nlp`.
 
-pub mod check;
 pub mod drivers;
 mod error;
 pub mod fd;
@@ -13,7 +12,6 @@ pub mod sparse;
 pub mod sym_dual2;
 pub mod taylor;
 
-pub use check::{CheckOptions, CheckPoint, CheckReport, check_derivatives};
 pub use drivers::{
     gradient, gradient_static, hessian, hessian_static, jacobian, jacobian_static, weighted_hessian,
 };

@@ -83,7 +83,7 @@ impl AmplOptions {
                 };
                 self.settings
                     .set(name, value)
-                    .map_err(|e| crate::ipm::with_origin(e, origin))?;
+                    .map_err(|e| crate::solve::with_origin(e, origin))?;
             }
         }
         Ok(())

@@ -1,7 +1,6 @@
 //! `stride gradcheck`: the derivative checker on the built-in models.
 
 use super::CliError;
-use crate::ad::check::{CheckOptions, CheckPoint, CheckReport, EntryCheck, check_derivatives};
 use crate::ad::fd::Scheme;
 use crate::gait::{
     CondensedSingleShooting, CostKind, GaitError, GaitProblem, Leg, LegKind, MultipleShooting,
@@ -10,6 +9,9 @@ use crate::gait::{
 use crate::models::{
     self, Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, Hs071, MinimalSurface,
     OdeChain,
+};
+use crate::nlp::check::{
+    CheckOptions, CheckPoint, CheckReport, EntryCheck, SweepRow, check_derivatives,
 };
 use crate::nlp::{Model, ModelNlp};
 use std::path::PathBuf;
@@ -216,7 +218,7 @@ fn failed(e: GaitError) -> CliError {
 
 /// The paper's TCOT problem for the serial leg at r = 2 with `n` intervals (`gait` models).
 fn gait_problem(n: usize) -> Result<GaitProblem, GaitError> {
-    let leg = Leg::new(LegKind::Serial, 2.0).map_err(|e| GaitError(e.to_string()))?;
+    let leg = Leg::new(LegKind::Serial, 2.0)?;
     let mut problem = GaitProblem::paper(leg, CostKind::Tcot);
     problem.nodes = n;
     problem.validate()?;
@@ -245,12 +247,29 @@ fn write_plots(dir: &PathBuf, reports: &[CheckReport]) -> Result<(), CliError> {
         .map_err(|e| CliError::Failed(format!("cannot create '{}': {e}", dir.display())))?;
     for report in reports.iter().filter(|r| !r.sweep.is_empty()) {
         let path = dir.join(format!("gradcheck-{}.svg", report.problem));
-        report
-            .write_sweep_svg(&path)
-            .map_err(|e| CliError::Failed(e.to_string()))?;
+        sweep_svg(report, &path).map_err(|e| CliError::Failed(e.to_string()))?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// The FD step sweep as a log–log SVG chart (max |FD − AD| against h).
+fn sweep_svg(report: &CheckReport, path: &std::path::Path) -> Result<(), crate::plot::PlotError> {
+    let series = |label: &str, pick: fn(&SweepRow) -> f64| crate::plot::Series {
+        label: label.to_string(),
+        points: report.sweep.iter().map(|r| (r.h, pick(r))).collect(),
+    };
+    let title = format!("FD step sweep: {}", report.problem);
+    let labels = crate::plot::Labels {
+        title: &title,
+        x: "relative step h",
+        y: "max |FD - AD| over gradient and Jacobian",
+    };
+    let lines = [
+        series("forward", |r| r.forward),
+        series("central", |r| r.central),
+    ];
+    crate::plot::loglog_svg(path, &labels, &lines)
 }
 
 fn print_report(report: &CheckReport, top: usize) {

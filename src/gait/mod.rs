@@ -18,11 +18,12 @@ pub mod profile;
 pub mod single_shooting;
 pub mod solve;
 pub mod start;
+pub mod trajectory;
 
 pub use biped::{Biped, CostKind};
 pub use condensed::CondensedSingleShooting;
 pub use leg::{DEFAULT_EPS_ACOS, Leg, LegError, LegKind, LegState, RadialStatics, VirtualLeg};
-pub use multiple_shooting::{MultipleShooting, NodeTrajectory};
+pub use multiple_shooting::MultipleShooting;
 pub use problem::{GaitError, GaitProblem, Transcription};
 pub use profile::GaitProfile;
 pub use single_shooting::{InitialStateAndForces, SingleShooting};
@@ -30,3 +31,4 @@ pub use solve::{
     GaitOptions, GaitResult, StartOutcome, best_of, gait_settings, solve_gait, solve_gait_with,
     solve_guess, solve_start,
 };
+pub use trajectory::NodeTrajectory;

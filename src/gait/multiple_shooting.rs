@@ -3,32 +3,14 @@
 //! derivative is taken over one interval's six variables.
 
 use super::problem::GaitProblem;
+use super::start::guess;
+use super::trajectory::NodeTrajectory;
 use crate::Variables;
 use crate::ad::{EvalResult, Scalar};
 use crate::nlp::{Block, Bounds, Model, Structure};
 use crate::variables::{Layout, LayoutError};
 use rayon::prelude::*;
 use std::sync::Mutex;
-
-/// The decision variables of the multiple-shooting NLP.
-#[derive(Variables, Debug, Clone)]
-pub struct NodeTrajectory<D> {
-    /// Body X at the N + 1 nodes (foot at the origin).
-    #[var(lower = -1.0, upper = 1.0)]
-    pub x: Vec<D>,
-    /// Body height Y at the nodes.
-    #[var(lower = 0.1, upper = 1.0, start = 0.95)]
-    pub y: Vec<D>,
-    /// Ẋ at the nodes.
-    #[var(lower = -10.0, upper = 10.0)]
-    pub vx: Vec<D>,
-    /// Ẏ at the nodes.
-    #[var(lower = -10.0, upper = 10.0)]
-    pub vy: Vec<D>,
-    /// Leg force F at the nodes, in body weights (upper bound set by `fmax`).
-    #[var(lower = 0.0, upper = 3.0, start = 1.0)]
-    pub force: Vec<D>,
-}
 
 /// The multiple-shooting transcription of a [`GaitProblem`].
 ///
@@ -85,8 +67,7 @@ impl MultipleShooting {
     pub fn new(problem: GaitProblem) -> Result<Self, super::GaitError> {
         problem.validate()?;
         let n = problem.nodes;
-        let layout = NodeTrajectory::<f64>::layout_for(&[n + 1; 5])
-            .map_err(|e| super::GaitError(e.to_string()))?;
+        let layout = NodeTrajectory::<f64>::layout_for(&[n + 1; 5])?;
         Ok(Self {
             problem,
             layout,
@@ -97,9 +78,7 @@ impl MultipleShooting {
 
     /// Starts the solve from `x` (a warm start or another guess) instead of guess 0.
     pub fn with_start(mut self, x: Vec<f64>) -> Result<Self, super::GaitError> {
-        self.layout
-            .ensure_len(x.len())
-            .map_err(|e| super::GaitError(e.to_string()))?;
+        self.layout.ensure_len(x.len())?;
         self.initial = Some(x);
         Ok(self)
     }
@@ -210,7 +189,7 @@ impl MultipleShooting {
     pub fn pack(&self, t: &NodeTrajectory<f64>) -> Result<Vec<f64>, super::GaitError> {
         let expected: Vec<usize> = self.layout.fields().iter().map(|f| f.len).collect();
         if t.vec_lengths() != expected {
-            return Err(super::GaitError(format!(
+            return Err(super::GaitError::Invalid(format!(
                 "trajectory field lengths {:?} do not fit N = {} (expected {expected:?})",
                 t.vec_lengths(),
                 self.problem.nodes
@@ -262,7 +241,7 @@ impl Model for MultipleShooting {
         if let Some(x) = &self.initial {
             return x.clone();
         }
-        self.pack(&super::start::guess(&self.problem, 0))
+        self.pack(&guess(&self.problem, 0))
             .unwrap_or_else(|_| self.layout.start())
     }
     fn variable_names(&self) -> Vec<String> {

@@ -2,8 +2,11 @@
 //! the leg force piecewise linear on N intervals, leg-length and force bounds.
 
 use super::biped::{Biped, CostKind};
-use super::leg::{Leg, LegKind};
+use super::leg::{Leg, LegError, LegKind};
 use crate::ad::{EvalError, Scalar};
+use crate::nlp::ModelError;
+use crate::solve::SolveError;
+use crate::variables::LayoutError;
 use serde::Serialize;
 
 /// How the NLP is transcribed.
@@ -51,10 +54,51 @@ pub struct GaitProblem {
     pub fmax: f64,
 }
 
-/// A rejected problem definition.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid gait problem: {0}")]
-pub struct GaitError(pub String);
+/// Why a gait problem (or a study of them) could not be set up or solved.
+#[derive(Debug, thiserror::Error)]
+pub enum GaitError {
+    /// A parameter is invalid; the message names it.
+    #[error("invalid gait problem: {0}")]
+    Invalid(String),
+    /// The leg geometry is invalid.
+    #[error(transparent)]
+    Leg(#[from] LegError),
+    /// A variable vector does not fit the transcription's layout.
+    #[error(transparent)]
+    Layout(#[from] LayoutError),
+    /// The transcription is not a valid model.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The solver could not start.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// The model could not be evaluated where it had to be.
+    #[error("{what}: {source}")]
+    Evaluation {
+        /// What was being evaluated.
+        what: &'static str,
+        /// The evaluation error.
+        source: EvalError,
+    },
+    /// An error with the case or step it happened in.
+    #[error("{context}: {source}")]
+    Context {
+        /// Where it happened.
+        context: String,
+        /// The error.
+        source: Box<GaitError>,
+    },
+}
+
+impl GaitError {
+    /// The error with where it happened.
+    pub fn context(self, context: impl Into<String>) -> Self {
+        Self::Context {
+            context: context.into(),
+            source: Box::new(self),
+        }
+    }
+}
 
 impl GaitProblem {
     /// The paper's headline case for a leg: r = 2 unless given, V = 0.7, D = 0.5, N = 40,
@@ -77,7 +121,7 @@ impl GaitProblem {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(GaitError(format!(
+                Err(GaitError::Invalid(format!(
                     "{name} must be positive and finite, got {v}"
                 )))
             }
@@ -89,19 +133,19 @@ impl GaitProblem {
         positive("eps_abs", self.biped.eps_abs)?;
         positive("tol", self.biped.tol)?;
         if self.nodes == 0 || self.nodes > 100_000 {
-            return Err(GaitError(format!(
+            return Err(GaitError::Invalid(format!(
                 "nodes must be in 1..=100000, got {}",
                 self.nodes
             )));
         }
         if self.lmin >= self.lmax || self.lmax > 1.0 {
-            return Err(GaitError(format!(
+            return Err(GaitError::Invalid(format!(
                 "need lmin < lmax <= 1 (the leg's full length), got lmin = {}, lmax = {}",
                 self.lmin, self.lmax
             )));
         }
         if self.step >= 2.0 * self.lmax {
-            return Err(GaitError(format!(
+            return Err(GaitError::Invalid(format!(
                 "step {} is longer than two leg lengths",
                 self.step
             )));

@@ -2,8 +2,8 @@
 //! and 8), sampled inside every interval by re-integrating eq (2).
 
 use super::leg::VirtualLeg;
-use super::multiple_shooting::NodeTrajectory;
 use super::problem::GaitProblem;
+use super::trajectory::NodeTrajectory;
 use crate::ad::EvalError;
 use serde::Serialize;
 

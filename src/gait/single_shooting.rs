@@ -2,8 +2,8 @@
 //! variables; one pass over the grid (DOP853 restarted at every grid point, where the force has
 //! its kinks) gives the periodicity and leg-length constraints and the cost.
 
-use super::multiple_shooting::NodeTrajectory;
 use super::problem::GaitProblem;
+use super::trajectory::NodeTrajectory;
 use crate::Variables;
 use crate::ad::{EvalError, EvalResult, Scalar};
 use crate::nlp::{Bounds, Model};
@@ -43,8 +43,7 @@ impl SingleShooting {
     /// The transcription of `problem` (validated).
     pub fn new(problem: GaitProblem) -> Result<Self, super::GaitError> {
         problem.validate()?;
-        let layout = InitialStateAndForces::<f64>::layout_for(&[problem.nodes + 1])
-            .map_err(|e| super::GaitError(e.to_string()))?;
+        let layout = InitialStateAndForces::<f64>::layout_for(&[problem.nodes + 1])?;
         Ok(Self {
             problem,
             layout,
@@ -54,9 +53,7 @@ impl SingleShooting {
 
     /// Starts the solve from `x` (a warm start or another guess) instead of guess 0.
     pub fn with_start(mut self, x: Vec<f64>) -> Result<Self, super::GaitError> {
-        self.layout
-            .ensure_len(x.len())
-            .map_err(|e| super::GaitError(e.to_string()))?;
+        self.layout.ensure_len(x.len())?;
         self.initial = Some(x);
         Ok(self)
     }

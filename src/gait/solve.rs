@@ -2,12 +2,13 @@
 //! and the summary a user (or `stride solve --json`) reads.
 
 use super::condensed::CondensedSingleShooting;
-use super::multiple_shooting::{MultipleShooting, NodeTrajectory};
+use super::multiple_shooting::MultipleShooting;
 use super::problem::{GaitError, GaitProblem, Transcription};
 use super::profile::GaitProfile;
 use super::single_shooting::SingleShooting;
 use super::start::guess;
-use crate::ipm::{Settings, SolveReport, Status, solve_with_output};
+use super::trajectory::NodeTrajectory;
+use crate::ipm::{MuStrategy, Settings, SolveReport, Status, solve_with_output};
 use crate::nlp::{ModelNlp, Nlp};
 use crate::variables::Variables;
 use serde::Serialize;
@@ -59,7 +60,7 @@ impl Default for GaitOptions {
 /// larger final μ, so 80 of the 128 optima come out 1e-6 to 1e-3 relative higher.
 pub fn gait_settings() -> Settings {
     Settings {
-        mu_strategy: "adaptive".to_string(),
+        mu_strategy: MuStrategy::Adaptive,
         backtrack_perturbation_trigger: 4,
         ..Settings::default()
     }
@@ -197,7 +198,8 @@ pub fn best_of(
     options: &GaitOptions,
     starts: Vec<StartOutcome>,
 ) -> Result<GaitResult, GaitError> {
-    let index = best_start(&starts).ok_or_else(|| GaitError("starts must be at least 1".into()))?;
+    let index = best_start(&starts)
+        .ok_or_else(|| GaitError::Invalid("starts must be at least 1".into()))?;
     let best_cost = starts[index].run.cost;
     let agreed = starts
         .iter()
@@ -214,7 +216,7 @@ pub fn best_of(
     let best = starts
         .into_iter()
         .nth(index)
-        .ok_or_else(|| GaitError("no best start".into()))?;
+        .ok_or_else(|| GaitError::Invalid("no best start".into()))?;
     let mut result = summarise(problem, options, best.run, best.report, agreed, seconds)?;
     result.starts = count;
     result.best_start = best_start;
@@ -253,24 +255,21 @@ fn solve_from(
         Transcription::Multiple => {
             let model = MultipleShooting::new(problem.clone())?;
             let x0 = model.pack(nodes)?;
-            let nlp = ModelNlp::exact(model.with_start(x0)?).map_err(failed)?;
-            solve_nlp(&nlp, options, out, |x| {
-                nlp.model().unpack(x).map_err(failed)
-            })
+            let nlp = ModelNlp::exact(model.with_start(x0)?)?;
+            solve_nlp(&nlp, options, out, |x| Ok(nlp.model().unpack(x)?))
         }
         Transcription::Single => {
             let model = SingleShooting::new(problem.clone())?;
             let model = model.with_start(SingleShooting::from_nodes(nodes).to_vec())?;
-            let nlp = CondensedSingleShooting::new(model).map_err(failed)?;
+            let nlp = CondensedSingleShooting::new(model)?;
             solve_nlp(&nlp, options, out, |x| {
-                single_to_nodes(nlp.model(), x).map_err(failed)
+                single_to_nodes(nlp.model(), x).map_err(|source| GaitError::Evaluation {
+                    what: "the single-shooting trajectory",
+                    source,
+                })
             })
         }
     }
-}
-
-fn failed(e: impl std::fmt::Display) -> GaitError {
-    GaitError(e.to_string())
 }
 
 /// Solves one transcription from its start and maps the solution back to node form.
@@ -280,7 +279,7 @@ fn solve_nlp(
     out: &mut dyn Write,
     to_nodes: impl Fn(&[f64]) -> Result<NodeTrajectory<f64>, GaitError>,
 ) -> Result<(Run, SolveReport), GaitError> {
-    let (sol, report) = solve_with_output(nlp, &options.settings, out).map_err(failed)?;
+    let (sol, report) = solve_with_output(nlp, &options.settings, out)?;
     let run = Run {
         cost: sol.objective,
         nodes: to_nodes(&sol.x)?,
@@ -322,7 +321,10 @@ fn summarise(
     seconds: f64,
 ) -> Result<GaitResult, GaitError> {
     let peak_torque =
-        peak_torques(problem, &run.nodes).map_err(|e| GaitError(format!("peak torque: {e}")))?;
+        peak_torques(problem, &run.nodes).map_err(|source| GaitError::Evaluation {
+            what: "peak torque",
+            source,
+        })?;
     Ok(GaitResult {
         leg: problem.leg_kind().name().into(),
         ratio: problem.biped.leg.ratio(),

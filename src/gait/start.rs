@@ -1,7 +1,7 @@
 //! Inverted-pendulum-like initial guesses for multi-start.
 
-use super::multiple_shooting::NodeTrajectory;
 use super::problem::GaitProblem;
+use super::trajectory::NodeTrajectory;
 
 /// Mid-stance dips of the guesses, in leg lengths: guess k uses `DIPS[k % 4]` (and the force
 /// level `FORCES[k / 4 % 3]`), so the first four guesses differ in how much the leg shortens.

@@ -5,13 +5,9 @@
 //! KKT-error globalization falls back to fixed (monotone) mode when the optimality error stops
 //! decreasing, and returns to free mode once the monotone phase has made progress.
 
-use super::convergence::Errors;
 use super::iterate::Iterate;
 use super::problem::Problem;
-use super::settings::Settings;
-use super::solver::Solver;
-use super::status::Status;
-use crate::nlp::Nlp;
+use crate::solve::{MuStrategy, Settings};
 use std::collections::VecDeque;
 
 /// State of the adaptive strategy.
@@ -28,10 +24,10 @@ pub(crate) struct AdaptiveMu {
 
 impl AdaptiveMu {
     /// The strategy the settings ask for (`None` for monotone), at the start point `it`.
-    pub fn from_settings<N: Nlp>(s: &Settings, p: &Problem<'_, N>, it: &Iterate) -> Option<Self> {
+    pub fn from_settings(s: &Settings, p: &Problem<'_>, it: &Iterate) -> Option<Self> {
         let mu_max = average_complementarity(p, it)
             .map_or(s.mu_max, |avg| (s.mu_max_fact * avg).min(s.mu_max));
-        (s.mu_strategy == "adaptive").then(|| Self {
+        (s.mu_strategy == MuStrategy::Adaptive).then(|| Self {
             free: true,
             references: VecDeque::new(),
             fixed_entry_error: f64::INFINITY,
@@ -58,7 +54,7 @@ impl AdaptiveMu {
 }
 
 /// Mean complementarity (w − w_L)ᵀz_L + (w_U − w)ᵀz_U over the finite bounds (`None` if none).
-pub(crate) fn average_complementarity<N: Nlp>(p: &Problem<'_, N>, it: &Iterate) -> Option<f64> {
+pub(crate) fn average_complementarity(p: &Problem<'_>, it: &Iterate) -> Option<f64> {
     let count = p.has_lower.len() + p.has_upper.len();
     let lower = p
         .has_lower
@@ -71,97 +67,160 @@ pub(crate) fn average_complementarity<N: Nlp>(p: &Problem<'_, N>, it: &Iterate) 
     (count > 0).then(|| lower.chain(upper).sum::<f64>() / count as f64)
 }
 
-impl<N: Nlp> Solver<'_, N> {
-    /// Sets μ for this iteration and returns the factorised KKT diagonal Σ, ready for the
-    /// Newton step.
-    pub(crate) fn update_barrier_and_factor(&mut self, e0: &Errors) -> Result<Vec<f64>, Status> {
-        let Some(mut adaptive) = self.adaptive.take() else {
-            self.update_monotone();
-            return self.factor_kkt();
-        };
-        let result = self.update_adaptive(&mut adaptive, e0);
-        self.adaptive = Some(adaptive);
-        result
+/// The barrier parameter μ, the fraction-to-the-boundary parameter τ = max(τ_min, 1 − μ), and
+/// the state of the update strategy.
+#[derive(Debug, Clone)]
+pub(crate) struct Barrier {
+    pub mu: f64,
+    pub tau: f64,
+    adaptive: Option<AdaptiveMu>,
+    /// The last step could not change the iterate: decrease μ at the next update.
+    force_decrease: bool,
+}
+
+/// What an update did: whether μ changed (so φ_μ did and the filter must be reset), and
+/// whether μ is still to be set by [`Barrier::set_probed`] once the KKT matrix is factorised.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Update {
+    pub changed: bool,
+    pub probe: bool,
+}
+
+impl Barrier {
+    /// μ₀ with the strategy the settings ask for (`adaptive` from its state at the start point).
+    pub fn new(mu: f64, adaptive: Option<AdaptiveMu>, s: &Settings) -> Self {
+        Self {
+            mu,
+            tau: s.tau_min.max(1.0 - mu),
+            adaptive,
+            force_decrease: false,
+        }
     }
 
-    fn update_adaptive(&mut self, a: &mut AdaptiveMu, e0: &Errors) -> Result<Vec<f64>, Status> {
-        let s = self.s;
-        let error = e0.overall();
+    /// Makes the next update decrease μ (the line search found a step too small to change
+    /// the iterate).
+    pub fn force_decrease(&mut self) {
+        self.force_decrease = true;
+    }
+
+    /// The update before the KKT factorisation, from the iterate's NLP error `error` (E₀), its
+    /// barrier error `barrier_error(μ)` (E_μ) and its average complementarity.
+    pub fn update(
+        &mut self,
+        error: f64,
+        barrier_error: &dyn Fn(f64) -> f64,
+        average_complementarity: Option<f64>,
+        s: &Settings,
+    ) -> Update {
+        let Some(mut a) = self.adaptive.take() else {
+            let changed = self.update_monotone(barrier_error, s);
+            return Update {
+                changed,
+                probe: false,
+            };
+        };
+        let update = self.update_adaptive(&mut a, error, barrier_error, average_complementarity, s);
+        self.adaptive = Some(a);
+        update
+    }
+
+    /// The adaptive strategy: leaves free mode when the KKT error stops decreasing (μ from the
+    /// average complementarity), runs the monotone rule in fixed mode and returns to free mode
+    /// once it made progress; in free mode μ comes from probing.
+    fn update_adaptive(
+        &mut self,
+        a: &mut AdaptiveMu,
+        error: f64,
+        barrier_error: &dyn Fn(f64) -> f64,
+        average_complementarity: Option<f64>,
+        s: &Settings,
+    ) -> Update {
+        let mut changed = false;
         if a.free && !a.sufficient_progress(error, s) {
             a.free = false;
             a.fixed_entry_error = error;
-            let avg = average_complementarity(&self.p, &self.it).unwrap_or(self.mu);
-            self.set_mu(s.adaptive_mu_monotone_init_factor * avg, a);
+            let avg = average_complementarity.unwrap_or(self.mu);
+            self.set(s.adaptive_mu_monotone_init_factor * avg, a.mu_max, s);
+            changed = true;
         }
         if !a.free {
             let before = self.mu;
-            self.update_monotone();
+            changed |= self.update_monotone(barrier_error, s);
             let decreased = self.mu < before;
-            if decreased && error <= s.adaptive_mu_kkterror_red_fact * a.fixed_entry_error {
-                a.free = true;
-                a.references.clear();
-                a.references.push_back(error);
-            } else {
-                return self.factor_kkt();
+            if !(decreased && error <= s.adaptive_mu_kkterror_red_fact * a.fixed_entry_error) {
+                return Update {
+                    changed,
+                    probe: false,
+                };
             }
+            a.free = true;
+            a.references.clear();
+            a.references.push_back(error);
         }
-        let sigma = self.factor_kkt()?;
-        let mu = self.probe(&sigma)?;
-        self.set_mu(mu, a);
-        Ok(sigma)
+        Update {
+            changed,
+            probe: true,
+        }
     }
 
-    /// μ within [mu_min, mu_max], τ to match, and a fresh filter (φ_μ changed).
-    fn set_mu(&mut self, mu: f64, a: &AdaptiveMu) {
-        let s = self.s;
-        self.mu = mu.min(a.mu_max).max(s.mu_min);
+    /// Free mode: μ = σ μ_avg from Mehrotra's probing (see [`probing_mu`]).
+    pub fn set_probed(&mut self, mu: f64, s: &Settings) {
+        let mu_max = self.adaptive.as_ref().map_or(s.mu_max, |a| a.mu_max);
+        self.set(mu, mu_max, s);
+    }
+
+    /// μ within [mu_min, mu_max] and τ to match.
+    fn set(&mut self, mu: f64, mu_max: f64, s: &Settings) {
+        self.mu = mu.min(mu_max).max(s.mu_min);
         self.tau = s.tau_min.max(1.0 - self.mu);
-        self.filter.clear();
-    }
-
-    /// Mehrotra's probing: the affine-scaling step (μ = 0) on the factorised system, the
-    /// complementarity μ_aff after the largest steps to the boundary, and σ = (μ_aff/μ_avg)³.
-    fn probe(&mut self, sigma: &[f64]) -> Result<f64, Status> {
-        let s = self.s;
-        let Some(avg) = average_complementarity(&self.p, &self.it) else {
-            return Ok(s.mu_min);
-        };
-        let affine = self.newton_step(sigma, 0.0)?;
-        let nw = self.p.nw();
-        let (mut dzl, mut dzu) = (vec![0.0; nw], vec![0.0; nw]);
-        self.p
-            .bound_multiplier_steps(&self.it, &affine.dw, 0.0, &mut dzl, &mut dzu);
-        let alpha_p = self.p.max_primal_step(&self.it.w, &affine.dw, 1.0);
-        let alpha_d = self.p.max_dual_step(&self.it, &dzl, &dzu, 1.0);
-        let mut moved = self.it.clone();
-        for i in 0..nw {
-            moved.w[i] += alpha_p * affine.dw[i];
-            moved.zl[i] += alpha_d * dzl[i];
-            moved.zu[i] += alpha_d * dzu[i];
-        }
-        let mu_aff = average_complementarity(&self.p, &moved).unwrap_or(0.0);
-        let ratio = (mu_aff / avg).max(0.0);
-        let sigma_probe = ratio.powi(3).clamp(s.sigma_min, s.sigma_max);
-        Ok(sigma_probe * avg)
     }
 
     /// Monotone (Fiacco–McCormick) update, eq. (7): while the barrier problem is solved to
-    /// κ_ε μ, decrease μ, reset the filter and update τ.
-    pub(crate) fn update_monotone(&mut self) {
-        let s = self.s;
+    /// κ_ε μ (or a decrease is forced), decrease μ and update τ. Returns whether μ changed.
+    fn update_monotone(&mut self, barrier_error: &dyn Fn(f64) -> f64, s: &Settings) -> bool {
         let floor = s.mu_min.max(s.tol / 10.0);
+        let mut changed = false;
         loop {
-            let solved = self.errors(self.mu).overall() <= s.barrier_tol_factor * self.mu;
-            if !(solved || self.force_mu_decrease) || self.mu <= floor {
+            let solved = barrier_error(self.mu) <= s.barrier_tol_factor * self.mu;
+            if !(solved || self.force_decrease) || self.mu <= floor {
                 break;
             }
-            self.force_mu_decrease = false;
+            self.force_decrease = false;
             let next = (s.mu_linear_decrease_factor * self.mu)
                 .min(self.mu.powf(s.mu_superlinear_decrease_power));
             self.mu = next.max(floor);
             self.tau = s.tau_min.max(1.0 - self.mu);
-            self.filter.clear();
+            changed = true;
         }
-        self.force_mu_decrease = false;
+        self.force_decrease = false;
+        changed
     }
+}
+
+/// Mehrotra's probing: from the affine-scaling step (μ = 0) `affine` = (Δw, Δz_L, Δz_U), the
+/// complementarity μ_aff after the largest steps to the boundary, σ = (μ_aff/μ_avg)³ within
+/// [sigma_min, sigma_max], and μ = σ μ_avg (mu_min without bounds).
+pub(crate) fn probing_mu(
+    p: &Problem<'_>,
+    it: &Iterate,
+    dw: &[f64],
+    dzl: &[f64],
+    dzu: &[f64],
+    s: &Settings,
+) -> f64 {
+    let Some(avg) = average_complementarity(p, it) else {
+        return s.mu_min;
+    };
+    let alpha_p = p.max_primal_step(&it.w, dw, 1.0);
+    let alpha_d = p.max_dual_step(it, dzl, dzu, 1.0);
+    let mut moved = it.clone();
+    for i in 0..p.nw() {
+        moved.w[i] += alpha_p * dw[i];
+        moved.zl[i] += alpha_d * dzl[i];
+        moved.zu[i] += alpha_d * dzu[i];
+    }
+    let mu_aff = average_complementarity(p, &moved).unwrap_or(0.0);
+    let ratio = (mu_aff / avg).max(0.0);
+    let sigma_probe = ratio.powi(3).clamp(s.sigma_min, s.sigma_max);
+    sigma_probe * avg
 }

@@ -4,8 +4,7 @@
 use super::iterate::Iterate;
 use super::kkt::Kkt;
 use super::problem::{EvalFailure, Problem};
-use super::settings::Settings;
-use crate::nlp::Nlp;
+use crate::solve::Settings;
 
 /// `v` moved into [l, u] by the absolute push κ₁ max(1, |bound|) and the relative push κ₂ (u − l).
 pub(crate) fn push_into(v: f64, l: f64, u: f64, k1: f64, k2: f64) -> f64 {
@@ -37,7 +36,7 @@ pub(crate) fn push_into(v: f64, l: f64, u: f64, k1: f64, k2: f64) -> f64 {
 }
 
 /// x pushed into its (relaxed) bounds by `push_into` with the pushes κ₁, κ₂.
-pub(crate) fn pushed_start<N: Nlp>(p: &Problem<'_, N>, x: &[f64], k1: f64, k2: f64) -> Vec<f64> {
+pub(crate) fn pushed_start(p: &Problem<'_>, x: &[f64], k1: f64, k2: f64) -> Vec<f64> {
     x.iter()
         .enumerate()
         .map(|(i, &xi)| push_into(xi, p.lower[i], p.upper[i], k1, k2))
@@ -45,10 +44,7 @@ pub(crate) fn pushed_start<N: Nlp>(p: &Problem<'_, N>, x: &[f64], k1: f64, k2: f
 }
 
 /// The starting primal point w₀ = (x₀, s₀) and bound multipliers.
-pub(crate) fn starting_point<N: Nlp>(
-    p: &Problem<'_, N>,
-    s: &Settings,
-) -> Result<Iterate, EvalFailure> {
+pub(crate) fn starting_point(p: &Problem<'_>, s: &Settings) -> Result<Iterate, EvalFailure> {
     let mut w = pushed_start(p, &p.nlp.info().start, s.bound_push, s.bound_frac);
     w.resize(p.nw(), 0.0);
     if !p.slack_rows.is_empty() {
@@ -83,8 +79,8 @@ pub(crate) fn starting_point<N: Nlp>(
 
 /// Least-squares multipliers: solve [[I, Jᵀ], [J, 0]] [d; y] = [−(∇f − z_L + z_U); 0] and
 /// keep y unless ‖y‖∞ > constr_mult_init_max (then y = 0).
-pub(crate) fn least_squares_multipliers<N: Nlp>(
-    p: &Problem<'_, N>,
+pub(crate) fn least_squares_multipliers(
+    p: &Problem<'_>,
     kkt: &mut Kkt,
     it: &Iterate,
     grad: &[f64],

@@ -1,7 +1,6 @@
 //! The primal-dual iterate and the barrier quantities computed from it.
 
 use super::problem::Problem;
-use crate::nlp::Nlp;
 
 /// Primal w = (x, s), constraint multipliers y, bound multipliers z_L, z_U (zero where the
 /// bound is infinite).
@@ -27,7 +26,7 @@ pub(crate) fn theta(h: &[f64]) -> f64 {
     h.iter().map(|v| v.abs()).sum()
 }
 
-impl<N: Nlp> Problem<'_, N> {
+impl Problem<'_> {
     /// Barrier objective φ_μ(w) = f − μ Σ ln(w − w_L) − μ Σ ln(w_U − w), plus IPOPT's damping
     /// κ_d μ (w − w_L) for variables bounded on one side only. +∞ outside the bounds.
     pub fn barrier_objective(&self, w: &[f64], f: f64, mu: f64, kappa_d: f64) -> f64 {

@@ -11,11 +11,10 @@
 
 use super::lbfgs::{LowRank, Woodbury};
 use super::problem::Problem;
-use super::settings::Settings;
 use crate::linsol::{
     Inertia, LinearSolverChoice, LinsolError, SymmetricPattern, SymmetricSolver, solve_refined,
 };
-use crate::nlp::Nlp;
+use crate::solve::{KktStats, Settings};
 
 /// Why no search direction could be computed.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -36,19 +35,6 @@ pub(crate) enum SolveQuality {
     /// The relative residual exceeds `residual_ratio_singular`: the matrix is numerically
     /// singular and needs a larger perturbation.
     Singular,
-}
-
-/// Counters of the linear algebra.
-#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
-pub struct KktStats {
-    /// Numeric factorisations.
-    pub factorizations: usize,
-    /// Factorisations with a perturbation δ_w > 0 (inertia corrections).
-    pub inertia_corrections: usize,
-    /// Solves (each with its refinement).
-    pub solves: usize,
-    /// Iterative-refinement steps in all solves.
-    pub refinement_steps: usize,
 }
 
 /// The KKT matrix, its solver and the perturbation memory of Algorithm IC.
@@ -76,10 +62,7 @@ pub(crate) struct Kkt {
 
 impl Kkt {
     /// The pattern of the KKT matrix for `problem`, analysed once.
-    pub fn new<N: Nlp>(
-        problem: &Problem<'_, N>,
-        choice: LinearSolverChoice,
-    ) -> Result<Self, LinsolError> {
+    pub fn new(problem: &Problem<'_>, choice: LinearSolverChoice) -> Result<Self, LinsolError> {
         let (nw, m) = (problem.nw(), problem.m);
         let mut rows: Vec<usize> = (0..nw + m).collect();
         let mut cols = rows.clone();
@@ -224,6 +207,18 @@ impl Kkt {
         self.stats.solves += other.stats.solves;
         self.stats.refinement_steps += other.stats.refinement_steps;
         self.seconds += other.seconds;
+    }
+
+    /// The state of a system just analysed: no perturbation memory, δ_w floor, counts or time
+    /// (the pattern's symbolic analysis is kept, for the restoration phase's next entry).
+    pub fn reset(&mut self) {
+        self.delta_w_last = 0.0;
+        self.delta_w_floor = 0.0;
+        self.delta_w = 0.0;
+        self.delta_c = 0.0;
+        self.stats = KktStats::default();
+        self.seconds = 0.0;
+        self.low_rank = None;
     }
 
     /// Forgets the last δ_w (after the initial least-squares solve).

@@ -1,10 +1,13 @@
 //! The backtracking filter line search with second-order corrections (Wächter & Biegler 2006,
-//! Sec. 2.3–2.4 and Algorithm A, steps ).
+//! Sec. 2.3–2.4 and Algorithm A, steps ). It owns the filter and its bounds
+//! θ_max, θ_min; it finds the step and the trial point, and the solver takes the step.
 
-use super::iterate::{Evaluated, theta};
+use super::barrier::Barrier;
+use super::filter::Filter;
+use super::iterate::{Evaluated, Iterate, theta};
+use super::kkt::Kkt;
 use super::problem::Problem;
-use super::solver::{Solver, StepInfo};
-use crate::nlp::Nlp;
+use crate::solve::Settings;
 
 /// The Newton direction of one iteration.
 pub(crate) struct Direction {
@@ -14,11 +17,38 @@ pub(crate) struct Direction {
     pub barrier_rhs: Vec<f64>,
 }
 
+/// A trial point: w, its values and its (θ, φ).
+pub(crate) struct Trial {
+    pub w: Vec<f64>,
+    pub f: f64,
+    pub h: Vec<f64>,
+    theta: f64,
+    phi: f64,
+}
+
+/// The step the line search accepted.
+pub(crate) struct Accepted {
+    pub trial: Trial,
+    /// The second-order correction (Δw, Δy) taken instead of the Newton direction, if any.
+    pub correction: Option<(Vec<f64>, Vec<f64>)>,
+    /// The primal step size (and that of Δy).
+    pub alpha: f64,
+    /// IPOPT's tag: f or h (F, H after a correction), t for a tiny step.
+    pub tag: char,
+    /// Backtracking trials before the accepted one.
+    pub backtracks: usize,
+    /// The direction was too small to change the iterate.
+    pub tiny: bool,
+}
+
 /// How the line search ended.
-pub(crate) enum StepOutcome {
-    Accepted,
-    NeedsRestoration,
-    EvaluationFailed,
+pub(crate) enum Search {
+    Accepted(Accepted),
+    /// α fell below α_min: the restoration phase must find a point the filter accepts.
+    NeedsRestoration {
+        /// The direction was too small to change the iterate.
+        tiny: bool,
+    },
 }
 
 /// The current point's filter quantities.
@@ -29,39 +59,69 @@ struct Reference {
     slope: f64,
 }
 
-/// A trial point: w, its values and its (θ, φ).
-struct Trial {
-    w: Vec<f64>,
-    ev_f: f64,
-    h: Vec<f64>,
-    theta: f64,
-    phi: f64,
+/// What a search reads: the problem, the settings, μ and τ, the iterate and its values.
+pub(crate) struct At<'x, 'a> {
+    pub p: &'x Problem<'a>,
+    pub s: &'x Settings,
+    pub barrier: &'x Barrier,
+    pub it: &'x Iterate,
+    pub ev: &'x Evaluated,
 }
 
-impl<N: Nlp> Problem<'_, N> {
-    fn trial(&self, w: Vec<f64>, mu: f64, kappa_d: f64) -> Option<Trial> {
-        let f = self.objective(&w).ok()?;
-        let mut h = vec![0.0; self.m];
-        self.residual(&w, &mut h).ok()?;
-        let phi = self.barrier_objective(&w, f, mu, kappa_d);
+impl At<'_, '_> {
+    fn trial(&self, w: Vec<f64>) -> Option<Trial> {
+        let f = self.p.objective(&w).ok()?;
+        let mut h = vec![0.0; self.p.m];
+        self.p.residual(&w, &mut h).ok()?;
+        let phi = self
+            .p
+            .barrier_objective(&w, f, self.barrier.mu, self.s.kappa_d);
         Some(Trial {
             theta: theta(&h),
             phi,
             w,
-            ev_f: f,
+            f,
             h,
         })
     }
+
+    fn step(&self, d: &[f64], alpha: f64) -> Vec<f64> {
+        self.it
+            .w
+            .iter()
+            .zip(d)
+            .map(|(a, b)| a + alpha * b)
+            .collect()
+    }
+
+    /// max_i |Δw_i| / (1 + |w_i|) below 10 ε: the step cannot change the iterate.
+    fn is_tiny(&self, dw: &[f64]) -> bool {
+        dw.iter()
+            .zip(&self.it.w)
+            .all(|(d, w)| d.abs() <= 10.0 * f64::EPSILON * (1.0 + w.abs()))
+    }
 }
 
-fn step(w: &[f64], d: &[f64], alpha: f64) -> Vec<f64> {
-    w.iter().zip(d).map(|(a, b)| a + alpha * b).collect()
+/// The filter and the infeasibility bounds of the line search.
+#[derive(Debug, Clone)]
+pub(crate) struct LineSearch {
+    pub filter: Filter,
+    theta_max: f64,
+    theta_min: f64,
 }
 
-impl<N: Nlp> Solver<'_, N> {
+impl LineSearch {
+    /// An empty filter with θ_max, θ_min from the infeasibility θ₀ of the start point.
+    pub fn new(theta0: f64, s: &Settings) -> Self {
+        Self {
+            filter: Filter::default(),
+            theta_max: s.theta_max_fact * theta0.max(1.0),
+            theta_min: s.theta_min_fact * theta0.max(1.0),
+        }
+    }
+
     /// α_min of eq. (23): below it the line search gives up and asks for restoration.
-    fn alpha_min(&self, r: &Reference) -> f64 {
-        let s = self.s;
+    fn alpha_min(&self, r: &Reference, s: &Settings) -> f64 {
         let bound = if r.slope < 0.0 {
             let base = s.gamma_theta.min(-s.gamma_phi * r.theta / r.slope);
             if r.theta <= self.theta_min {
@@ -76,8 +136,7 @@ impl<N: Nlp> Solver<'_, N> {
     }
 
     /// Is the trial acceptable (eqs. (18)–(21))? Returns whether it is an f-type step.
-    fn acceptable(&self, r: &Reference, t: &Trial, alpha: f64) -> Option<bool> {
-        let s = self.s;
+    fn acceptable(&self, r: &Reference, t: &Trial, alpha: f64, s: &Settings) -> Option<bool> {
         if t.theta.is_nan()
             || t.theta > self.theta_max
             || !t.phi.is_finite()
@@ -95,70 +154,78 @@ impl<N: Nlp> Solver<'_, N> {
         decrease.then_some(false)
     }
 
-    /// Backtracks from the fraction-to-the-boundary step, trying second-order corrections
-    /// after the first rejected trial, and accepts the first acceptable point.
-    pub(crate) fn line_search(&mut self, d: &Direction) -> StepOutcome {
-        let (mu, kd, tau) = (self.mu, self.s.kappa_d, self.tau);
-        let phi = self.p.barrier_objective(&self.it.w, self.ev.f, mu, kd);
-        let mut grad_phi = vec![0.0; self.p.nw()];
-        self.p
-            .barrier_gradient(&self.it.w, &self.ev.grad, mu, kd, &mut grad_phi);
+    /// Backtracks from the fraction-to-the-boundary step along `d`, trying second-order
+    /// corrections (on the factorised `kkt`) after the first rejected trial, and accepts the
+    /// first acceptable point; augments the filter for an h-type step.
+    pub fn search(&mut self, at: &At<'_, '_>, d: &Direction, kkt: &mut Kkt) -> Search {
+        let (p, s, mu, tau) = (at.p, at.s, at.barrier.mu, at.barrier.tau);
+        let phi = p.barrier_objective(&at.it.w, at.ev.f, mu, s.kappa_d);
+        let mut grad_phi = vec![0.0; p.nw()];
+        p.barrier_gradient(&at.it.w, &at.ev.grad, mu, s.kappa_d, &mut grad_phi);
         let slope: f64 = grad_phi.iter().zip(&d.dw).map(|(g, v)| g * v).sum();
         let r = Reference {
-            theta: theta(&self.ev.h),
+            theta: theta(&at.ev.h),
             phi,
             slope,
         };
-        let alpha_max = self.p.max_primal_step(&self.it.w, &d.dw, tau);
-        if self.is_tiny(&d.dw) {
-            self.force_mu_decrease = true;
-            if let Some(t) = self.p.trial(step(&self.it.w, &d.dw, alpha_max), mu, kd) {
-                return self.accept(t, &d.dw, &d.dy, alpha_max, 't', 0);
-            }
+        let alpha_max = p.max_primal_step(&at.it.w, &d.dw, tau);
+        let tiny = at.is_tiny(&d.dw);
+        if tiny && let Some(trial) = at.trial(at.step(&d.dw, alpha_max)) {
+            return Search::Accepted(Accepted {
+                trial,
+                correction: None,
+                alpha: alpha_max,
+                tag: 't',
+                backtracks: 0,
+                tiny,
+            });
         }
         let mut alpha = alpha_max;
-        let mut trials = 0;
+        let mut backtracks = 0;
         loop {
-            if alpha < self.alpha_min(&r) {
-                return StepOutcome::NeedsRestoration;
+            if alpha < self.alpha_min(&r, s) {
+                return Search::NeedsRestoration { tiny };
             }
-            let Some(t) = self.p.trial(step(&self.it.w, &d.dw, alpha), mu, kd) else {
+            let Some(trial) = at.trial(at.step(&d.dw, alpha)) else {
                 alpha *= 0.5;
-                trials += 1;
+                backtracks += 1;
                 continue;
             };
-            if let Some(f_type) = self.acceptable(&r, &t, alpha) {
-                self.augment_filter(&r, f_type);
-                return self.accept(
-                    t,
-                    &d.dw,
-                    &d.dy,
+            if let Some(f_type) = self.acceptable(&r, &trial, alpha, s) {
+                self.augment(&r, f_type, s);
+                return Search::Accepted(Accepted {
+                    trial,
+                    correction: None,
                     alpha,
-                    if f_type { 'f' } else { 'h' },
-                    trials,
-                );
+                    tag: if f_type { 'f' } else { 'h' },
+                    backtracks,
+                    tiny,
+                });
             }
-            if trials == 0
-                && t.theta >= r.theta
-                && let Some(outcome) = self.second_order_correction(d, &r, &t, alpha)
+            if backtracks == 0
+                && trial.theta >= r.theta
+                && let Some(accepted) = self.second_order_correction(at, d, &r, &trial, alpha, kkt)
             {
-                return outcome;
+                return Search::Accepted(Accepted { tiny, ..accepted });
             }
             alpha *= 0.5;
-            trials += 1;
+            backtracks += 1;
         }
     }
 
     /// Up to `max_soc` corrections c_soc ← α c_soc + h(w_soc) (Sec. 2.4).
     fn second_order_correction(
         &mut self,
+        at: &At<'_, '_>,
         d: &Direction,
         r: &Reference,
         first: &Trial,
         alpha: f64,
-    ) -> Option<StepOutcome> {
-        let (nw, mu, kd, tau) = (self.p.nw(), self.mu, self.s.kappa_d, self.tau);
-        let mut c_soc: Vec<f64> = self
+        kkt: &mut Kkt,
+    ) -> Option<Accepted> {
+        let (p, s) = (at.p, at.s);
+        let nw = p.nw();
+        let mut c_soc: Vec<f64> = at
             .ev
             .h
             .iter()
@@ -166,122 +233,46 @@ impl<N: Nlp> Solver<'_, N> {
             .map(|(h, ht)| alpha * h + ht)
             .collect();
         let mut theta_old = r.theta;
-        for _ in 0..self.s.max_soc {
+        for _ in 0..s.max_soc {
             let mut rhs: Vec<f64> = d
                 .barrier_rhs
                 .iter()
                 .copied()
                 .chain(c_soc.iter().map(|c| -c))
                 .collect();
-            self.kkt.solve(&mut rhs, self.s).ok()?;
+            kkt.solve(&mut rhs, s).ok()?;
             let dy = rhs.split_off(nw);
-            let alpha_soc = self.p.max_primal_step(&self.it.w, &rhs, tau);
-            let t = self.p.trial(step(&self.it.w, &rhs, alpha_soc), mu, kd)?;
-            if let Some(f_type) = self.acceptable(r, &t, alpha) {
-                self.augment_filter(r, f_type);
-                return Some(self.accept(
-                    t,
-                    &rhs,
-                    &dy,
-                    alpha_soc,
-                    if f_type { 'F' } else { 'H' },
-                    0,
-                ));
+            let alpha_soc = p.max_primal_step(&at.it.w, &rhs, at.barrier.tau);
+            let trial = at.trial(at.step(&rhs, alpha_soc))?;
+            if let Some(f_type) = self.acceptable(r, &trial, alpha, s) {
+                self.augment(r, f_type, s);
+                return Some(Accepted {
+                    trial,
+                    correction: Some((rhs, dy)),
+                    alpha: alpha_soc,
+                    tag: if f_type { 'F' } else { 'H' },
+                    backtracks: 0,
+                    tiny: false,
+                });
             }
-            if t.theta > self.s.kappa_soc * theta_old {
+            if trial.theta > s.kappa_soc * theta_old {
                 return None;
             }
-            theta_old = t.theta;
-            for (c, h) in c_soc.iter_mut().zip(&t.h) {
+            theta_old = trial.theta;
+            for (c, h) in c_soc.iter_mut().zip(&trial.h) {
                 *c = alpha_soc * *c + h;
             }
         }
         None
     }
 
-    fn augment_filter(&mut self, r: &Reference, f_type: bool) {
+    /// Adds the corner of an h-type step to the filter (eq. (22)).
+    fn augment(&mut self, r: &Reference, f_type: bool, s: &Settings) {
         if !f_type {
-            let s = self.s;
             self.filter.add(
                 (1.0 - s.gamma_theta) * r.theta,
                 r.phi - s.gamma_phi * r.theta,
             );
         }
-    }
-
-    /// Stores the L-BFGS pair s = x₊ − x, y = ∇ₓL(x₊, λ₊) − ∇ₓL(x, λ₊), if L-BFGS is on.
-    fn update_quasi_newton(&mut self, old_w: &[f64], new: &Evaluated) {
-        let Some(lbfgs) = self.lbfgs.as_mut() else {
-            return;
-        };
-        let (n, nw) = (self.p.n, self.p.nw());
-        let (mut jty_old, mut jty_new) = (vec![0.0; nw], vec![0.0; nw]);
-        self.p
-            .jacobian_transpose_times(&self.ev.jac, &self.it.y, &mut jty_old);
-        self.p
-            .jacobian_transpose_times(&new.jac, &self.it.y, &mut jty_new);
-        let s = (0..n).map(|i| self.it.w[i] - old_w[i]).collect();
-        let y = (0..n)
-            .map(|i| (new.grad[i] + jty_new[i]) - (self.ev.grad[i] + jty_old[i]))
-            .collect();
-        lbfgs.update(s, y);
-    }
-
-    /// max_i |Δw_i| / (1 + |w_i|) below 10 ε: the step cannot change the iterate.
-    fn is_tiny(&self, dw: &[f64]) -> bool {
-        dw.iter()
-            .zip(&self.it.w)
-            .all(|(d, w)| d.abs() <= 10.0 * f64::EPSILON * (1.0 + w.abs()))
-    }
-
-    /// Takes the step: w ← trial, y ← y + α Δy, z ← z + α_z Δz with the safeguard; evaluates
-    /// the derivatives at the new point.
-    fn accept(
-        &mut self,
-        t: Trial,
-        dw: &[f64],
-        dy: &[f64],
-        alpha: f64,
-        tag: char,
-        trials: usize,
-    ) -> StepOutcome {
-        let nw = self.p.nw();
-        let (mut dzl, mut dzu) = (vec![0.0; nw], vec![0.0; nw]);
-        self.p
-            .bound_multiplier_steps(&self.it, dw, self.mu, &mut dzl, &mut dzu);
-        let alpha_z = self.p.max_dual_step(&self.it, &dzl, &dzu, self.tau);
-        for i in 0..nw {
-            self.it.zl[i] += alpha_z * dzl[i];
-            self.it.zu[i] += alpha_z * dzu[i];
-        }
-        for (y, d) in self.it.y.iter_mut().zip(dy) {
-            *y += alpha * d;
-        }
-        let step_norm = dw.iter().fold(0.0f64, |a, v| a.max(v.abs())) * alpha;
-        let old_w = std::mem::replace(&mut self.it.w, t.w);
-        self.p
-            .safeguard_bound_multipliers(&mut self.it, self.mu, self.s.kappa_sigma);
-        let mut ev = Evaluated {
-            f: t.ev_f,
-            grad: vec![0.0; nw],
-            h: t.h,
-            jac: vec![0.0; self.ev.jac.len()],
-        };
-        if self.p.gradient(&self.it.w, &mut ev.grad).is_err()
-            || self.p.jacobian(&self.it.w, &mut ev.jac).is_err()
-        {
-            return StepOutcome::EvaluationFailed;
-        }
-        self.update_quasi_newton(&old_w, &ev);
-        self.ev = ev;
-        self.last = StepInfo {
-            alpha_pr: alpha,
-            alpha_du: alpha_z,
-            tag,
-            trials: trials + 1,
-            step_norm,
-            regularization: self.kkt.delta_w,
-        };
-        StepOutcome::Accepted
     }
 }

@@ -1,5 +1,6 @@
 //! The interior-point NLP solver: IPOPT's filter line-search algorithm (Wächter & Biegler
-//! 2006) on a symmetric indefinite KKT solver from [`crate::linsol`].
+//! 2006) on a symmetric indefinite KKT solver from [`crate::linsol`], as the [`Algorithm`]
+//! [`Ipm`] (`algorithm=ipm`, the default) of the framework in [`crate::solve`].
 //!
 //! ```
 //! use stride::ipm::{Settings, Status, solve};
@@ -13,7 +14,6 @@
 //! ```
 
 mod barrier;
-mod callback;
 mod convergence;
 mod filter;
 mod init;
@@ -23,22 +23,38 @@ mod lbfgs;
 mod line_search;
 mod log;
 mod problem;
-mod report;
+mod progress;
 mod restoration;
 mod scaling;
-mod settings;
 mod solver;
-mod status;
 mod warm_start;
 
-pub use callback::{Callback, Flow, PhaseKind, Snapshot};
-pub use convergence::Errors;
-pub use kkt::KktStats;
-pub use problem::EvalCounts;
-pub use report::{IterationRecord, Solution, SolveReport, Timings};
-pub use scaling::Scaling;
-pub(crate) use settings::with_origin;
-pub use settings::{Settings, SettingsError};
-pub use solver::{SolveControl, SolveError, solve, solve_controlled, solve_with_output};
-pub use status::Status;
-pub use warm_start::WarmStart;
+// The framework's types and entry points, where users of the solver have always found them.
+pub use crate::solve::{
+    Callback, Errors, EvalCounts, Flow, HessianApproximation, IterationRecord, KktStats,
+    LinearSolver, MuStrategy, NlpScalingMethod, PhaseKind, Scaling, Settings, SettingsError,
+    Snapshot, Solution, SolveControl, SolveError, SolveReport, Status, Timings, WarmStart, solve,
+    solve_controlled, solve_with_output,
+};
+
+use crate::nlp::Nlp;
+use crate::solve::{Algorithm, Outcome, Session};
+
+/// The interior-point method.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Ipm;
+
+impl Algorithm for Ipm {
+    fn name(&self) -> &'static str {
+        "ipm"
+    }
+
+    fn run(
+        &self,
+        nlp: &dyn Nlp,
+        settings: &Settings,
+        session: &mut Session<'_>,
+    ) -> Result<Outcome, SolveError> {
+        solver::run(nlp, settings, session)
+    }
+}

@@ -2,29 +2,12 @@
 //! rows, bounds w_L ≤ w ≤ w_U (variable bounds relaxed by `bound_relax_factor`), and equality constraints
 //! h(w) = 0 with h_j = g_j(x) − g_L,j on equality rows and h_j = g_j(x) − s_k on inequality
 //! rows (Wächter & Biegler 2006, Sec. 3.1), all scaled by [`Scaling`] (objective and
-//! constraint values, their derivatives and the slack bounds). Evaluations are counted and
-//! checked for NaN/Inf.
+//! constraint values, their derivatives and the slack bounds). Evaluations are checked for
+//! NaN/Inf (the framework counts and times them).
 
-use super::scaling::Scaling;
 use crate::ad::{EvalError, SparsityPattern};
 use crate::nlp::Nlp;
-use serde::Serialize;
-use std::cell::Cell;
-
-/// Numbers of model evaluations in a solve.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
-pub struct EvalCounts {
-    /// Objective values.
-    pub objective: usize,
-    /// Objective gradients.
-    pub gradient: usize,
-    /// Constraint values.
-    pub constraints: usize,
-    /// Constraint Jacobians.
-    pub jacobian: usize,
-    /// Lagrangian Hessians.
-    pub hessian: usize,
-}
+use crate::solve::Scaling;
 
 /// A failed evaluation: which function, and why.
 #[derive(Debug, Clone)]
@@ -52,8 +35,8 @@ fn finite(what: &'static str, values: &[f64]) -> Eval<()> {
 }
 
 /// The interior-point view of an [`Nlp`].
-pub(crate) struct Problem<'a, N> {
-    pub nlp: &'a N,
+pub(crate) struct Problem<'a> {
+    pub nlp: &'a dyn Nlp,
     /// Model variables.
     pub n: usize,
     /// Model constraints (= number of multipliers y).
@@ -72,8 +55,6 @@ pub(crate) struct Problem<'a, N> {
     pub has_upper: Vec<usize>,
     /// The factors d_f, d_c of the scaled problem (identity until [`Problem::set_scaling`]).
     pub scaling: Scaling,
-    counts: Cell<EvalCounts>,
-    seconds: Cell<f64>,
     g: std::cell::RefCell<Vec<f64>>,
 }
 
@@ -85,9 +66,9 @@ fn relax(bound: f64, factor: f64, sign: f64) -> f64 {
     }
 }
 
-impl<'a, N: Nlp> Problem<'a, N> {
+impl<'a> Problem<'a> {
     /// Builds the slack structure and relaxed bounds.
-    pub fn new(nlp: &'a N, relax_factor: f64) -> Self {
+    pub fn new(nlp: &'a dyn Nlp, relax_factor: f64) -> Self {
         let info = nlp.info();
         let (n, m) = (info.n(), info.m());
         let (gl, gu) = (&info.constraint_bounds.lower, &info.constraint_bounds.upper);
@@ -132,8 +113,6 @@ impl<'a, N: Nlp> Problem<'a, N> {
             has_lower,
             has_upper,
             scaling: Scaling::identity(m),
-            counts: Cell::new(EvalCounts::default()),
-            seconds: Cell::new(0.0),
             g: std::cell::RefCell::new(vec![0.0; m]),
         }
     }
@@ -154,36 +133,11 @@ impl<'a, N: Nlp> Problem<'a, N> {
         self.lower.len()
     }
 
-    /// Evaluation counts so far.
-    pub fn counts(&self) -> EvalCounts {
-        self.counts.get()
-    }
-
-    /// Seconds spent in model evaluations so far.
-    pub fn eval_seconds(&self) -> f64 {
-        self.seconds.get()
-    }
-
-    fn count(&self, bump: impl FnOnce(&mut EvalCounts)) {
-        let mut c = self.counts.get();
-        bump(&mut c);
-        self.counts.set(c);
-    }
-
-    /// Runs one model evaluation, adding its time to the evaluation clock.
-    fn timed<T>(&self, eval: impl FnOnce() -> T) -> T {
-        let start = std::time::Instant::now();
-        let result = eval();
-        self.seconds
-            .set(self.seconds.get() + start.elapsed().as_secs_f64());
-        result
-    }
-
     /// d_f f(x).
     pub fn objective(&self, w: &[f64]) -> Eval<f64> {
-        self.count(|c| c.objective += 1);
         let f = self
-            .timed(|| self.nlp.objective(&w[..self.n]))
+            .nlp
+            .objective(&w[..self.n])
             .map_err(|e| EvalFailure::from_error("objective", e))?;
         finite("objective", &[f])?;
         Ok(self.scaling.objective * f)
@@ -191,10 +145,10 @@ impl<'a, N: Nlp> Problem<'a, N> {
 
     /// d_f ∇_w f (zero on the slacks).
     pub fn gradient(&self, w: &[f64], grad: &mut [f64]) -> Eval<()> {
-        self.count(|c| c.gradient += 1);
         grad.fill(0.0);
         let g = &mut grad[..self.n];
-        self.timed(|| self.nlp.gradient(&w[..self.n], g))
+        self.nlp
+            .gradient(&w[..self.n], g)
             .map_err(|e| EvalFailure::from_error("gradient", e))?;
         finite("objective gradient", g)?;
         g.iter_mut().for_each(|v| *v *= self.scaling.objective);
@@ -203,8 +157,8 @@ impl<'a, N: Nlp> Problem<'a, N> {
 
     /// d_c g(x) at w (scaled model constraint values).
     pub fn constraint_values(&self, w: &[f64], g: &mut [f64]) -> Eval<()> {
-        self.count(|c| c.constraints += 1);
-        self.timed(|| self.nlp.constraints(&w[..self.n], g))
+        self.nlp
+            .constraints(&w[..self.n], g)
             .map_err(|e| EvalFailure::from_error("constraints", e))?;
         finite("constraints", g)?;
         for (g, dc) in g.iter_mut().zip(&self.scaling.constraints) {
@@ -234,8 +188,8 @@ impl<'a, N: Nlp> Problem<'a, N> {
 
     /// Scaled model Jacobian values d_c,j ∂g_j/∂x at w.
     pub fn jacobian(&self, w: &[f64], values: &mut [f64]) -> Eval<()> {
-        self.count(|c| c.jacobian += 1);
-        self.timed(|| self.nlp.jacobian(&w[..self.n], values))
+        self.nlp
+            .jacobian(&w[..self.n], values)
             .map_err(|e| EvalFailure::from_error("Jacobian", e))?;
         finite("constraint Jacobian", values)?;
         let rows = &self.jacobian_pattern().rows;
@@ -252,14 +206,14 @@ impl<'a, N: Nlp> Problem<'a, N> {
 
     /// Lower Hessian values of σ d_f f + Σ y_j d_c,j g_j at w.
     pub fn hessian(&self, w: &[f64], sigma: f64, y: &[f64], values: &mut [f64]) -> Eval<()> {
-        self.count(|c| c.hessian += 1);
         let sigma = sigma * self.scaling.objective;
         let y: Vec<f64> = y
             .iter()
             .zip(&self.scaling.constraints)
             .map(|(y, dc)| y * dc)
             .collect();
-        self.timed(|| self.nlp.hessian(&w[..self.n], sigma, &y, values))
+        self.nlp
+            .hessian(&w[..self.n], sigma, &y, values)
             .map_err(|e| EvalFailure::from_error("Hessian", e))?;
         finite("Lagrangian Hessian", values)
     }

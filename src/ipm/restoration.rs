@@ -13,32 +13,83 @@
 //! θ ≤ κ_resto θ_R; if the restoration problem converges first, the point is a local minimiser
 //! of the constraint violation: the problem is locally infeasible.
 
-use super::callback::{Flow, PhaseKind, Snapshot};
-use super::init::least_squares_multipliers;
+use super::filter::Filter;
 use super::iterate::{Iterate, theta};
 use super::problem::{EvalFailure, Problem};
-use super::settings::Settings;
-use super::solver::{Phase, Solver, evaluate};
-use super::status::Status;
-use super::warm_start::WarmStart;
 use crate::ad::{EvalError, EvalResult, SparsityPattern};
 use crate::nlp::{Bounds, Nlp, ProblemInfo};
+use crate::solve::{NlpScalingMethod, Settings, Status, WarmStart};
+use std::cell::RefCell;
 
 /// The restoration problem over v = (w, p, n), built on the original problem's evaluations (so
 /// they are counted and timed there).
-pub(crate) struct RestorationNlp<'p, 'a, N> {
-    p: &'p Problem<'a, N>,
+pub(crate) struct RestorationNlp<'p, 'a> {
+    p: &'p Problem<'a>,
     reference: Vec<f64>,
     /// ζ D_i² for each w_i.
     weights: Vec<f64>,
     rho: f64,
     info: ProblemInfo,
     jacobian: SparsityPattern,
-    hessian: SparsityPattern,
+    hessian: MergedHessian,
+    /// The last w at which h(w) was evaluated, and h(w): the exit test reads the original
+    /// problem's residual at a restoration iterate from here instead of evaluating it again.
+    residual: RefCell<(Vec<f64>, Vec<f64>)>,
 }
 
 fn eval_error(e: EvalFailure) -> EvalError {
     EvalError(format!("{}: {}", e.what, e.reason))
+}
+
+/// The restoration problem's lower Hessian pattern: the model's, with the diagonal of the
+/// proximity term merged in (sorted, no duplicates), and where each part's values go.
+struct MergedHessian {
+    pattern: SparsityPattern,
+    /// For each entry of the model's Hessian, its slot.
+    model_slots: Vec<usize>,
+    /// For each w_i, the slot of (i, i).
+    diagonal_slots: Vec<usize>,
+    /// The model's Hessian values at the last evaluation.
+    model_values: RefCell<Vec<f64>>,
+}
+
+impl MergedHessian {
+    /// The model's pattern `model` (of x, sorted by column then row) with (i, i) for every
+    /// i < nw, as a `dim` × `dim` pattern.
+    fn new(model: &SparsityPattern, nw: usize, dim: usize) -> Self {
+        let nnz = model.nnz();
+        let (mut rows, mut cols) = (Vec::with_capacity(nnz + nw), Vec::with_capacity(nnz + nw));
+        let (mut model_slots, mut diagonal_slots) = (vec![0; nnz], vec![0; nw]);
+        let mut k = 0;
+        for (c, diagonal) in diagonal_slots.iter_mut().enumerate() {
+            let in_column = |k: usize| k < nnz && model.cols[k] == c;
+            if !(in_column(k) && model.rows[k] == c) {
+                *diagonal = rows.len();
+                rows.push(c);
+                cols.push(c);
+            }
+            while in_column(k) {
+                if model.rows[k] == c {
+                    *diagonal = rows.len();
+                }
+                model_slots[k] = rows.len();
+                rows.push(model.rows[k]);
+                cols.push(c);
+                k += 1;
+            }
+        }
+        Self {
+            pattern: SparsityPattern {
+                nrows: dim,
+                ncols: dim,
+                rows,
+                cols,
+            },
+            model_slots,
+            diagonal_slots,
+            model_values: RefCell::new(vec![0.0; nnz]),
+        }
+    }
 }
 
 /// The elastic start of eq. (33): n = r + √(r² + μ c/(2ρ)) with r = (μ − ρ c)/(2ρ), p = c + n,
@@ -49,11 +100,11 @@ fn elastic_start(c: f64, mu: f64, rho: f64) -> (f64, f64) {
     (c + n, n)
 }
 
-impl<'p, 'a, N: Nlp> RestorationNlp<'p, 'a, N> {
+impl<'p, 'a> RestorationNlp<'p, 'a> {
     /// The restoration problem at `it` (with residual `h`) for the restoration phase's starting
     /// barrier parameter μ_R; returns it with its warm start.
-    fn new(
-        p: &'p Problem<'a, N>,
+    pub fn new(
+        p: &'p Problem<'a>,
         it: &Iterate,
         h: &[f64],
         mu_r: f64,
@@ -94,20 +145,16 @@ impl<'p, 'a, N: Nlp> RestorationNlp<'p, 'a, N> {
             variable_names: names,
             constraint_names: model.constraint_names.clone(),
         };
+        // Columns in order: x (the model's), the slacks, p, n; one entry per slack, p and n.
         let mut jacobian = p.jacobian_pattern().clone();
         jacobian.ncols = nw + 2 * m;
         for (k, &j) in p.slack_rows.iter().enumerate() {
             jacobian.rows.push(j);
             jacobian.cols.push(n + k);
         }
-        for j in 0..m {
-            jacobian.rows.extend([j, j]);
-            jacobian.cols.extend([nw + j, nw + m + j]);
-        }
-        let mut hessian = p.hessian_pattern().clone();
-        (hessian.nrows, hessian.ncols) = (nw + 2 * m, nw + 2 * m);
-        hessian.rows.extend(0..nw);
-        hessian.cols.extend(0..nw);
+        jacobian.rows.extend((0..m).chain(0..m));
+        jacobian.cols.extend(nw..nw + 2 * m);
+        let hessian = MergedHessian::new(p.hessian_pattern(), nw, nw + 2 * m);
         let z_of = |z: &[f64]| z.iter().map(|v| v.min(rho)).collect::<Vec<f64>>();
         let mut z_lower = z_of(&it.zl);
         z_lower.extend(elastic_p.iter().chain(&elastic_n).map(|v| mu_r / v));
@@ -128,6 +175,7 @@ impl<'p, 'a, N: Nlp> RestorationNlp<'p, 'a, N> {
             info,
             jacobian,
             hessian,
+            residual: RefCell::default(),
         };
         (resto, warm)
     }
@@ -135,9 +183,20 @@ impl<'p, 'a, N: Nlp> RestorationNlp<'p, 'a, N> {
     fn nw(&self) -> usize {
         self.reference.len()
     }
+
+    /// h(w) of the original problem, from the last constraint evaluation when it was at `w`.
+    fn residual_at(&self, w: &[f64]) -> Option<Vec<f64>> {
+        let cached = self.residual.borrow();
+        if cached.0 == w {
+            return Some(cached.1.clone());
+        }
+        drop(cached);
+        let mut h = vec![0.0; self.p.m];
+        self.p.residual(w, &mut h).ok().map(|_| h)
+    }
 }
 
-impl<N: Nlp> Nlp for RestorationNlp<'_, '_, N> {
+impl Nlp for RestorationNlp<'_, '_> {
     fn info(&self) -> &ProblemInfo {
         &self.info
     }
@@ -162,6 +221,11 @@ impl<N: Nlp> Nlp for RestorationNlp<'_, '_, N> {
     fn constraints(&self, v: &[f64], c: &mut [f64]) -> EvalResult<()> {
         let (nw, m) = (self.nw(), self.p.m);
         self.p.residual(&v[..nw], c).map_err(eval_error)?;
+        let mut cached = self.residual.borrow_mut();
+        cached.0.clear();
+        cached.0.extend_from_slice(&v[..nw]);
+        cached.1.clear();
+        cached.1.extend_from_slice(c);
         for j in 0..m {
             c[j] += v[nw + m + j] - v[nw + j];
         }
@@ -178,216 +242,178 @@ impl<N: Nlp> Nlp for RestorationNlp<'_, '_, N> {
         self.p
             .jacobian(&v[..self.nw()], model)
             .map_err(eval_error)?;
-        let (slacks, elastic) = rest.split_at_mut(self.p.slack_rows.len());
-        slacks.fill(-1.0);
-        for pair in elastic.chunks_exact_mut(2) {
-            pair.copy_from_slice(&[-1.0, 1.0]);
-        }
+        let (slacks_and_p, n) = rest.split_at_mut(rest.len() - self.p.m);
+        slacks_and_p.fill(-1.0);
+        n.fill(1.0);
         Ok(())
     }
 
     fn hessian_pattern(&self) -> &SparsityPattern {
-        &self.hessian
+        &self.hessian.pattern
     }
 
     fn hessian(&self, v: &[f64], sigma: f64, lambda: &[f64], values: &mut [f64]) -> EvalResult<()> {
-        let nnz = self.p.hessian_pattern().nnz();
-        let (model, diagonal) = values.split_at_mut(nnz);
+        let h = &self.hessian;
+        let mut model = h.model_values.borrow_mut();
         self.p
-            .hessian(&v[..self.nw()], 0.0, lambda, model)
+            .hessian(&v[..self.nw()], 0.0, lambda, &mut model)
             .map_err(eval_error)?;
-        for (d, w) in diagonal.iter_mut().zip(&self.weights) {
-            *d = sigma * w;
+        values.fill(0.0);
+        for (&slot, &value) in h.model_slots.iter().zip(model.iter()) {
+            values[slot] = value;
+        }
+        for (&slot, w) in h.diagonal_slots.iter().zip(&self.weights) {
+            values[slot] += sigma * w;
         }
         Ok(())
     }
 }
 
-/// Why the restoration phase stopped before its own convergence.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Exit {
-    /// The original filter accepted an iterate.
-    Accepted,
-    /// The user's callback asked to stop.
-    UserStop,
-}
-
 /// The settings of the inner solve: start at μ_R without pushes (the start is interior), no
 /// second bound relaxation or scaling (the restoration problem is built on the scaled
-/// problem), and the limits that remain.
-fn restoration_settings(
-    s: &Settings,
-    mu_r: f64,
-    iterations_left: usize,
-    seconds_left: f64,
-) -> Settings {
+/// problem). The session's limits count the phase's iterations with the regular ones.
+pub(crate) fn restoration_settings(s: &Settings, mu_r: f64) -> Settings {
     Settings {
         mu_init: mu_r,
         bound_relax_factor: 0.0,
-        nlp_scaling_method: "none".to_string(),
+        nlp_scaling_method: NlpScalingMethod::None,
         obj_scaling_factor: 1.0,
         warm_start_bound_push: f64::MIN_POSITIVE,
         warm_start_bound_frac: f64::MIN_POSITIVE,
         warm_start_slack_bound_push: f64::MIN_POSITIVE,
         warm_start_slack_bound_frac: f64::MIN_POSITIVE,
         warm_start_mult_bound_push: f64::MIN_POSITIVE,
-        max_iter: iterations_left,
-        max_wall_time: seconds_left.max(0.0),
         ..s.clone()
     }
 }
 
-impl<N: Nlp> Solver<'_, N> {
-    /// Runs the restoration phase from the current iterate and returns the next phase.
-    pub(crate) fn restoration_phase(&mut self) -> Phase {
-        let s = self.s;
-        let (nw, n) = (self.p.nw(), self.p.n);
-        let theta_r = theta(&self.ev.h);
-        let phi_r = self
-            .p
-            .barrier_objective(&self.it.w, self.ev.f, self.mu, s.kappa_d);
-        let mu_r = self.ev.h.iter().fold(self.mu, |a, v| a.max(v.abs()));
-        let (resto, warm) = RestorationNlp::new(
-            &self.p,
-            &self.it,
-            &self.ev.h,
-            mu_r,
-            s.resto_penalty_parameter,
-        );
-        let settings = restoration_settings(
-            s,
-            mu_r,
-            s.max_iter.saturating_sub(self.iter),
-            s.max_wall_time - self.started.elapsed().as_secs_f64(),
-        );
-        let mut filter = self.filter.clone();
+/// The restoration phase's exit test (a termination hook of the inner machine): the original
+/// filter, augmented by (θ_R, φ_R), must accept a restoration iterate with θ ≤ κ_resto θ_R.
+pub(crate) struct ExitTest<'r, 'p, 'a> {
+    resto: &'r RestorationNlp<'p, 'a>,
+    filter: Filter,
+    /// The regular phase's μ (φ is the regular phase's barrier objective).
+    mu: f64,
+    kappa_d: f64,
+    /// κ_resto θ_R.
+    required: f64,
+    /// The iteration the phase started at (its start point is not a candidate).
+    first: usize,
+}
+
+/// The original problem at a restoration iterate.
+pub(crate) struct Original {
+    /// w, the original problem's primal part of the iterate.
+    pub nw: usize,
+    /// The scaled objective d_f f(x).
+    pub f: f64,
+    /// h(w).
+    pub h: Vec<f64>,
+}
+
+impl<'r, 'p, 'a> ExitTest<'r, 'p, 'a> {
+    /// The test for the phase entered at iteration `first` with (θ_R, φ_R), with the regular
+    /// phase's `filter` and μ.
+    pub fn new(
+        resto: &'r RestorationNlp<'p, 'a>,
+        filter: &Filter,
+        (theta_r, phi_r): (f64, f64),
+        mu: f64,
+        first: usize,
+        s: &Settings,
+    ) -> Self {
+        let mut filter = filter.clone();
         filter.add(theta_r, phi_r);
-        let (p, mu, offset) = (&self.p, self.mu, self.iter);
-        let required = s.required_infeasibility_reduction * theta_r;
-        let user = &mut self.callback;
-        let mut exit = None;
-        let mut check = |snap: &Snapshot<'_>| -> Flow {
-            let w = &snap.x[..nw];
-            let Some((f, h)) = p.objective(w).ok().zip(residual(p, w)) else {
-                return Flow::Continue;
-            };
-            let th = theta(&h);
-            if let Some(callback) = user.as_deref_mut() {
-                let original = Snapshot {
-                    phase: PhaseKind::Restoration,
-                    x: &w[..n],
-                    z_lower: &snap.z_lower[..n],
-                    z_upper: &snap.z_upper[..n],
-                    objective: p.unscaled_objective(f),
-                    constraint_violation: p.constraint_violation(w, &h),
-                    ..*snap
-                };
-                if callback(&original) == Flow::Stop {
-                    exit = Some(Exit::UserStop);
-                    return Flow::Stop;
-                }
-            }
-            let phi = p.barrier_objective(w, f, mu, s.kappa_d);
-            if snap.iteration > offset && th <= required && filter.accepts(th, phi) {
-                exit = Some(Exit::Accepted);
-                return Flow::Stop;
-            }
-            Flow::Continue
-        };
-        let mut inner = match Solver::new(&resto, &settings, &mut *self.out, Some(&warm)) {
-            Ok(inner) => inner,
-            Err(_) => return Phase::Done(Status::RestorationFailed),
-        };
-        inner.kind = PhaseKind::Restoration;
-        inner.iter_offset = offset;
-        inner.callback = Some(&mut check);
-        let inner_status = inner.run_without_restoration();
-        let resto_it = inner.it.clone();
-        let (iterations, last) = (inner.iter, inner.last);
-        self.kkt.absorb(&inner.kkt);
-        self.history.append(&mut inner.history);
-        drop(inner);
-        self.iter += iterations;
-        self.last = last;
-        self.leave_restoration(exit, inner_status, resto_it, theta_r, phi_r)
+        Self {
+            resto,
+            filter,
+            mu,
+            kappa_d: s.kappa_d,
+            required: s.required_infeasibility_reduction * theta_r,
+            first,
+        }
     }
 
-    /// Takes the restoration iterate's w and bound multipliers back into the regular phase, or
-    /// ends the solve with the status the restoration outcome implies.
-    fn leave_restoration(
-        &mut self,
-        exit: Option<Exit>,
-        inner_status: Status,
-        resto: Iterate,
-        theta_r: f64,
-        phi_r: f64,
-    ) -> Phase {
-        let nw = self.p.nw();
-        let threshold = self.s.bound_mult_reset_threshold;
-        let reset = |z: &[f64]| -> Vec<f64> {
-            z[..nw]
-                .iter()
-                .map(|&v| if v > threshold { 1.0 } else { v })
-                .collect()
-        };
-        let candidate = Iterate {
-            w: resto.w[..nw].to_vec(),
-            y: vec![0.0; self.p.m],
-            zl: reset(&resto.zl),
-            zu: reset(&resto.zu),
-        };
-        let Ok(ev) = evaluate(&self.p, &candidate.w) else {
-            return Phase::Done(Status::RestorationFailed);
-        };
-        let status = match (exit, inner_status) {
-            (Some(Exit::Accepted), _) => None,
-            (Some(Exit::UserStop), _) => Some(Status::UserStop),
-            (None, Status::Optimal | Status::Acceptable) => {
-                let violation = self.p.constraint_violation(&candidate.w, &ev.h);
-                Some(if violation > self.s.constr_viol_tol {
-                    Status::LocalInfeasibility
-                } else {
-                    Status::RestorationFailed
-                })
-            }
-            (None, Status::MaxIterations | Status::TimeLimit) => Some(inner_status),
-            (None, _) => Some(Status::RestorationFailed),
-        };
-        // A failed phase keeps whichever point is less infeasible.
-        if let Some(status) = status
-            && theta(&ev.h) >= theta_r
-        {
-            return Phase::Done(status);
-        }
-        self.it = candidate;
-        self.ev = ev;
-        self.it.y = least_squares_multipliers(
-            &self.p,
-            &mut self.kkt,
-            &self.it,
-            &self.ev.grad,
-            &self.ev.jac,
-            self.s,
-        );
-        match status {
-            Some(status) => Phase::Done(status),
-            None => {
-                self.filter.add(theta_r, phi_r);
-                Phase::Regular
-            }
-        }
+    /// The original problem at restoration iterate `v`, or `None` if f or h cannot be
+    /// evaluated there.
+    pub fn original(&self, v: &[f64]) -> Option<Original> {
+        let p = self.resto.p;
+        let w = &v[..p.nw()];
+        let f = p.objective(w).ok()?;
+        let h = self.resto.residual_at(w)?;
+        Some(Original { nw: p.nw(), f, h })
+    }
+
+    /// The problem the restoration phase restores.
+    pub fn problem(&self) -> &Problem<'a> {
+        self.resto.p
+    }
+
+    /// Whether iterate `iteration` (at `v`, with `original` there) ends the phase.
+    pub fn accepts(&self, iteration: usize, v: &[f64], original: &Original) -> bool {
+        let w = &v[..original.nw];
+        let th = theta(&original.h);
+        let phi = self
+            .resto
+            .p
+            .barrier_objective(w, original.f, self.mu, self.kappa_d);
+        iteration > self.first && th <= self.required && self.filter.accepts(th, phi)
     }
 }
 
-/// h(w), or `None` if it cannot be evaluated.
-fn residual<N: Nlp>(p: &Problem<'_, N>, w: &[f64]) -> Option<Vec<f64>> {
-    let mut h = vec![0.0; p.m];
-    p.residual(w, &mut h).ok().map(|_| h)
+/// The status a restoration phase that ended without returning implies: converged to a
+/// point that is still infeasible (by more than `constr_viol_tol`), a limit, or a failure.
+pub(crate) fn failed_phase_status(inner: Status, violation: f64, s: &Settings) -> Status {
+    match inner {
+        Status::Optimal | Status::Acceptable if violation > s.constr_viol_tol => {
+            Status::LocalInfeasibility
+        }
+        Status::MaxIterations | Status::TimeLimit | Status::UserStop => inner,
+        _ => Status::RestorationFailed,
+    }
+}
+
+/// After a restoration phase, bound multipliers above `bound_mult_reset_threshold` are reset
+/// to 1.
+pub(crate) fn reset_bound_multipliers(z: &[f64], nw: usize, s: &Settings) -> Vec<f64> {
+    let threshold = s.bound_mult_reset_threshold;
+    z[..nw]
+        .iter()
+        .map(|&v| if v > threshold { 1.0 } else { v })
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
-    use super::elastic_start;
+    use super::{Iterate, Nlp, Problem, RestorationNlp, elastic_start};
+    use crate::nlp::ModelNlp;
+
+    #[test]
+    fn restoration_problem_has_sorted_patterns_and_merges_the_proximity_diagonal() {
+        let nlp = ModelNlp::exact(crate::models::Hs071).unwrap();
+        let p = Problem::new(&nlp, 1e-8);
+        let nw = p.nw();
+        assert_eq!(nw, 5, "HS071 has one inequality row, so one slack");
+        let it = Iterate {
+            w: vec![1.5, 4.0, 4.0, 1.5, 30.0],
+            y: vec![0.0; p.m],
+            zl: vec![1.0; nw],
+            zu: vec![1.0; nw],
+        };
+        let (resto, _) = RestorationNlp::new(&p, &it, &[0.5, -0.25], 0.1, 1000.0);
+        crate::nlp::validate(&resto).unwrap();
+        let pattern = resto.hessian_pattern();
+        let mut values = vec![0.0; pattern.nnz()];
+        let v = resto.info().start.clone();
+        resto.hessian(&v, 1.0, &[0.0, 0.0], &mut values).unwrap();
+        let mut model = vec![0.0; nlp.hessian_pattern().nnz()];
+        nlp.hessian(&v[..4], 0.0, &[0.0, 0.0], &mut model).unwrap();
+        for i in 0..nw {
+            let slot = pattern.find(i, i).expect("every w_i has its diagonal");
+            let from_model = nlp.hessian_pattern().find(i, i).map_or(0.0, |k| model[k]);
+            assert_eq!(values[slot], from_model + resto.weights[i], "diagonal {i}");
+        }
+    }
 
     #[test]
     fn elastic_start_is_complementary_and_consistent() {

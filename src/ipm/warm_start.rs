@@ -1,4 +1,4 @@
-//! Warm start from a primal-dual point (IPOPT's `warm_start_init_point`): x and the slacks are
+//! The interior-point iterate of a [`WarmStart`] (IPOPT's `warm_start_init_point`): x and the slacks are
 //! pushed into their bounds by the `warm_start_*` pushes, the bound multipliers are kept (at
 //! least `warm_start_mult_bound_push`), the constraint multipliers are kept (clipped to
 //! `warm_start_mult_init_max`), and μ₀ is given or taken from the point's complementarity.
@@ -7,73 +7,12 @@ use super::barrier::average_complementarity;
 use super::init::{push_into, pushed_start};
 use super::iterate::Iterate;
 use super::problem::{EvalFailure, Problem};
-use super::report::Solution;
-use super::settings::Settings;
-use crate::nlp::Nlp;
-
-/// A primal-dual point to start a solve from, in the model's variables.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct WarmStart {
-    /// Variables x (length n).
-    pub x: Vec<f64>,
-    /// Constraint multipliers λ (length m, IPOPT's sign convention); empty: the least-squares
-    /// estimate of a cold start.
-    pub lambda: Vec<f64>,
-    /// Multipliers of the lower variable bounds (length n); empty: `warm_start_mult_bound_push`.
-    pub z_lower: Vec<f64>,
-    /// Multipliers of the upper variable bounds (length n); empty: `warm_start_mult_bound_push`.
-    pub z_upper: Vec<f64>,
-    /// Initial barrier parameter of the scaled problem (as IPOPT's `mu_init`); `None`: the
-    /// mean complementarity of the pushed point, kept within [`mu_min`, `mu_init`].
-    pub mu: Option<f64>,
-}
-
-impl WarmStart {
-    /// The primal-dual point of a previous solution.
-    pub fn from_solution(solution: &Solution) -> Self {
-        Self {
-            x: solution.x.clone(),
-            lambda: solution.lambda.clone(),
-            z_lower: solution.z_lower.clone(),
-            z_upper: solution.z_upper.clone(),
-            mu: None,
-        }
-    }
-
-    /// Lengths and finiteness against a problem with `names` variables and `m` constraints.
-    pub(crate) fn check(&self, names: &[String], m: usize) -> Result<(), String> {
-        let n = names.len();
-        let lengths = [
-            ("x", self.x.len(), n, false),
-            ("lambda", self.lambda.len(), m, true),
-            ("z_lower", self.z_lower.len(), n, true),
-            ("z_upper", self.z_upper.len(), n, true),
-        ];
-        for (what, len, want, may_be_empty) in lengths {
-            if len != want && !(may_be_empty && len == 0) {
-                return Err(format!(
-                    "warm start: {what} has length {len}, expected {want}"
-                ));
-            }
-        }
-        if let Some(i) = self.x.iter().position(|v| !v.is_finite()) {
-            return Err(format!("warm start: x of '{}' is {}", names[i], self.x[i]));
-        }
-        let duals = self.lambda.iter().chain(&self.z_lower).chain(&self.z_upper);
-        if duals.clone().any(|v| !v.is_finite()) {
-            return Err("warm start: a multiplier is not finite".into());
-        }
-        if self.mu.is_some_and(|mu| !(mu > 0.0 && mu.is_finite())) {
-            return Err(format!("warm start: mu = {:?} must be positive", self.mu));
-        }
-        Ok(())
-    }
-}
+use crate::solve::{Settings, WarmStart};
 
 /// The warm-started iterate and μ₀. Slack bound multipliers follow from λ (the slack column of
 /// the Jacobian is −I, so z_L,s − z_U,s = −λ_j on inequality row j).
-pub(crate) fn warm_point<N: Nlp>(
-    p: &Problem<'_, N>,
+pub(crate) fn warm_point(
+    p: &Problem<'_>,
     s: &Settings,
     warm: &WarmStart,
 ) -> Result<(Iterate, f64), EvalFailure> {
@@ -126,7 +65,7 @@ pub(crate) fn warm_point<N: Nlp>(
 }
 
 /// The mean complementarity of the warm point, within [max(mu_min, tol/10), mu_init].
-fn mean_complementarity<N: Nlp>(p: &Problem<'_, N>, it: &Iterate, s: &Settings) -> f64 {
+fn mean_complementarity(p: &Problem<'_>, it: &Iterate, s: &Settings) -> f64 {
     average_complementarity(p, it).map_or(s.mu_init, |mean| {
         mean.clamp(s.mu_min.max(s.tol / 10.0), s.mu_init)
     })

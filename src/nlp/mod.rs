@@ -3,10 +3,12 @@
 //!
 //! Problem form: minimise f(x) subject to g_L ≤ g(x) ≤ g_U and x_L ≤ x ≤ x_U.
 
+pub mod check;
 mod model;
 mod model_nlp;
 mod problem;
 
+pub use check::{CheckOptions, CheckPoint, CheckReport, check_derivatives};
 pub use model::{Block, Bounds, Model, Structure};
 pub use model_nlp::{DerivativeMode, ModelError, ModelNlp};
-pub use problem::{Nlp, ProblemInfo};
+pub use problem::{Nlp, ProblemInfo, validate};

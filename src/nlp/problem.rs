@@ -53,3 +53,84 @@ pub trait Nlp {
     /// Lower-triangle values of ∇²(σ f + Σ λ_j g_j) at x, in pattern order.
     fn hessian(&self, x: &[f64], sigma: f64, lambda: &[f64], values: &mut [f64]) -> EvalResult<()>;
 }
+
+/// Checks what a solver relies on before it evaluates or indexes anything: every length of the
+/// [`ProblemInfo`] matches n and m, no bound pair is crossed or NaN, the start point is finite,
+/// and both sparsity patterns have the problem's dimensions, indices in range, entries sorted
+/// by column then row without duplicates, and (the Hessian) only lower-triangle entries.
+pub fn validate(nlp: &dyn Nlp) -> Result<(), String> {
+    let info = nlp.info();
+    let (n, m) = (info.n(), info.m());
+    let vb = &info.variable_bounds;
+    let cb = &info.constraint_bounds;
+    if vb.lower.len() != n || vb.upper.len() != n || info.variable_names.len() != n {
+        return Err(format!(
+            "variable bounds or names do not have length n = {n}"
+        ));
+    }
+    if cb.upper.len() != m || info.constraint_names.len() != m {
+        return Err(format!(
+            "constraint bounds or names do not have length m = {m}"
+        ));
+    }
+    check_bounds(vb, &info.variable_names, "variable")?;
+    check_bounds(cb, &info.constraint_names, "constraint")?;
+    if let Some(i) = info.start.iter().position(|v| !v.is_finite()) {
+        return Err(format!(
+            "start value of '{}' is {}",
+            info.variable_names[i], info.start[i]
+        ));
+    }
+    check_pattern(nlp.jacobian_pattern(), "Jacobian", m, n, false)?;
+    check_pattern(nlp.hessian_pattern(), "Hessian", n, n, true)
+}
+
+fn check_bounds(bounds: &Bounds, names: &[String], what: &str) -> Result<(), String> {
+    let (lo, hi) = (&bounds.lower, &bounds.upper);
+    match (0..lo.len()).find(|&i| lo[i].is_nan() || hi[i].is_nan() || lo[i] > hi[i]) {
+        Some(i) => Err(format!(
+            "{what} '{}' has lower bound {} > upper bound {}",
+            names[i], lo[i], hi[i]
+        )),
+        None => Ok(()),
+    }
+}
+
+fn check_pattern(
+    p: &SparsityPattern,
+    what: &str,
+    nrows: usize,
+    ncols: usize,
+    lower: bool,
+) -> Result<(), String> {
+    if (p.nrows, p.ncols) != (nrows, ncols) {
+        return Err(format!(
+            "the {what} pattern is {} x {}, expected {nrows} x {ncols}",
+            p.nrows, p.ncols
+        ));
+    }
+    if p.rows.len() != p.cols.len() {
+        return Err(format!(
+            "the {what} pattern has {} row indices but {} column indices",
+            p.rows.len(),
+            p.cols.len()
+        ));
+    }
+    let mut previous = None;
+    for (k, (&r, &c)) in p.rows.iter().zip(&p.cols).enumerate() {
+        let fault = if r >= nrows || c >= ncols {
+            "is out of range"
+        } else if lower && r < c {
+            "is above the diagonal"
+        } else if previous.is_some_and(|prev| prev >= (c, r)) {
+            "is out of order (entries are sorted by column, then row, without duplicates)"
+        } else {
+            previous = Some((c, r));
+            continue;
+        };
+        return Err(format!(
+            "the {what} pattern's entry {k}, ({r}, {c}), {fault}"
+        ));
+    }
+    Ok(())
+}

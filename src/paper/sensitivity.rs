@@ -136,7 +136,7 @@ fn baseline<'a>(
 ) -> Result<&'a Case, GaitError> {
     let (r, v) = (options.mcot_ratio, options.detail_speed);
     find(cases, cost, LegKind::Serial, r, v)
-        .ok_or_else(|| GaitError(format!("no {cost} serial case at r = {r}, V = {v}")))
+        .ok_or_else(|| GaitError::Invalid(format!("no {cost} serial case at r = {r}, V = {v}")))
 }
 
 /// The problem of one variation of the serial detail case, and whether the study's optimum
@@ -162,11 +162,7 @@ fn varied(
         Parameter::Lmin => problem.lmin = value,
         Parameter::EpsAbs => problem.biped.eps_abs = value,
         Parameter::EpsAcos => {
-            problem.biped.leg = problem
-                .biped
-                .leg
-                .with_eps_acos(value)
-                .map_err(|e| GaitError(e.to_string()))?;
+            problem.biped.leg = problem.biped.leg.with_eps_acos(value)?;
         }
     }
     Ok((problem, warm))

@@ -68,7 +68,7 @@ impl StudyOptions {
 
     /// Checks the options, naming the one at fault.
     pub fn validate(&self) -> Result<(), GaitError> {
-        let bad = |m: String| Err(GaitError(m));
+        let bad = |m: String| Err(GaitError::Invalid(m));
         if self.speeds.is_empty() || self.speeds.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
             return bad(format!("speeds must be positive, got {:?}", self.speeds));
         }
@@ -85,7 +85,7 @@ impl StudyOptions {
             return bad("at least one leg is needed".into());
         }
         for &r in self.tcot_ratios.iter().chain([&self.mcot_ratio]) {
-            Leg::new(LegKind::Serial, r).map_err(|e| GaitError(e.to_string()))?;
+            Leg::new(LegKind::Serial, r)?;
         }
         self.problem(&Sweep {
             cost: CostKind::Tcot,
@@ -119,7 +119,7 @@ impl StudyOptions {
 
     /// The problem of one sweep (at the first speed).
     pub(crate) fn problem(&self, sweep: &Sweep) -> Result<GaitProblem, GaitError> {
-        let leg = Leg::new(sweep.leg, sweep.ratio).map_err(|e| GaitError(e.to_string()))?;
+        let leg = Leg::new(sweep.leg, sweep.ratio)?;
         let mut p = GaitProblem::paper(leg, sweep.cost);
         p.step = self.step;
         p.nodes = self.nodes;
@@ -200,7 +200,7 @@ fn solve_cold_starts(
             let mut problem = options.problem(sweep)?;
             problem.speed = speed;
             let start = solve_guess(&problem, &gait, k, &mut std::io::sink())
-                .map_err(|e| GaitError(format!("{} at V = {speed}: {e}", describe(sweep))));
+                .map_err(|e| e.context(format!("{} at V = {speed}", describe(sweep))));
             on_progress(Progress::Solve);
             start
         });
@@ -224,7 +224,7 @@ fn finish_sweep(
     let mut cases: Vec<Case> = Vec::new();
     for (speed, mut starts) in options.sorted_speeds().into_iter().zip(cold) {
         problem.speed = speed;
-        let context = |e: GaitError| GaitError(format!("{} at V = {speed}: {e}", describe(sweep)));
+        let context = |e: GaitError| e.context(format!("{} at V = {speed}", describe(sweep)));
         if let Some(previous) = cases.last() {
             let warm = rescaled(&previous.result.trajectory, speed / previous.result.speed);
             starts
@@ -234,8 +234,15 @@ fn finish_sweep(
         let result = best_of(&problem, &gait, starts).map_err(context)?;
         let profile = if speed == options.detail_speed {
             Some(
-                GaitProfile::sample(&problem, &result.trajectory, PROFILE_SAMPLES)
-                    .map_err(|e| GaitError(format!("{}: profile: {e}", describe(sweep))))?,
+                GaitProfile::sample(&problem, &result.trajectory, PROFILE_SAMPLES).map_err(
+                    |source| {
+                        let e = GaitError::Evaluation {
+                            what: "profile",
+                            source,
+                        };
+                        e.context(describe(sweep))
+                    },
+                )?,
             )
         } else {
             None

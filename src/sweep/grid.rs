@@ -51,8 +51,9 @@ impl SweepSpec {
         let mut cases = Vec::with_capacity(self.len());
         for &kind in &self.legs {
             for &ratio in &self.ratios {
-                let leg = Leg::new(kind, ratio)
-                    .map_err(|e| GaitError(format!("leg {} at r = {ratio}: {e}", kind.name())))?;
+                let leg = Leg::new(kind, ratio).map_err(|e| {
+                    GaitError::from(e).context(format!("leg {} at r = {ratio}", kind.name()))
+                })?;
                 for &speed in &self.speeds {
                     for &step in &self.steps {
                         for &cost in &self.costs {
@@ -62,12 +63,11 @@ impl SweepSpec {
                             problem.nodes = self.nodes;
                             problem.lmin = self.lmin;
                             problem.validate().map_err(|e| {
-                                GaitError(format!(
-                                    "case {} (leg {}, r = {ratio}, V = {speed}, D = {step}, {}): {}",
+                                e.context(format!(
+                                    "case {} (leg {}, r = {ratio}, V = {speed}, D = {step}, {})",
                                     cases.len(),
                                     kind.name(),
                                     cost.name(),
-                                    e.0
                                 ))
                             })?;
                             cases.push(Case {

@@ -20,8 +20,10 @@
 //! * the [`Reference`] of each problem holds f*, x* (when published), f(x0) and the
 //!   problem [`Kind`].
 //!
-//! `Model`'s methods are generic, so models are not object safe; the registry hands every
-//! problem to a [`Visitor`] instead ([`visit_all`], [`visit_one`]).
+//! `Model`'s methods are generic, so models are not object safe; the registry [`PROBLEMS`] holds
+//! each problem as a constructor of its `Box<dyn Nlp>`.
+
+use crate::nlp::{DerivativeMode, ModelError, ModelNlp, Nlp};
 
 mod hs001_010;
 mod hs011_020;
@@ -94,10 +96,44 @@ impl Reference {
     }
 }
 
-/// Receives each problem of the set with its reference values.
-pub trait Visitor {
-    /// Called once per problem.
-    fn visit<M: crate::nlp::Model>(&mut self, model: M, reference: &Reference);
+/// One problem of the set: its name, its published reference values, and its model turned into
+/// an [`Nlp`](crate::nlp::Nlp) (the generic model code is compiled once, here, for every user of
+/// the set).
+#[derive(Clone, Copy)]
+pub struct Problem {
+    /// The name, `"hsKKK"`.
+    pub name: &'static str,
+    /// The published reference values.
+    pub reference: Reference,
+    build: fn(DerivativeMode) -> Result<Box<dyn Nlp + Send + Sync>, ModelError>,
+}
+
+impl Problem {
+    /// The problem with exact derivatives.
+    pub fn nlp(&self) -> Box<dyn Nlp + Send + Sync> {
+        self.nlp_with(DerivativeMode::Exact)
+            .expect("every problem of the set is a valid model (tests/hs_transcription.rs)")
+    }
+
+    /// The problem with derivatives computed as `mode` says.
+    pub fn nlp_with(&self, mode: DerivativeMode) -> Result<Box<dyn Nlp + Send + Sync>, ModelError> {
+        (self.build)(mode)
+    }
+}
+
+impl std::fmt::Debug for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Problem")
+            .field("name", &self.name)
+            .field("reference", &self.reference)
+            .finish()
+    }
+}
+
+fn build<M: crate::nlp::Model + Default + Send + Sync + 'static>(
+    mode: DerivativeMode,
+) -> Result<Box<dyn Nlp + Send + Sync>, ModelError> {
+    Ok(Box::new(ModelNlp::new(M::default(), mode)?))
 }
 
 /// Declares a problem: the unit struct, its `Model` impl and its [`Reference`].
@@ -178,28 +214,19 @@ pub(crate) fn fill(len: usize, value: f64) -> Vec<f64> {
     vec![value; len]
 }
 
-/// Declares the registry: [`names`], [`visit_one`] and [`visit_all`] over the listed problems.
+/// Declares the registry: [`PROBLEMS`] in name order.
 macro_rules! registry {
     ($($label:literal => $ty:ident),* $(,)?) => {
-        /// The names of all problems, in name order.
-        pub fn names() -> Vec<&'static str> {
-            vec![$($label),*]
-        }
-
-        /// Hands the problem called `name` to the visitor; false if there is no such problem.
-        pub fn visit_one(name: &str, v: &mut impl Visitor) -> bool {
-            match name {
-                $($label => v.visit($ty, &$ty::REFERENCE),)*
-                _ => return false,
-            }
-            true
-        }
-
-        /// Hands every problem to the visitor, in name order.
-        pub fn visit_all(v: &mut impl Visitor) {
-            $(v.visit($ty, &$ty::REFERENCE);)*
-        }
+        /// Every problem of the set, in name order.
+        pub const PROBLEMS: &[Problem] = &[$(
+            Problem { name: $label, reference: $ty::REFERENCE, build: build::<$ty> },
+        )*];
     };
+}
+
+/// The problem called `name`.
+pub fn find(name: &str) -> Option<&'static Problem> {
+    PROBLEMS.iter().find(|p| p.name == name)
 }
 
 registry! {

@@ -84,10 +84,10 @@ fn headline_mcot_matches_the_paper_and_has_its_shape() {
 /// control looks at the states and not at their dual tangents.
 #[test]
 fn gait_derivatives_match_central_differences() {
-    use stride::ad::check::{CheckOptions, CheckPoint, check_derivatives};
     use stride::ad::fd::Scheme;
     use stride::gait::{CondensedSingleShooting, MultipleShooting, SingleShooting};
     use stride::nlp::ModelNlp;
+    use stride::nlp::check::{CheckOptions, CheckPoint, check_derivatives};
     let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), CostKind::Tcot);
     problem.nodes = 6;
     let options = CheckOptions {

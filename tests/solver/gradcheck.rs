@@ -1,10 +1,10 @@
 //! The derivative checker: it passes correct derivatives, catches a planted wrong entry and a
 //! planted missing sparsity entry, and its step sweep shows the FD error orders.
 
-use stride::ad::check::{CheckOptions, CheckPoint, EntryKind, check_derivatives};
 use stride::ad::fd::Scheme;
 use stride::ad::{EvalResult, Scalar, SparsityPattern};
 use stride::models::{ChainedRosenbrock, Hs071, OdeChain};
+use stride::nlp::check::{CheckOptions, CheckPoint, EntryKind, check_derivatives};
 use stride::nlp::{Block, Model, ModelNlp, Nlp, ProblemInfo, Structure};
 
 /// HS071 with hand-written derivatives, a wrong entry or a missing pattern entry on demand.
@@ -270,7 +270,7 @@ fn step_sweep_shows_the_fd_error_orders() {
         (central_ratio - 100.0).abs() < 10.0,
         "central ratio {central_ratio}"
     );
-    let argmin = |pick: fn(&stride::ad::check::SweepRow) -> f64| {
+    let argmin = |pick: fn(&stride::nlp::check::SweepRow) -> f64| {
         sweep
             .iter()
             .min_by(|a, b| pick(a).total_cmp(&pick(b)))

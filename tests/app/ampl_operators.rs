@@ -2,9 +2,9 @@
 //! that the evaluator supports, one constraint each in a hand-written file: values against
 //! closed forms in Rust, first and second derivatives against finite differences.
 
-use stride::ad::{CheckOptions, CheckPoint, check_derivatives};
 use stride::ampl::{AmplNlp, parse_nl, text_to_binary};
 use stride::nlp::Nlp;
+use stride::nlp::{CheckOptions, CheckPoint, check_derivatives};
 
 /// (expression in `.nl` prefix notation over `v0` = x and `v1` = y, its value at (x, y)).
 type Case = (&'static str, fn(f64, f64) -> f64);

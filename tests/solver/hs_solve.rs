@@ -8,8 +8,7 @@
 //! problem fails.
 
 use stride::ipm::{Settings, Status, solve};
-use stride::models::hs::{self, Reference, Visitor};
-use stride::nlp::{Model, ModelNlp};
+use stride::models::hs::{self, Problem};
 
 /// Problems whose published f* is not reached, and why. "Same local optimum as IPOPT" means
 /// IPOPT 3.14 (casadi 3.6.7, MUMPS, defaults) ends at the same point from the same start
@@ -61,7 +60,6 @@ impl Outcome {
 /// Solves every problem with `settings` (print level forced to 0).
 struct Runner {
     settings: Settings,
-    outcomes: Vec<Outcome>,
 }
 
 impl Runner {
@@ -70,12 +68,8 @@ impl Runner {
             print_level: 0,
             ..settings
         };
-        let mut runner = Runner {
-            settings,
-            outcomes: Vec::new(),
-        };
-        hs::visit_all(&mut runner);
-        runner.outcomes
+        let runner = Runner { settings };
+        hs::PROBLEMS.iter().map(|p| runner.outcome(p)).collect()
     }
 }
 
@@ -104,28 +98,27 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-impl Visitor for Runner {
-    fn visit<M: Model>(&mut self, model: M, reference: &Reference) {
-        let name = model.name();
-        let bounds = model.variable_bounds();
+impl Runner {
+    fn outcome(&self, problem: &Problem) -> Outcome {
+        let nlp = problem.nlp();
+        let bounds = &nlp.info().variable_bounds;
         let finite = bounds
             .lower
             .iter()
             .chain(&bounds.upper)
             .filter(|b| b.is_finite());
         let largest_bound = finite.fold(0.0f64, |a, b| a.max(b.abs()));
-        let nlp = ModelNlp::exact(model).expect("valid model");
-        let (sol, report) = solve(&nlp, &self.settings).expect("solve starts");
-        self.outcomes.push(Outcome {
-            name,
+        let (sol, report) = solve(&*nlp, &self.settings).expect("solve starts");
+        Outcome {
+            name: problem.name.to_string(),
             status: report.status,
             objective: sol.objective,
-            f_star: reference.f_star,
+            f_star: problem.reference.f_star,
             violation: report.errors.constraint_violation,
             bound_violation: report.errors.bound_violation,
             largest_bound,
             iterations: report.iterations,
-        });
+        }
     }
 }
 

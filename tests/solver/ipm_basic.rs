@@ -2,7 +2,7 @@
 //! bad input.
 
 use stride::ad::{EvalResult, Scalar};
-use stride::ipm::{Settings, Status, solve};
+use stride::ipm::{MuStrategy, Settings, Status, solve};
 use stride::models::{ChainedRosenbrock, HangingChain, Hs071};
 use stride::nlp::{Bounds, Model, ModelNlp};
 
@@ -17,7 +17,7 @@ fn quiet() -> Settings {
 fn hs071_reaches_the_published_optimum_with_both_linear_solvers() {
     for solver in ["faer", "dense"] {
         let settings = Settings {
-            linear_solver: solver.into(),
+            linear_solver: solver.parse().unwrap(),
             ..quiet()
         };
         let nlp = ModelNlp::exact(Hs071).unwrap();
@@ -155,7 +155,19 @@ fn bad_settings_are_rejected_with_the_option_named() {
     let e = s.set("nonsense", "1").unwrap_err().to_string();
     assert_eq!(e, "unknown option 'nonsense'");
     let e = s.set("linear_solver", "ma57").unwrap_err().to_string();
-    assert!(e.contains("must be 'faer' or 'dense'"), "{e}");
+    assert!(e.contains("must be one of: faer, dense"), "{e}");
+    let e = s.set("mu_strategy", "adaptiv").unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "invalid value 'adaptiv' for option 'mu_strategy': must be one of: monotone, adaptive"
+    );
+    assert_eq!(
+        s.mu_strategy,
+        MuStrategy::Monotone,
+        "a rejected value changes nothing"
+    );
+    s.set("mu_strategy", "adaptive").unwrap();
+    assert_eq!(s.get("mu_strategy").as_deref(), Some("adaptive"));
     let dir = std::env::temp_dir().join(format!("stride-opt-{}", std::process::id()));
     std::fs::write(&dir, "tol 1e-9  # tighter\n\nmax_iter abc\n").unwrap();
     let e = s.apply_options_file(&dir).unwrap_err().to_string();
@@ -165,4 +177,144 @@ fn bad_settings_are_rejected_with_the_option_named() {
     );
     assert_eq!(s.tol, 1e-9);
     std::fs::remove_file(&dir).ok();
+}
+
+/// Settings built as a struct literal never pass through `set`; the solve validates every
+/// declared range itself and names the option.
+#[test]
+fn out_of_range_struct_literal_settings_are_rejected_by_the_solve() {
+    let nlp = ModelNlp::exact(Hs071).unwrap();
+    let cases = [
+        (
+            Settings {
+                bound_frac: 0.7,
+                ..quiet()
+            },
+            "invalid value '0.7' for option 'bound_frac': must be in [",
+        ),
+        (
+            Settings {
+                tol: f64::NAN,
+                ..quiet()
+            },
+            "invalid value 'NaN' for option 'tol'",
+        ),
+        (
+            Settings {
+                print_level: 13,
+                ..quiet()
+            },
+            "invalid value '13' for option 'print_level': must be in [0, 12]",
+        ),
+    ];
+    for (settings, expected) in cases {
+        let e = solve(&nlp, &settings).unwrap_err().to_string();
+        assert!(e.contains(expected), "{e}");
+    }
+}
+
+/// A hand-written NLP whose patterns do not fit its dimensions or their order is refused
+/// before anything indexes with them.
+#[test]
+fn hand_written_nlp_with_a_bad_pattern_is_an_error_not_a_panic() {
+    use stride::ad::{EvalResult, SparsityPattern};
+    use stride::nlp::{Bounds, Nlp, ProblemInfo};
+    struct Patterned {
+        info: ProblemInfo,
+        jacobian: SparsityPattern,
+        hessian: SparsityPattern,
+    }
+    impl Nlp for Patterned {
+        fn info(&self) -> &ProblemInfo {
+            &self.info
+        }
+        fn objective(&self, x: &[f64]) -> EvalResult<f64> {
+            Ok(x[0] * x[0] + x[1] * x[1])
+        }
+        fn gradient(&self, x: &[f64], g: &mut [f64]) -> EvalResult<()> {
+            g.copy_from_slice(&[2.0 * x[0], 2.0 * x[1]]);
+            Ok(())
+        }
+        fn constraints(&self, x: &[f64], c: &mut [f64]) -> EvalResult<()> {
+            c[0] = x[0] + x[1];
+            Ok(())
+        }
+        fn jacobian_pattern(&self) -> &SparsityPattern {
+            &self.jacobian
+        }
+        fn jacobian(&self, _: &[f64], values: &mut [f64]) -> EvalResult<()> {
+            values.fill(1.0);
+            Ok(())
+        }
+        fn hessian_pattern(&self) -> &SparsityPattern {
+            &self.hessian
+        }
+        fn hessian(&self, _: &[f64], s: f64, _: &[f64], values: &mut [f64]) -> EvalResult<()> {
+            values.fill(2.0 * s);
+            Ok(())
+        }
+    }
+    let pattern = |nrows, ncols, rows: &[usize], cols: &[usize]| SparsityPattern {
+        nrows,
+        ncols,
+        rows: rows.to_vec(),
+        cols: cols.to_vec(),
+    };
+    let info = ProblemInfo {
+        name: "patterned".into(),
+        variable_bounds: Bounds::free(2),
+        constraint_bounds: Bounds::equal(1, 1.0),
+        start: vec![0.0, 0.0],
+        variable_names: vec!["x".into(), "y".into()],
+        constraint_names: vec!["sum".into()],
+    };
+    let good_jacobian = pattern(1, 2, &[0, 0], &[0, 1]);
+    let good_hessian = pattern(2, 2, &[0, 1], &[0, 1]);
+    let cases = [
+        (
+            pattern(1, 2, &[0, 3], &[0, 1]),
+            good_hessian.clone(),
+            "the Jacobian pattern's entry 1, (3, 1), is out of range",
+        ),
+        (
+            pattern(2, 2, &[0, 1], &[0, 1]),
+            good_hessian.clone(),
+            "the Jacobian pattern is 2 x 2, expected 1 x 2",
+        ),
+        (
+            pattern(1, 2, &[0, 0], &[1, 0]),
+            good_hessian.clone(),
+            "the Jacobian pattern's entry 1, (0, 0), is out of order",
+        ),
+        (
+            good_jacobian.clone(),
+            pattern(2, 2, &[0, 0], &[0, 1]),
+            "the Hessian pattern's entry 1, (0, 1), is above the diagonal",
+        ),
+        (
+            good_jacobian.clone(),
+            pattern(2, 2, &[0, 1, 1], &[0, 1]),
+            "the Hessian pattern has 3 row indices but 2 column indices",
+        ),
+    ];
+    for (jacobian, hessian, expected) in cases {
+        let nlp = Patterned {
+            info: info.clone(),
+            jacobian,
+            hessian,
+        };
+        let e = solve(&nlp, &quiet()).unwrap_err().to_string();
+        assert!(
+            e.starts_with("invalid problem: ") && e.contains(expected),
+            "{e}"
+        );
+    }
+    let nlp = Patterned {
+        info,
+        jacobian: good_jacobian,
+        hessian: good_hessian,
+    };
+    let (solution, report) = solve(&nlp, &quiet()).unwrap();
+    assert_eq!(report.status, Status::Optimal);
+    assert!((solution.x[0] - 0.5).abs() < 1e-8 && (solution.x[1] - 0.5).abs() < 1e-8);
 }

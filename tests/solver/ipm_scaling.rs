@@ -4,7 +4,8 @@
 
 use stride::ad::{EvalResult, Scalar};
 use stride::ipm::{
-    Flow, Settings, Snapshot, SolveControl, Status, WarmStart, solve, solve_controlled,
+    Flow, NlpScalingMethod, Settings, Snapshot, SolveControl, Status, WarmStart, solve,
+    solve_controlled,
 };
 use stride::nlp::{Bounds, Model, ModelNlp};
 
@@ -126,7 +127,7 @@ fn factors_are_floored_and_can_be_turned_off() {
     let (_, report) = solve(&ModelNlp::exact(huge).unwrap(), &settings).unwrap();
     assert!((report.scaling.objective - 100.0 / 6e12).abs() <= 1e-25);
     let none = Settings {
-        nlp_scaling_method: "none".into(),
+        nlp_scaling_method: NlpScalingMethod::None,
         ..quiet()
     };
     let (_, report) = solve(&ModelNlp::exact(MODEL).unwrap(), &none).unwrap();

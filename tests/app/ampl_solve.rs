@@ -4,11 +4,11 @@
 
 use std::collections::HashMap;
 use std::path::PathBuf;
-use stride::ad::{CheckOptions, CheckPoint, check_derivatives};
 use stride::ampl::{AmplNlp, read_nl, text_to_binary};
-use stride::ipm::{Settings, Solution, Status, solve};
+use stride::ipm::{NlpScalingMethod, Settings, Solution, Status, solve};
 use stride::models::ChainedRosenbrock;
 use stride::models::hs::{Hs001, Hs005, Hs006, Hs035, Hs046, Hs076, Hs080};
+use stride::nlp::{CheckOptions, CheckPoint, check_derivatives};
 use stride::nlp::{Model, ModelNlp, Nlp};
 
 fn fixture(name: &str) -> PathBuf {
@@ -209,7 +209,7 @@ fn chained_rosenbrock_matches_its_rust_twin() {
     // Without scaling both land in the local minimum f ≈ 3.98662 (x0 near −1), as IPOPT does
     // with `nlp_scaling_method none` (142 iterations, f = 3.986623854300934).
     let unscaled = Settings {
-        nlp_scaling_method: "none".into(),
+        nlp_scaling_method: NlpScalingMethod::None,
         ..quiet()
     };
     let (s, r) = solve(&nlp, &unscaled).unwrap();

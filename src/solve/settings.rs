@@ -36,10 +36,28 @@ pub enum SettingsError {
     },
 }
 
-/// Declares the settings struct, its defaults, and name-based access, from one table.
+/// `Ok` when `value` lies in the declared range `[lo, hi]` (`[..]`: every value of its type);
+/// NaN lies in no range.
+macro_rules! check_range {
+    ($value:expr, [..]) => {
+        Ok::<(), String>(())
+    };
+    ($value:expr, [$lo:expr, $hi:expr]) => {{
+        let (v, lo, hi) = ($value, $lo, $hi);
+        if lo <= v && v <= hi {
+            Ok(())
+        } else {
+            Err(format!("must be in [{lo}, {hi}]"))
+        }
+    }};
+}
+
+/// Declares the settings struct, its defaults, and name-based access, from one table: each
+/// option's name, type, IPOPT's default and its range (`[..]` for a choice, whose type knows
+/// its values).
 macro_rules! settings {
-    ($( $(#[doc = $doc:literal])* $name:ident : $ty:ty = $default:expr, [$lo:expr, $hi:expr]; )*) => {
-        /// Interior-point settings. Names, meanings and defaults follow IPOPT's options.
+    ($( $(#[doc = $doc:literal])* $name:ident : $ty:ty = $default:expr, $range:tt; )*) => {
+        /// Solver settings. Names, meanings and defaults follow IPOPT's options.
         #[derive(Debug, Clone, PartialEq, serde::Serialize)]
         pub struct Settings {
             $( $(#[doc = $doc])* pub $name: $ty, )*
@@ -55,15 +73,29 @@ macro_rules! settings {
             /// All option names, in declaration order.
             pub const NAMES: &'static [&'static str] = &[$( stringify!($name), )*];
 
-            /// Sets option `name` from its text value (range-checked).
+            /// Sets option `name` from its text value (parsed and range-checked).
             pub fn set(&mut self, name: &str, value: &str) -> Result<(), SettingsError> {
                 match name {
                     $( stringify!($name) => {
-                        self.$name = parse_in_range::<$ty>(name, value, $lo, $hi)?;
+                        let parsed = <$ty as OptionValue>::parse(value)
+                            .map_err(|reason| invalid(name, value, reason))?;
+                        check_range!(parsed, $range).map_err(|reason| invalid(name, value, reason))?;
+                        self.$name = parsed;
                         Ok(())
                     } )*
                     _ => Err(SettingsError::Unknown { origin: String::new(), name: name.to_string() }),
                 }
+            }
+
+            /// Checks every option against its declared range (settings built as a struct
+            /// literal never went through [`set`](Self::set)).
+            fn check_ranges(&self) -> Result<(), SettingsError> {
+                $(
+                    check_range!(self.$name, $range).map_err(|reason| {
+                        invalid(stringify!($name), &self.$name.to_string(), reason)
+                    })?;
+                )*
+                Ok(())
             }
 
             /// The value of option `name` as text.
@@ -78,6 +110,8 @@ macro_rules! settings {
 }
 
 settings! {
+    /// The algorithm: `ipm` (the interior-point method, the default); see [`AlgorithmKind`].
+    algorithm: AlgorithmKind = AlgorithmKind::Ipm, [..];
     /// Desired convergence tolerance (scaled optimality error).
     tol: f64 = 1e-8, [0.0, f64::INFINITY];
     /// Maximum number of iterations.
@@ -110,9 +144,8 @@ settings! {
     mu_linear_decrease_factor: f64 = 0.2, [f64::MIN_POSITIVE, 1.0];
     /// θ_μ: superlinear decrease power of the monotone barrier update.
     mu_superlinear_decrease_power: f64 = 1.5, [1.0, 2.0];
-    /// Barrier update: `monotone` (Fiacco–McCormick) or `adaptive` (Mehrotra probing in free
-    /// mode, KKT-error globalization with a monotone fixed mode).
-    mu_strategy: String = "monotone".to_string(), ["monotone", "adaptive"];
+    /// Barrier update: `monotone` (the default) or `adaptive`; see [`MuStrategy`].
+    mu_strategy: MuStrategy = MuStrategy::Monotone, [..];
     /// Adaptive μ: upper bound of the probing factor σ.
     sigma_max: f64 = 100.0, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Adaptive μ: lower bound of the probing factor σ.
@@ -221,9 +254,8 @@ settings! {
     warm_start_mult_bound_push: f64 = 1e-3, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Warm-start multipliers are clipped to ±this.
     warm_start_mult_init_max: f64 = 1e6, [f64::MIN_POSITIVE, f64::INFINITY];
-    /// Hessian: `exact` (the model's) or `limited-memory` (L-BFGS; the model's Hessian is
-    /// never evaluated).
-    hessian_approximation: String = "exact".to_string(), ["exact", "limited-memory"];
+    /// Hessian: `exact` (the default) or `limited-memory`; see [`HessianApproximation`].
+    hessian_approximation: HessianApproximation = HessianApproximation::Exact, [..];
     /// L-BFGS: number of stored pairs.
     limited_memory_max_history: usize = 6, [0, 1000];
     /// L-BFGS: B₀ = this × I before the first pair.
@@ -232,72 +264,147 @@ settings! {
     limited_memory_init_val_min: f64 = 1e-8, [f64::MIN_POSITIVE, f64::INFINITY];
     /// L-BFGS: upper bound of the scaling ξ.
     limited_memory_init_val_max: f64 = 1e8, [f64::MIN_POSITIVE, f64::INFINITY];
-    /// NLP scaling: `gradient-based` (objective and each constraint scaled so that the largest
-    /// gradient entry at the start point is at most `nlp_scaling_max_gradient`) or `none`.
-    nlp_scaling_method: String = "gradient-based".to_string(), ["gradient-based", "none"];
+    /// NLP scaling: `gradient-based` (the default: objective and each constraint scaled so that
+    /// the largest gradient entry at the start point is at most `nlp_scaling_max_gradient`)
+    /// or `none`.
+    nlp_scaling_method: NlpScalingMethod = NlpScalingMethod::GradientBased, [..];
     /// Largest gradient entry at the start point that gradient-based scaling leaves as is.
     nlp_scaling_max_gradient: f64 = 100.0, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Smallest factor gradient-based scaling applies.
     nlp_scaling_min_value: f64 = 1e-8, [0.0, 1.0];
     /// A further factor on the objective (on top of gradient-based scaling).
     obj_scaling_factor: f64 = 1.0, [f64::MIN_POSITIVE, f64::INFINITY];
-    /// Linear solver: `faer` (sparse LDLᵀ) or `dense` (dense LBLᵀ).
-    linear_solver: String = "faer".to_string(), ["faer", "dense"];
+    /// Linear solver: `faer` (sparse LDLᵀ, the default) or `dense` (dense LBLᵀ).
+    linear_solver: LinearSolver = LinearSolver::Faer, [..];
 }
 
-/// Values of one option type: parsing and range check.
+/// A type an option can have: parsed from its text form.
 trait OptionValue: Sized {
-    type Bound;
-    fn parse_checked(value: &str, lo: Self::Bound, hi: Self::Bound) -> Result<Self, String>;
+    fn parse(value: &str) -> Result<Self, String>;
 }
 
 impl OptionValue for f64 {
-    type Bound = f64;
-    fn parse_checked(value: &str, lo: f64, hi: f64) -> Result<f64, String> {
-        let v: f64 = value.parse().map_err(|_| "not a number".to_string())?;
-        if v.is_nan() || v < lo || v > hi {
-            return Err(format!("must be in [{lo}, {hi}]"));
-        }
-        Ok(v)
+    fn parse(value: &str) -> Result<f64, String> {
+        value.parse().map_err(|_| "not a number".to_string())
     }
 }
 
 impl OptionValue for usize {
-    type Bound = usize;
-    fn parse_checked(value: &str, lo: usize, hi: usize) -> Result<usize, String> {
-        let v: usize = value
+    fn parse(value: &str) -> Result<usize, String> {
+        value
             .parse()
-            .map_err(|_| "not a non-negative integer".to_string())?;
-        if v < lo || v > hi {
-            return Err(format!("must be in [{lo}, {hi}]"));
-        }
-        Ok(v)
+            .map_err(|_| "not a non-negative integer".to_string())
     }
 }
 
-impl OptionValue for String {
-    type Bound = &'static str;
-    fn parse_checked(value: &str, a: &'static str, b: &'static str) -> Result<String, String> {
-        if value == a || value == b {
-            Ok(value.to_string())
-        } else {
-            Err(format!("must be '{a}' or '{b}'"))
-        }
-    }
-}
-
-fn parse_in_range<T: OptionValue>(
-    name: &str,
-    value: &str,
-    lo: T::Bound,
-    hi: T::Bound,
-) -> Result<T, SettingsError> {
-    T::parse_checked(value, lo, hi).map_err(|reason| SettingsError::Invalid {
+fn invalid(name: &str, value: &str, reason: String) -> SettingsError {
+    SettingsError::Invalid {
         origin: String::new(),
         name: name.to_string(),
         value: value.to_string(),
         reason,
-    })
+    }
+}
+
+/// Declares an option whose value is one of a few names: the enum, its parsing from IPOPT's
+/// names (an unknown name is an error listing the valid ones), its display and serialisation
+/// as that name.
+macro_rules! choice {
+    ($(#[doc = $doc:literal])* $ty:ident { $( $(#[doc = $vdoc:literal])* $variant:ident = $text:literal, )* }) => {
+        $(#[doc = $doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum $ty {
+            $( $(#[doc = $vdoc])* $variant, )*
+        }
+
+        impl $ty {
+            /// The valid values, by name.
+            pub const NAMES: &'static [&'static str] = &[$( $text, )*];
+
+            /// The value's name, as options are written.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $( Self::$variant => $text, )*
+                }
+            }
+        }
+
+        impl std::str::FromStr for $ty {
+            type Err = String;
+            fn from_str(value: &str) -> Result<Self, String> {
+                match value {
+                    $( $text => Ok(Self::$variant), )*
+                    _ => Err(format!("must be one of: {}", Self::NAMES.join(", "))),
+                }
+            }
+        }
+
+        impl OptionValue for $ty {
+            fn parse(value: &str) -> Result<Self, String> {
+                value.parse()
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl serde::Serialize for $ty {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                serializer.serialize_str(self.name())
+            }
+        }
+    };
+}
+
+choice! {
+    /// The NLP algorithm (`algorithm`, stride's own option).
+    AlgorithmKind {
+        /// The filter line-search interior-point method ([`crate::ipm`]).
+        Ipm = "ipm",
+    }
+}
+
+choice! {
+    /// The barrier-parameter update (`mu_strategy`).
+    MuStrategy {
+        /// Fiacco–McCormick: μ decreases once the barrier problem is solved to κ_ε μ.
+        Monotone = "monotone",
+        /// Mehrotra probing in free mode, KKT-error globalization with a monotone fixed mode.
+        Adaptive = "adaptive",
+    }
+}
+
+choice! {
+    /// The Hessian of the Lagrangian (`hessian_approximation`).
+    HessianApproximation {
+        /// The model's exact Hessian.
+        Exact = "exact",
+        /// L-BFGS; the model's Hessian is never evaluated.
+        LimitedMemory = "limited-memory",
+    }
+}
+
+choice! {
+    /// The NLP scaling (`nlp_scaling_method`).
+    NlpScalingMethod {
+        /// Objective and constraints scaled by their gradients at the start point.
+        GradientBased = "gradient-based",
+        /// No scaling.
+        None = "none",
+    }
+}
+
+choice! {
+    /// The linear solver of the KKT systems (`linear_solver`).
+    LinearSolver {
+        /// faer's sparse LDLᵀ.
+        Faer = "faer",
+        /// Dense LBLᵀ.
+        Dense = "dense",
+    }
 }
 
 impl Settings {
@@ -330,8 +437,10 @@ impl Settings {
         Ok(())
     }
 
-    /// Checks relations between options that single ranges cannot express.
+    /// Checks every option against its range, and the relations between options that single
+    /// ranges cannot express.
     pub fn validate(&self) -> Result<(), SettingsError> {
+        self.check_ranges()?;
         let pairs = [
             ("acceptable_tol", self.acceptable_tol, "tol", self.tol),
             ("sigma_max", self.sigma_max, "sigma_min", self.sigma_min),

@@ -64,7 +64,7 @@ fn bad_solver_options_name_the_option() {
     assert_usage_error(&["solve", "--option", "tol"], "'tol' is not NAME=VALUE");
     assert_usage_error(
         &["solve", "--option", "mu_strategy=probing"],
-        "must be 'monotone' or 'adaptive'",
+        "must be one of: monotone, adaptive",
     );
     assert_usage_error(
         &["solve", "--option", "sigma_min=1e3"],

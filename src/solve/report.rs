@@ -1,9 +1,9 @@
 //! What a solve returns: the solution and a report that serialises to JSON.
 
+use super::Outcome;
 use super::callback::PhaseKind;
-use super::convergence::Errors;
-use super::kkt::KktStats;
-use super::problem::EvalCounts;
+use super::counted::EvalCounts;
+use super::errors::Errors;
 use super::scaling::Scaling;
 use super::status::Status;
 use serde::Serialize;
@@ -56,6 +56,19 @@ pub struct IterationRecord {
     pub line_search_trials: usize,
 }
 
+/// Counters of the linear algebra.
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct KktStats {
+    /// Numeric factorisations.
+    pub factorizations: usize,
+    /// Factorisations with a perturbation δ_w > 0 (inertia corrections).
+    pub inertia_corrections: usize,
+    /// Solves (each with its refinement).
+    pub solves: usize,
+    /// Iterative-refinement steps in all solves.
+    pub refinement_steps: usize,
+}
+
 /// Seconds spent in the parts of a solve.
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct Timings {
@@ -98,4 +111,30 @@ pub struct SolveReport {
     pub timings: Timings,
     /// Per-iteration history, one record per iteration (iteration 0 included).
     pub history: Vec<IterationRecord>,
+}
+
+/// The solution and the report of `outcome`, with the framework's counts and timings.
+pub(crate) fn assemble(
+    outcome: Outcome,
+    evaluations: EvalCounts,
+    timings: Timings,
+) -> (Solution, SolveReport) {
+    let status = outcome.solution.status;
+    let report = SolveReport {
+        status,
+        message: status.message().to_string(),
+        iterations: outcome.iterations,
+        restoration_iterations: outcome.restoration_iterations,
+        objective: outcome.solution.objective,
+        scaled_objective: outcome.scaled_objective,
+        errors: outcome.errors,
+        overall_error: outcome.overall_error,
+        mu: outcome.mu,
+        evaluations,
+        scaling: outcome.scaling,
+        linear_algebra: outcome.linear_algebra,
+        timings,
+        history: outcome.history,
+    };
+    (outcome.solution, report)
 }

@@ -7,9 +7,9 @@
 //! so the V shape of FD error (truncation falling with h, rounding rising as 1/h) can be seen
 //! against the exact value.
 
-use super::fd::{self, Scheme};
-use super::{EvalError, EvalResult};
-use crate::nlp::Nlp;
+use super::Nlp;
+use crate::ad::fd::{self, Scheme};
+use crate::ad::{EvalError, EvalResult};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -148,7 +148,7 @@ impl CheckReport {
 }
 
 /// Checks the NLP's gradient, Jacobian (and optionally Hessians) against finite differences.
-pub fn check_derivatives<N: Nlp>(nlp: &N, options: &CheckOptions) -> EvalResult<CheckReport> {
+pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<CheckReport> {
     let x = check_point(nlp, &options.point)?;
     let exact = first_derivatives(nlp, &x)?;
     let values = |x: &[f64], out: &mut [f64]| stacked_values(nlp, x, out);
@@ -188,7 +188,7 @@ pub fn check_derivatives<N: Nlp>(nlp: &N, options: &CheckOptions) -> EvalResult<
 }
 
 /// The check point: start, perturbed start (clipped to bounds) or a given point.
-fn check_point<N: Nlp>(nlp: &N, point: &CheckPoint) -> EvalResult<Vec<f64>> {
+fn check_point(nlp: &dyn Nlp, point: &CheckPoint) -> EvalResult<Vec<f64>> {
     let info = nlp.info();
     let mut x = info.start.clone();
     match point {
@@ -231,7 +231,7 @@ impl SplitMix64 {
 }
 
 /// (g(x), f(x)) stacked: the constraint rows first, the objective last.
-fn stacked_values<N: Nlp>(nlp: &N, x: &[f64], out: &mut [f64]) -> EvalResult<()> {
+fn stacked_values(nlp: &dyn Nlp, x: &[f64], out: &mut [f64]) -> EvalResult<()> {
     let m = nlp.info().m();
     nlp.constraints(x, &mut out[..m])?;
     out[m] = nlp.objective(x)?;
@@ -239,7 +239,7 @@ fn stacked_values<N: Nlp>(nlp: &N, x: &[f64], out: &mut [f64]) -> EvalResult<()>
 }
 
 /// The NLP's first derivatives as a dense (m + 1) × n matrix (Jacobian rows, then ∇f).
-fn first_derivatives<N: Nlp>(nlp: &N, x: &[f64]) -> EvalResult<DMatrix<f64>> {
+fn first_derivatives(nlp: &dyn Nlp, x: &[f64]) -> EvalResult<DMatrix<f64>> {
     let (n, m) = (nlp.info().n(), nlp.info().m());
     let mut d = DMatrix::zeros(m + 1, n);
     let pattern = nlp.jacobian_pattern();
@@ -261,8 +261,8 @@ fn noise_floor(y: &[f64], h: f64) -> Vec<f64> {
         .collect()
 }
 
-fn compare_first<N: Nlp>(
-    nlp: &N,
+fn compare_first(
+    nlp: &dyn Nlp,
     exact: &DMatrix<f64>,
     approx: &DMatrix<f64>,
     noise: &[f64],
@@ -325,11 +325,7 @@ fn entry(
 
 /// Hessians of f and of each g_k: the NLP's Hessian against central differences of its exact
 /// first derivatives (step 1e-4·max(1, |x_i|): truncation O(h²) ≈ 1e-8 relative).
-fn compare_second<N: Nlp>(
-    nlp: &N,
-    x: &[f64],
-    options: &CheckOptions,
-) -> EvalResult<Vec<EntryCheck>> {
+fn compare_second(nlp: &dyn Nlp, x: &[f64], options: &CheckOptions) -> EvalResult<Vec<EntryCheck>> {
     let info = nlp.info();
     let (n, m) = (info.n(), info.m());
     let mut columns = Vec::with_capacity(n);
@@ -396,7 +392,7 @@ fn unit(m: usize, k: usize) -> Vec<f64> {
 }
 
 /// Max absolute FD error over all first-derivative entries for h = 1e-1 … 1e-14.
-fn step_sweep<N: Nlp>(nlp: &N, x: &[f64], exact: &DMatrix<f64>) -> EvalResult<Vec<SweepRow>> {
+fn step_sweep(nlp: &dyn Nlp, x: &[f64], exact: &DMatrix<f64>) -> EvalResult<Vec<SweepRow>> {
     let m1 = nlp.info().m() + 1;
     let values = |x: &[f64], out: &mut [f64]| stacked_values(nlp, x, out);
     (1..=14)
@@ -413,25 +409,4 @@ fn step_sweep<N: Nlp>(nlp: &N, x: &[f64], exact: &DMatrix<f64>) -> EvalResult<Ve
             })
         })
         .collect()
-}
-
-impl CheckReport {
-    /// Writes the FD step sweep as a log–log SVG chart (max |FD − AD| against h).
-    pub fn write_sweep_svg(&self, path: &std::path::Path) -> Result<(), crate::plot::PlotError> {
-        let series = |label: &str, pick: fn(&SweepRow) -> f64| crate::plot::Series {
-            label: label.to_string(),
-            points: self.sweep.iter().map(|r| (r.h, pick(r))).collect(),
-        };
-        let title = format!("FD step sweep: {}", self.problem);
-        let labels = crate::plot::Labels {
-            title: &title,
-            x: "relative step h",
-            y: "max |FD - AD| over gradient and Jacobian",
-        };
-        let lines = [
-            series("forward", |r| r.forward),
-            series("central", |r| r.central),
-        ];
-        crate::plot::loglog_svg(path, &labels, &lines)
-    }
 }

@@ -1,0 +1,190 @@
+//! The algorithm interface and what the framework owns around every algorithm (argmin's
+//! executor is the model): settings with their validation, the problem check, evaluation
+//! counters and clock ([`EvalCounts`]), limits, the user's callback and the warm start
+//! ([`Session`]), and the [`Solution`] and [`SolveReport`] built from what the algorithm
+//! returns ([`Outcome`]), with IPOPT's final summary.
+//!
+//! An algorithm is chosen by name with the `algorithm` option (`ipm` today), from the Rust API,
+//! `--option algorithm=...` or `stride_options="algorithm=..."`.
+//!
+//! ```
+//! use stride::models::Hs071;
+//! use stride::nlp::ModelNlp;
+//! use stride::solve::{Settings, Status, solve};
+//! let nlp = ModelNlp::exact(Hs071).unwrap();
+//! let mut settings = Settings { print_level: 0, ..Settings::default() };
+//! settings.set("algorithm", "ipm").unwrap();
+//! let (solution, report) = solve(&nlp, &settings).unwrap();
+//! assert_eq!(report.status, Status::Optimal);
+//! assert!((solution.objective - 17.0140173).abs() < 1e-6);
+//! ```
+
+mod callback;
+mod counted;
+mod errors;
+mod report;
+mod scaling;
+mod session;
+mod settings;
+mod status;
+mod summary;
+mod warm_start;
+
+pub use callback::{Callback, Flow, PhaseKind, Snapshot};
+pub use counted::EvalCounts;
+pub use errors::Errors;
+pub use report::{IterationRecord, KktStats, Solution, SolveReport, Timings};
+pub use scaling::Scaling;
+pub use session::Session;
+pub(crate) use settings::with_origin;
+pub use settings::{
+    AlgorithmKind, HessianApproximation, LinearSolver, MuStrategy, NlpScalingMethod, Settings,
+    SettingsError,
+};
+pub use status::Status;
+pub use warm_start::WarmStart;
+
+use crate::linsol::LinsolError;
+use crate::nlp::Nlp;
+use counted::Counted;
+use std::io::Write;
+use thiserror::Error;
+
+/// A solve could not start (or its restoration phase could not be set up).
+#[derive(Debug, Error)]
+pub enum SolveError {
+    /// The settings are invalid.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+    /// The KKT pattern could not be analysed.
+    #[error("linear solver: {0}")]
+    Linsol(#[from] LinsolError),
+    /// The problem data are inconsistent.
+    #[error("invalid problem: {0}")]
+    Problem(String),
+    /// The model cannot be evaluated at the start point.
+    #[error("cannot evaluate the {what} at the start point: {reason}")]
+    StartPoint {
+        /// Which function.
+        what: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// The feasibility restoration phase could not be set up.
+    #[error("the restoration phase could not start at iteration {iteration}: {source}")]
+    Restoration {
+        /// The iteration whose line search failed.
+        iteration: usize,
+        /// Why the restoration problem could not be set up.
+        source: Box<SolveError>,
+    },
+}
+
+/// What an algorithm hands back to the framework; the framework adds the evaluation counts and
+/// timings and builds the [`SolveReport`].
+#[derive(Debug)]
+pub struct Outcome {
+    /// The final primal-dual point and status.
+    pub solution: Solution,
+    /// Iterations, all phases.
+    pub iterations: usize,
+    /// Iterations of a feasibility restoration phase.
+    pub restoration_iterations: usize,
+    /// The objective of the scaled problem at the end.
+    pub scaled_objective: f64,
+    /// The final errors (μ = 0).
+    pub errors: Errors,
+    /// The final overall scaled error.
+    pub overall_error: f64,
+    /// The final barrier parameter (0 for an algorithm without one).
+    pub mu: f64,
+    /// The NLP scaling factors used.
+    pub scaling: Scaling,
+    /// Linear-algebra counts.
+    pub linear_algebra: KktStats,
+    /// Seconds in factorisations and linear solves.
+    pub linear_solver_seconds: f64,
+    /// One record per iteration, iteration 0 included.
+    pub history: Vec<IterationRecord>,
+}
+
+/// An NLP algorithm: given the (counted) problem, the validated settings and the session, it
+/// iterates until its own convergence test or a limit of the session ends it.
+pub trait Algorithm: Sync {
+    /// The name the `algorithm` option selects it by.
+    fn name(&self) -> &'static str;
+    /// Solves `nlp` (already checked by [`crate::nlp::validate`]) from its start point or the
+    /// session's warm start.
+    fn run(
+        &self,
+        nlp: &dyn Nlp,
+        settings: &Settings,
+        session: &mut Session<'_>,
+    ) -> Result<Outcome, SolveError>;
+}
+
+/// The algorithm the `algorithm` option names.
+pub fn algorithm(kind: AlgorithmKind) -> &'static dyn Algorithm {
+    match kind {
+        AlgorithmKind::Ipm => &crate::ipm::Ipm,
+    }
+}
+
+/// What a solve may be given beyond the problem and the settings.
+#[derive(Default)]
+pub struct SolveControl<'c> {
+    /// Where the log goes (per `print_level`); `None`: standard output.
+    pub out: Option<&'c mut dyn Write>,
+    /// Called at every iterate, in every phase; returning [`Flow::Stop`] ends the solve.
+    pub callback: Option<&'c mut Callback<'c>>,
+    /// A primal-dual point to start from instead of the model's start.
+    pub warm_start: Option<&'c WarmStart>,
+}
+
+/// Solves `nlp` with `settings`, printing the log to standard output (per `print_level`).
+pub fn solve(nlp: &dyn Nlp, settings: &Settings) -> Result<(Solution, SolveReport), SolveError> {
+    solve_controlled(nlp, settings, SolveControl::default())
+}
+
+/// Solves `nlp` with `settings`, writing the log to `out` (per `print_level`).
+pub fn solve_with_output(
+    nlp: &dyn Nlp,
+    settings: &Settings,
+    out: &mut dyn Write,
+) -> Result<(Solution, SolveReport), SolveError> {
+    let control = SolveControl {
+        out: Some(out),
+        ..SolveControl::default()
+    };
+    solve_controlled(nlp, settings, control)
+}
+
+/// Solves `nlp` with the algorithm `settings.algorithm` names, with the log destination,
+/// callback and warm start of `control`: validates the settings, the problem and the warm
+/// start, runs the algorithm on the counted problem, and builds the report.
+pub fn solve_controlled(
+    nlp: &dyn Nlp,
+    settings: &Settings,
+    control: SolveControl<'_>,
+) -> Result<(Solution, SolveReport), SolveError> {
+    settings.validate()?;
+    crate::nlp::validate(nlp).map_err(SolveError::Problem)?;
+    let info = nlp.info();
+    if let Some(warm) = control.warm_start {
+        warm.check(&info.variable_names, info.m())
+            .map_err(SolveError::Problem)?;
+    }
+    let counted = Counted::new(nlp);
+    let mut session = Session::new(settings, control.out, control.callback, control.warm_start);
+    let outcome = algorithm(settings.algorithm).run(&counted, settings, &mut session)?;
+    let timings = Timings {
+        total: session.elapsed(),
+        evaluation: counted.seconds(),
+        linear_solver: outcome.linear_solver_seconds,
+    };
+    let (solution, report) = report::assemble(outcome, counted.counts(), timings);
+    if settings.print_level >= 1 {
+        summary::write(session.out(), &report);
+    }
+    Ok((solution, report))
+}

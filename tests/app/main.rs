@@ -1,0 +1,16 @@
+//! Integration tests of the applications and interfaces: the ODE integrators, the gait
+//! model and its transcriptions, the paper study, the AMPL interface and the command line.
+//! One binary, so the library is linked once and generic code instantiated once.
+
+mod ampl_cli;
+mod ampl_mutation;
+mod ampl_operators;
+mod ampl_reader;
+mod ampl_solve;
+mod cli;
+mod cli_sweep;
+mod gait_condensed;
+mod gait_leg;
+mod gait_solve;
+mod ode;
+mod paper_quick;

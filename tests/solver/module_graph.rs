@@ -1,0 +1,105 @@
+//! The layering the design asks for, read off the sources: no import circles among the files
+//! of `ipm/` and `gait/`, and `ad` (which knows no problem) imports nothing from `nlp`, `ipm`,
+//! `solve` or the application modules.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+/// The sibling modules each file of `src/<dir>` names through `super::`, by file stem.
+fn sibling_imports(dir: &str) -> BTreeMap<String, BTreeSet<String>> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src").join(dir);
+    let mut graph = BTreeMap::new();
+    for entry in std::fs::read_dir(&root).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "rs") {
+            continue;
+        }
+        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+        if stem == "mod" {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let code = text.split("#[cfg(test)]").next().unwrap_or("");
+        let mut names = BTreeSet::new();
+        for (k, _) in code.match_indices("super::") {
+            let rest = &code[k + "super::".len()..];
+            let name: String = rest
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            let is_module = root.join(format!("{name}.rs")).exists() || root.join(&name).is_dir();
+            if is_module && name != stem {
+                names.insert(name);
+            }
+        }
+        graph.insert(stem, names);
+    }
+    graph
+}
+
+/// A cycle of the graph, if it has one (depth-first search).
+fn find_cycle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
+    fn visit(
+        node: &str,
+        graph: &BTreeMap<String, BTreeSet<String>>,
+        path: &mut Vec<String>,
+        done: &mut BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(start) = path.iter().position(|n| n == node) {
+            let mut cycle = path[start..].to_vec();
+            cycle.push(node.to_string());
+            return Some(cycle);
+        }
+        if done.contains(node) {
+            return None;
+        }
+        path.push(node.to_string());
+        for next in graph.get(node).into_iter().flatten() {
+            if let Some(cycle) = visit(next, graph, path, done) {
+                return Some(cycle);
+            }
+        }
+        path.pop();
+        done.insert(node.to_string());
+        None
+    }
+    let mut done = BTreeSet::new();
+    graph
+        .keys()
+        .find_map(|node| visit(node, graph, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn ipm_and_gait_files_import_each_other_without_circles() {
+    for dir in ["ipm", "gait", "solve", "nlp"] {
+        let graph = sibling_imports(dir);
+        assert!(graph.len() > 3, "{dir}: only {} files read", graph.len());
+        if let Some(cycle) = find_cycle(&graph) {
+            panic!("import circle in src/{dir}: {}", cycle.join(" -> "));
+        }
+    }
+}
+
+#[test]
+fn the_cycle_finder_finds_a_cycle() {
+    let edge = |a: &str, b: &str| (a.to_string(), BTreeSet::from([b.to_string()]));
+    let graph = BTreeMap::from([edge("a", "b"), edge("b", "c"), edge("c", "a")]);
+    assert_eq!(find_cycle(&graph).unwrap(), ["a", "b", "c", "a"]);
+    let graph = BTreeMap::from([edge("a", "b"), edge("b", "c")]);
+    assert!(find_cycle(&graph).is_none());
+}
+
+#[test]
+fn ad_imports_no_problem_solver_or_application_module() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/ad");
+    for entry in std::fs::read_dir(&root).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for layer in [
+            "nlp", "ipm", "solve", "gait", "plot", "paper", "cli", "sweep",
+        ] {
+            let import = format!("crate::{layer}");
+            assert!(!text.contains(&import), "{} names {import}", path.display());
+        }
+    }
+}
