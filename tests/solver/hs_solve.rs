@@ -8,7 +8,7 @@
 //! problem fails.
 
 use stride::ipm::{Settings, Status, solve};
-use stride::models::hs::{self, Problem};
+use stride_hs::{self as hs, Problem};
 
 /// Problems whose published f* is not reached, and why. "Same local optimum as IPOPT" means
 /// IPOPT 3.14 (casadi 3.6.7, MUMPS, defaults) ends at the same point from the same start

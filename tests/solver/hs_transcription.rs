@@ -3,9 +3,9 @@
 //! model is a valid `ModelNlp` whose exact derivatives (first and second order) agree with
 //! finite differences, and the set is large enough with unique names.
 
-use stride::models::hs::{self, Problem};
 use stride::nlp::check::{CheckOptions, check_derivatives};
 use stride::nlp::{DerivativeMode, Nlp};
+use stride_hs::{self as hs, Problem};
 
 /// Relative tolerance on f(x*) against f*. A transcription slip (a wrong coefficient, sign or
 /// exponent) moves f(x*) far more than this.

@@ -168,6 +168,13 @@ fn bad_settings_are_rejected_with_the_option_named() {
     );
     s.set("mu_strategy", "adaptive").unwrap();
     assert_eq!(s.get("mu_strategy").as_deref(), Some("adaptive"));
+    let e = s.set("algorithm", "snopt").unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "invalid value 'snopt' for option 'algorithm': must be one of: ipm"
+    );
+    s.set("algorithm", "ipm").unwrap();
+    assert_eq!(stride::solve::algorithm(s.algorithm).name(), "ipm");
     let dir = std::env::temp_dir().join(format!("stride-opt-{}", std::process::id()));
     std::fs::write(&dir, "tol 1e-9  # tighter\n\nmax_iter abc\n").unwrap();
     let e = s.apply_options_file(&dir).unwrap_err().to_string();
