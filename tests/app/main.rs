@@ -1,6 +1,6 @@
 //! Integration tests of the applications and interfaces: the ODE integrators, the gait
 //! model and its transcriptions, the paper study, the AMPL interface and the command line.
-//! One binary, so the library is linked once and generic code instantiated once.
+//! One binary, the library linked once.
 
 mod ampl_cli;
 mod ampl_mutation;
