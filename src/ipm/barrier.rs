@@ -104,12 +104,13 @@ impl Barrier {
     }
 
     /// The update before the KKT factorisation, from the iterate's NLP error `error` (E₀), its
-    /// barrier error `barrier_error(μ)` (E_μ) and its average complementarity.
+    /// barrier error `barrier_error(μ)` (E_μ) and its average complementarity (computed only
+    /// when the adaptive strategy leaves free mode).
     pub fn update(
         &mut self,
         error: f64,
         barrier_error: &dyn Fn(f64) -> f64,
-        average_complementarity: Option<f64>,
+        average_complementarity: &dyn Fn() -> Option<f64>,
         s: &Settings,
     ) -> Update {
         let Some(mut a) = self.adaptive.take() else {
@@ -132,14 +133,14 @@ impl Barrier {
         a: &mut AdaptiveMu,
         error: f64,
         barrier_error: &dyn Fn(f64) -> f64,
-        average_complementarity: Option<f64>,
+        average_complementarity: &dyn Fn() -> Option<f64>,
         s: &Settings,
     ) -> Update {
         let mut changed = false;
         if a.free && !a.sufficient_progress(error, s) {
             a.free = false;
             a.fixed_entry_error = error;
-            let avg = average_complementarity.unwrap_or(self.mu);
+            let avg = average_complementarity().unwrap_or(self.mu);
             self.set(s.adaptive_mu_monotone_init_factor * avg, a.mu_max, s);
             changed = true;
         }

@@ -321,12 +321,10 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
     fn update_barrier_and_factor(&mut self, e0: &Errors) -> Result<(), Status> {
         let (p, it, ev, s) = (&self.p, &self.it, &self.ev, self.s);
         let barrier_error = |mu: f64| p.errors(it, ev, mu, s.s_max).overall();
-        let update = self.barrier.update(
-            e0.overall(),
-            &barrier_error,
-            average_complementarity(p, it),
-            s,
-        );
+        let average = || average_complementarity(p, it);
+        let update = self
+            .barrier
+            .update(e0.overall(), &barrier_error, &average, s);
         if update.changed {
             self.search.filter.clear();
         }
