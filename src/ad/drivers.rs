@@ -98,15 +98,46 @@ pub fn jacobian_into<F: VectorFn>(
     values: &mut [f64],
     jac: &mut [f64],
 ) -> EvalResult<()> {
-    match x.len() {
-        0..=1 => jacobian_chunked::<F, 1>(f, x, values, jac),
-        2 => jacobian_chunked::<F, 2>(f, x, values, jac),
-        3..=4 => jacobian_chunked::<F, 4>(f, x, values, jac),
-        5..=8 => jacobian_chunked::<F, 8>(f, x, values, jac),
-        9..=12 => jacobian_chunked::<F, 12>(f, x, values, jac),
-        13..=16 => jacobian_chunked::<F, 16>(f, x, values, jac),
-        _ => jacobian_chunked::<F, 32>(f, x, values, jac),
+    let n = within_inputs::<F>(x.len())?;
+    // Each width is compiled only when `F` may have that many inputs (`VectorFn::MAX_INPUTS`);
+    // for any n the width chosen is the smallest of {1, 2, 4, 8, 12, 16} covering it, else 32.
+    if n <= 1 {
+        return jacobian_chunked::<F, 1>(f, x, values, jac);
     }
+    if n <= 2 {
+        return jacobian_chunked::<F, 2>(f, x, values, jac);
+    }
+    if const { F::MAX_INPUTS > 2 } && n <= 4 {
+        return jacobian_chunked::<F, 4>(f, x, values, jac);
+    }
+    if const { F::MAX_INPUTS > 4 } && n <= 8 {
+        return jacobian_chunked::<F, 8>(f, x, values, jac);
+    }
+    if const { F::MAX_INPUTS > 8 } && n <= 12 {
+        return jacobian_chunked::<F, 12>(f, x, values, jac);
+    }
+    if const { F::MAX_INPUTS > 12 } && n <= 16 {
+        return jacobian_chunked::<F, 16>(f, x, values, jac);
+    }
+    if const { F::MAX_INPUTS > 16 } {
+        return jacobian_chunked::<F, 32>(f, x, values, jac);
+    }
+    unreachable!(
+        "n = {n} ≤ MAX_INPUTS = {} is covered by a width",
+        F::MAX_INPUTS
+    )
+}
+
+/// `n` if a function of type `F` may take `n` inputs ([`VectorFn::MAX_INPUTS`]), else an
+/// error naming both.
+fn within_inputs<F: VectorFn>(n: usize) -> EvalResult<usize> {
+    if n > F::MAX_INPUTS {
+        return Err(super::EvalError::new(format!(
+            "a function declared with at most {} inputs was called with {n}",
+            F::MAX_INPUTS
+        )));
+    }
+    Ok(n)
 }
 
 /// Gradient and full (symmetric, row-major n × n) Hessian of `wᵀ f(x)` into caller-owned
@@ -118,16 +149,36 @@ pub fn weighted_hessian_into<F: VectorFn>(
     grad: &mut [f64],
     hess: &mut [f64],
 ) -> EvalResult<f64> {
-    match x.len() {
-        0..=1 => hessian_single_pass::<F, 1>(f, x, w, grad, hess),
-        2 => hessian_single_pass::<F, 2>(f, x, w, grad, hess),
-        3 => hessian_single_pass::<F, 3>(f, x, w, grad, hess),
-        4 => hessian_single_pass::<F, 4>(f, x, w, grad, hess),
-        5 => hessian_single_pass::<F, 5>(f, x, w, grad, hess),
-        6 => hessian_single_pass::<F, 6>(f, x, w, grad, hess),
-        7..=16 => hessian_blocks::<F, 4>(f, x, w, grad, hess),
-        _ => hessian_blocks::<F, 16>(f, x, w, grad, hess),
+    let n = within_inputs::<F>(x.len())?;
+    // As in `jacobian_into`, only the passes `F` may need are compiled.
+    if n <= 1 {
+        return hessian_single_pass::<F, 1>(f, x, w, grad, hess);
     }
+    if n <= 2 {
+        return hessian_single_pass::<F, 2>(f, x, w, grad, hess);
+    }
+    if const { F::MAX_INPUTS > 2 } && n <= 3 {
+        return hessian_single_pass::<F, 3>(f, x, w, grad, hess);
+    }
+    if const { F::MAX_INPUTS > 3 } && n <= 4 {
+        return hessian_single_pass::<F, 4>(f, x, w, grad, hess);
+    }
+    if const { F::MAX_INPUTS > 4 } && n <= 5 {
+        return hessian_single_pass::<F, 5>(f, x, w, grad, hess);
+    }
+    if const { F::MAX_INPUTS > 5 } && n <= 6 {
+        return hessian_single_pass::<F, 6>(f, x, w, grad, hess);
+    }
+    if const { F::MAX_INPUTS > 6 } && n <= 16 {
+        return hessian_blocks::<F, 4>(f, x, w, grad, hess);
+    }
+    if const { F::MAX_INPUTS > 16 } {
+        return hessian_blocks::<F, 16>(f, x, w, grad, hess);
+    }
+    unreachable!(
+        "n = {n} ≤ MAX_INPUTS = {} is covered by a pass",
+        F::MAX_INPUTS
+    )
 }
 
 /// Entry `k` of a first-order derivative part (an absent part is zero).
@@ -144,17 +195,28 @@ pub fn jacobian_and_hessians_into<F: VectorFn>(
     jac: &mut [f64],
     hessians: &mut [f64],
 ) -> EvalResult<()> {
-    match x.len() {
-        0..=1 => fused_pass::<F, 1>(f, x, values, jac, hessians),
-        2 => fused_pass::<F, 2>(f, x, values, jac, hessians),
-        3 => fused_pass::<F, 3>(f, x, values, jac, hessians),
-        4 => fused_pass::<F, 4>(f, x, values, jac, hessians),
-        5 => fused_pass::<F, 5>(f, x, values, jac, hessians),
-        6 => fused_pass::<F, 6>(f, x, values, jac, hessians),
-        n => Err(super::EvalError::new(format!(
-            "jacobian_and_hessians_into takes at most {MAX_FUSED_VARS} variables, got {n}"
-        ))),
+    let n = within_inputs::<F>(x.len())?;
+    if n <= 1 {
+        return fused_pass::<F, 1>(f, x, values, jac, hessians);
     }
+    if n <= 2 {
+        return fused_pass::<F, 2>(f, x, values, jac, hessians);
+    }
+    if const { F::MAX_INPUTS > 2 } && n <= 3 {
+        return fused_pass::<F, 3>(f, x, values, jac, hessians);
+    }
+    if const { F::MAX_INPUTS > 3 } && n <= 4 {
+        return fused_pass::<F, 4>(f, x, values, jac, hessians);
+    }
+    if const { F::MAX_INPUTS > 4 } && n <= 5 {
+        return fused_pass::<F, 5>(f, x, values, jac, hessians);
+    }
+    if const { F::MAX_INPUTS > 5 } && n <= 6 {
+        return fused_pass::<F, 6>(f, x, values, jac, hessians);
+    }
+    Err(super::EvalError::new(format!(
+        "jacobian_and_hessians_into takes at most {MAX_FUSED_VARS} variables, got {n}"
+    )))
 }
 
 fn fused_pass<F: VectorFn, const W: usize>(

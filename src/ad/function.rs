@@ -27,6 +27,10 @@ pub trait ScalarFn {
 
 /// A vector function `f: Rⁿ → Rᵐ`, written once for every [`Scalar`].
 pub trait VectorFn {
+    /// The most inputs the function is ever called with (default: no bound). The drivers
+    /// compile the dual types of their width ladder only up to it, so a small function costs
+    /// a fraction of the compile time; a call with more inputs is an evaluation error.
+    const MAX_INPUTS: usize = usize::MAX;
     /// Number of outputs m.
     fn len_out(&self) -> usize;
     /// Evaluates `f(x)` into `out` (length [`len_out`](Self::len_out)).

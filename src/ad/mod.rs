@@ -19,5 +19,5 @@ pub use error::{EvalError, EvalResult};
 pub use function::{ScalarFn, VectorFn};
 pub use scalar::Scalar;
 pub use smooth::{smooth_abs, smooth_acos, smooth_clamp, smooth_max, smooth_min};
-pub use sparse::{Element, ElementFn, SparsityPattern};
+pub use sparse::{Element, ElementFn, PatternError, SparsityPattern};
 pub use sym_dual2::SymDual2;

@@ -29,26 +29,162 @@ pub struct Element {
 /// An element-structured function, written once for every [`Scalar`]. Elements are evaluated
 /// in parallel on the current rayon pool, so the function is shared between threads (`Sync`).
 pub trait ElementFn: Sync {
+    /// The most variables any element has (default: no bound); see
+    /// [`VectorFn::MAX_INPUTS`](super::VectorFn::MAX_INPUTS).
+    const MAX_ELEMENT_VARS: usize = usize::MAX;
     /// Evaluates element `e` at its local variables `x` into its local outputs `out`
     /// (`out.len() == rows_e.len()`).
     fn eval_element<D: Scalar>(&self, e: usize, x: &[D], out: &mut [D]) -> EvalResult<()>;
 }
 
-/// A fixed sparsity pattern in coordinate form, entries sorted by column then row, no
-/// duplicates.
+/// A fixed sparsity pattern in coordinate form: entries in range, sorted by column then row,
+/// without duplicates. The invariant is kept by the constructors; [`find`](Self::find) and
+/// the KKT assembly rely on it.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct SparsityPattern {
-    /// Number of rows.
-    pub nrows: usize,
-    /// Number of columns.
-    pub ncols: usize,
-    /// Row index of each entry.
-    pub rows: Vec<usize>,
-    /// Column index of each entry.
-    pub cols: Vec<usize>,
+    nrows: usize,
+    ncols: usize,
+    rows: Vec<usize>,
+    cols: Vec<usize>,
+}
+
+/// Row and column indices that do not form a [`SparsityPattern`].
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum PatternError {
+    /// The index lists differ in length.
+    #[error("{rows} row indices but {cols} column indices")]
+    Lengths {
+        /// Number of row indices.
+        rows: usize,
+        /// Number of column indices.
+        cols: usize,
+    },
+    /// An entry lies outside the pattern's dimensions.
+    #[error("entry {entry}, ({row}, {col}), is out of range of a {nrows} x {ncols} pattern")]
+    OutOfRange {
+        /// Entry index.
+        entry: usize,
+        /// Its row.
+        row: usize,
+        /// Its column.
+        col: usize,
+        /// Rows of the pattern.
+        nrows: usize,
+        /// Columns of the pattern.
+        ncols: usize,
+    },
+    /// An entry does not follow its predecessor in column-then-row order.
+    #[error(
+        "entry {entry}, ({row}, {col}), is out of order (entries are sorted by column, then row, without duplicates)"
+    )]
+    OutOfOrder {
+        /// Entry index.
+        entry: usize,
+        /// Its row.
+        row: usize,
+        /// Its column.
+        col: usize,
+    },
 }
 
 impl SparsityPattern {
+    /// The pattern with entries `(rows[k], cols[k])` of an `nrows` × `ncols` matrix; the
+    /// entries must be in range and sorted by column, then row, without duplicates (the value
+    /// arrays of an [`Nlp`](crate::nlp::Nlp) follow this order).
+    pub fn new(
+        nrows: usize,
+        ncols: usize,
+        rows: Vec<usize>,
+        cols: Vec<usize>,
+    ) -> Result<Self, PatternError> {
+        if rows.len() != cols.len() {
+            return Err(PatternError::Lengths {
+                rows: rows.len(),
+                cols: cols.len(),
+            });
+        }
+        let mut previous = None;
+        for (entry, (&row, &col)) in rows.iter().zip(&cols).enumerate() {
+            if row >= nrows || col >= ncols {
+                let (nrows, ncols) = (nrows, ncols);
+                return Err(PatternError::OutOfRange {
+                    entry,
+                    row,
+                    col,
+                    nrows,
+                    ncols,
+                });
+            }
+            if previous.is_some_and(|p| p >= (col, row)) {
+                return Err(PatternError::OutOfOrder { entry, row, col });
+            }
+            previous = Some((col, row));
+        }
+        Ok(Self {
+            nrows,
+            ncols,
+            rows,
+            cols,
+        })
+    }
+
+    /// The `nrows` × `ncols` pattern without entries.
+    pub fn empty(nrows: usize, ncols: usize) -> Self {
+        Self {
+            nrows,
+            ncols,
+            rows: Vec::new(),
+            cols: Vec::new(),
+        }
+    }
+
+    /// The dense `nrows` × `ncols` pattern (every entry, column by column).
+    pub fn dense(nrows: usize, ncols: usize) -> Self {
+        Self {
+            nrows,
+            ncols,
+            rows: (0..ncols).flat_map(|_| 0..nrows).collect(),
+            cols: (0..ncols)
+                .flat_map(|c| std::iter::repeat_n(c, nrows))
+                .collect(),
+        }
+    }
+
+    /// The lower triangle of the dense `n` × `n` pattern, column by column.
+    pub fn dense_lower(n: usize) -> Self {
+        Self {
+            nrows: n,
+            ncols: n,
+            rows: (0..n).flat_map(|c| c..n).collect(),
+            cols: (0..n).flat_map(|c| std::iter::repeat_n(c, n - c)).collect(),
+        }
+    }
+
+    /// Number of rows.
+    pub fn nrows(&self) -> usize {
+        self.nrows
+    }
+
+    /// Number of columns.
+    pub fn ncols(&self) -> usize {
+        self.ncols
+    }
+
+    /// Row index of each entry.
+    pub fn rows(&self) -> &[usize] {
+        &self.rows
+    }
+
+    /// Column index of each entry.
+    pub fn cols(&self) -> &[usize] {
+        &self.cols
+    }
+
+    /// The entries `(row, col)` in order.
+    pub fn entries(&self) -> impl ExactSizeIterator<Item = (usize, usize)> + '_ {
+        self.rows.iter().copied().zip(self.cols.iter().copied())
+    }
+
     /// Number of structural non-zeros.
     pub fn nnz(&self) -> usize {
         self.rows.len()
@@ -62,6 +198,12 @@ impl SparsityPattern {
             .binary_search(&row)
             .ok()
             .map(|k| start + k)
+    }
+
+    /// The entries `keep` selects, in order, as a pattern with `nrows` rows.
+    pub(crate) fn filtered(&self, nrows: usize, keep: impl Fn(usize, usize) -> bool) -> Self {
+        let (rows, cols) = self.entries().filter(|&(r, c)| keep(r, c)).unzip();
+        Self::new(nrows, self.ncols, rows, cols).expect("a subsequence keeps the order")
     }
 
     /// Builds the pattern of a set of entries and returns, for each input entry, its slot.
@@ -220,10 +362,9 @@ impl ElementStructure {
 
     /// Sums every element's outputs, evaluated in `f64`, into `out` (length m).
     pub fn values<F: ElementFn>(&self, f: &F, x: &[f64], out: &mut [f64]) -> EvalResult<()> {
-        let local = self.per_element(
-            |e| e.rows.len(),
-            |id, e, y| f.eval_element(id, &gather(x, &e.vars), y),
-        )?;
+        let local = self.per_element(&|e| e.rows.len(), &|id, e, y| {
+            f.eval_element(id, &gather(x, &e.vars), y)
+        })?;
         out.fill(0.0);
         for (e, y) in self.elements.iter().zip(local.windows()) {
             for (&r, v) in e.rows.iter().zip(y) {
@@ -236,10 +377,13 @@ impl ElementStructure {
     /// `work(id, element, out)` for every element in parallel on the current rayon pool, each
     /// writing its own window of `size(element)` entries. The first error in element order is
     /// returned, so the outcome does not depend on the number of threads.
+    ///
+    /// `work` is a trait object so that the parallel iteration is compiled once, here, and
+    /// not once per element function (one virtual call per element, next to its AD pass).
     fn per_element(
         &self,
-        size: impl Fn(&Element) -> usize,
-        work: impl Fn(usize, &Element, &mut [f64]) -> EvalResult<()> + Sync,
+        size: &dyn Fn(&Element) -> usize,
+        work: &ElementWork<'_>,
     ) -> EvalResult<Windows> {
         let mut local = Windows::new(self.elements.iter().map(size));
         let outcomes: Vec<EvalResult<()>> = local
@@ -252,6 +396,9 @@ impl ElementStructure {
         Ok(local)
     }
 }
+
+/// What [`ElementStructure::per_element`] does for element `id` into its output window.
+type ElementWork<'a> = dyn Fn(usize, &Element, &mut [f64]) -> EvalResult<()> + Sync + 'a;
 
 /// One flat buffer cut into consecutive windows, one per element.
 struct Windows {
@@ -303,6 +450,7 @@ struct ElementView<'a, F> {
 }
 
 impl<F: ElementFn> VectorFn for ElementView<'_, F> {
+    const MAX_INPUTS: usize = F::MAX_ELEMENT_VARS;
     fn len_out(&self) -> usize {
         self.len_out
     }
@@ -359,17 +507,16 @@ impl SparseJacobian {
         how: LocalDerivatives,
         vals: &mut [f64],
     ) -> EvalResult<()> {
-        let local = self.structure.per_element(
-            |e| e.rows.len() * e.vars.len(),
-            |id, e, jac| {
-                let view = ElementView {
-                    f,
-                    id,
-                    len_out: e.rows.len(),
-                };
-                local_jacobian(&view, &gather(x, &e.vars), how, jac)
-            },
-        )?;
+        let local =
+            self.structure
+                .per_element(&|e| e.rows.len() * e.vars.len(), &|id, e, jac| {
+                    let view = ElementView {
+                        f,
+                        id,
+                        len_out: e.rows.len(),
+                    };
+                    local_jacobian(&view, &gather(x, &e.vars), how, jac)
+                })?;
         self.scatter(&local, vals);
         Ok(())
     }
@@ -403,24 +550,23 @@ impl SparseJacobian {
         let jacobian_len = |e: &Element| e.rows.len() * e.vars.len();
         let kept_len = |e: &Element| fused_size(e.vars.len()).map_or(0, |p| e.rows.len() * p);
         kept.x.clear();
-        let local = self.structure.per_element(
-            |e| jacobian_len(e) + kept_len(e),
-            |id, e, out| {
-                let view = ElementView {
-                    f,
-                    id,
-                    len_out: e.rows.len(),
-                };
-                let xl = gather(x, &e.vars);
-                let (jac, hessians) = out.split_at_mut(jacobian_len(e));
-                if hessians.is_empty() {
-                    local_jacobian(&view, &xl, LocalDerivatives::Exact, jac)
-                } else {
-                    let mut values = vec![0.0; e.rows.len()];
-                    jacobian_and_hessians_into(&view, &xl, &mut values, jac, hessians)
-                }
-            },
-        )?;
+        let local =
+            self.structure
+                .per_element(&|e| jacobian_len(e) + kept_len(e), &|id, e, out| {
+                    let view = ElementView {
+                        f,
+                        id,
+                        len_out: e.rows.len(),
+                    };
+                    let xl = gather(x, &e.vars);
+                    let (jac, hessians) = out.split_at_mut(jacobian_len(e));
+                    if hessians.is_empty() {
+                        local_jacobian(&view, &xl, LocalDerivatives::Exact, jac)
+                    } else {
+                        let mut values = vec![0.0; e.rows.len()];
+                        jacobian_and_hessians_into(&view, &xl, &mut values, jac, hessians)
+                    }
+                })?;
         vals.fill(0.0);
         kept.local.clear();
         for ((slots, window), e) in self

@@ -349,12 +349,8 @@ fn pattern(nrows: usize, ncols: usize, entries: Vec<(usize, usize)>) -> Sparsity
             }
         }
     }
-    SparsityPattern {
-        nrows,
-        ncols,
-        rows,
-        cols,
-    }
+    SparsityPattern::new(nrows, ncols, rows, cols)
+        .expect("sorted by column, then row, deduplicated")
 }
 
 /// Compiles terms into elements, appending to flat arrays.

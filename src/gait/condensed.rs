@@ -87,18 +87,8 @@ impl CondensedSingleShooting {
     pub fn new(model: SingleShooting) -> Result<Self, ModelError> {
         let info = ProblemInfo::of_model(&model)?;
         let (n, m) = (info.n(), info.m());
-        let jacobian_pattern = SparsityPattern {
-            nrows: m,
-            ncols: n,
-            rows: (0..n).flat_map(|_| 0..m).collect(),
-            cols: (0..n).flat_map(|c| std::iter::repeat_n(c, m)).collect(),
-        };
-        let hessian_pattern = SparsityPattern {
-            nrows: n,
-            ncols: n,
-            rows: (0..n).flat_map(|c| c..n).collect(),
-            cols: (0..n).flat_map(|c| std::iter::repeat_n(c, n - c)).collect(),
-        };
+        let jacobian_pattern = SparsityPattern::dense(m, n);
+        let hessian_pattern = SparsityPattern::dense_lower(n);
         Ok(Self {
             model,
             info,

@@ -68,12 +68,12 @@ impl Kkt {
         let mut cols = rows.clone();
         let hess = problem.hessian_pattern();
         let hess_start = rows.len();
-        rows.extend(&hess.rows);
-        cols.extend(&hess.cols);
+        rows.extend(hess.rows());
+        cols.extend(hess.cols());
         let jac = problem.jacobian_pattern();
         let jac_start = rows.len();
-        rows.extend(jac.rows.iter().map(|r| nw + r));
-        cols.extend(&jac.cols);
+        rows.extend(jac.rows().iter().map(|r| nw + r));
+        cols.extend(jac.cols());
         let slack_start = rows.len();
         for (k, &j) in problem.slack_rows.iter().enumerate() {
             rows.push(nw + j);

@@ -17,7 +17,7 @@ pub(crate) fn header(out: &mut dyn Write, p: &Problem<'_>, solver: &str) {
     let n = info.n();
     let jac = p.jacobian_pattern();
     let eq_nnz = jac
-        .rows
+        .rows()
         .iter()
         .filter(|&&r| p.row_slack[r].is_none())
         .count();

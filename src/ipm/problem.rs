@@ -192,7 +192,7 @@ impl<'a> Problem<'a> {
             .jacobian(&w[..self.n], values)
             .map_err(|e| EvalFailure::from_error("Jacobian", e))?;
         finite("constraint Jacobian", values)?;
-        let rows = &self.jacobian_pattern().rows;
+        let rows = self.jacobian_pattern().rows();
         for (v, &r) in values.iter_mut().zip(rows) {
             *v *= self.scaling.constraints[r];
         }
@@ -222,7 +222,7 @@ impl<'a> Problem<'a> {
     pub fn jacobian_transpose_times(&self, jac: &[f64], y: &[f64], out: &mut [f64]) {
         out.fill(0.0);
         let p = self.jacobian_pattern();
-        for ((&r, &c), v) in p.rows.iter().zip(&p.cols).zip(jac) {
+        for ((r, c), v) in p.entries().zip(jac) {
             out[c] += v * y[r];
         }
         for (k, &j) in self.slack_rows.iter().enumerate() {

@@ -62,29 +62,25 @@ impl MergedHessian {
         let (mut model_slots, mut diagonal_slots) = (vec![0; nnz], vec![0; nw]);
         let mut k = 0;
         for (c, diagonal) in diagonal_slots.iter_mut().enumerate() {
-            let in_column = |k: usize| k < nnz && model.cols[k] == c;
-            if !(in_column(k) && model.rows[k] == c) {
+            let in_column = |k: usize| k < nnz && model.cols()[k] == c;
+            if !(in_column(k) && model.rows()[k] == c) {
                 *diagonal = rows.len();
                 rows.push(c);
                 cols.push(c);
             }
             while in_column(k) {
-                if model.rows[k] == c {
+                if model.rows()[k] == c {
                     *diagonal = rows.len();
                 }
                 model_slots[k] = rows.len();
-                rows.push(model.rows[k]);
+                rows.push(model.rows()[k]);
                 cols.push(c);
                 k += 1;
             }
         }
         Self {
-            pattern: SparsityPattern {
-                nrows: dim,
-                ncols: dim,
-                rows,
-                cols,
-            },
+            pattern: SparsityPattern::new(dim, dim, rows, cols)
+                .expect("the model's sorted columns with their diagonals merged in"),
             model_slots,
             diagonal_slots,
             model_values: RefCell::new(vec![0.0; nnz]),
@@ -146,14 +142,15 @@ impl<'p, 'a> RestorationNlp<'p, 'a> {
             constraint_names: model.constraint_names.clone(),
         };
         // Columns in order: x (the model's), the slacks, p, n; one entry per slack, p and n.
-        let mut jacobian = p.jacobian_pattern().clone();
-        jacobian.ncols = nw + 2 * m;
-        for (k, &j) in p.slack_rows.iter().enumerate() {
-            jacobian.rows.push(j);
-            jacobian.cols.push(n + k);
-        }
-        jacobian.rows.extend((0..m).chain(0..m));
-        jacobian.cols.extend(nw..nw + 2 * m);
+        let model_jacobian = p.jacobian_pattern();
+        let (mut rows, mut cols) = (
+            model_jacobian.rows().to_vec(),
+            model_jacobian.cols().to_vec(),
+        );
+        rows.extend(p.slack_rows.iter().copied().chain(0..m).chain(0..m));
+        cols.extend((n..n + p.slack_rows.len()).chain(nw..nw + 2 * m));
+        let jacobian = SparsityPattern::new(model_jacobian.nrows(), nw + 2 * m, rows, cols)
+            .expect("the model's columns, then one entry per slack, p and n column");
         let hessian = MergedHessian::new(p.hessian_pattern(), nw, nw + 2 * m);
         let z_of = |z: &[f64]| z.iter().map(|v| v.min(rho)).collect::<Vec<f64>>();
         let mut z_lower = z_of(&it.zl);

@@ -22,7 +22,7 @@ pub(crate) fn scaling_at(
             p.jacobian(&w, &mut jac)?;
         }
     }
-    let rows = &p.jacobian_pattern().rows;
+    let rows = p.jacobian_pattern().rows();
     Ok(Scaling::from_gradients(&grad, rows, &jac, p.m, s))
 }
 

@@ -86,6 +86,8 @@ impl Brachistochrone {
 }
 
 impl Model for Brachistochrone {
+    /// An interval block reads two nodes of 4 states and the final time.
+    const MAX_ELEMENT_VARS: usize = 9;
     fn name(&self) -> String {
         format!("brachistochrone-{}", self.intervals)
     }

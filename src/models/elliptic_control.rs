@@ -85,6 +85,8 @@ impl EllipticControl {
 }
 
 impl Model for EllipticControl {
+    /// A node's block reads its state, its four neighbours and its control.
+    const MAX_ELEMENT_VARS: usize = 6;
     fn name(&self) -> String {
         format!("elliptic-control-{}", self.cells)
     }

@@ -74,6 +74,8 @@ impl HangingChain {
 }
 
 impl Model for HangingChain {
+    /// A segment reads its two end heights.
+    const MAX_ELEMENT_VARS: usize = 2;
     fn name(&self) -> String {
         format!("hanging-chain-{}", self.segments)
     }

@@ -10,6 +10,7 @@ use crate::nlp::{Bounds, Model};
 pub struct Hs071;
 
 impl Model for Hs071 {
+    const MAX_ELEMENT_VARS: usize = 4;
     fn name(&self) -> String {
         "hs071".into()
     }

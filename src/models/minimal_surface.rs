@@ -95,6 +95,8 @@ impl MinimalSurface {
 }
 
 impl Model for MinimalSurface {
+    /// A cell reads its four corners.
+    const MAX_ELEMENT_VARS: usize = 4;
     fn name(&self) -> String {
         format!("minimal-surface-{}", self.cells)
     }

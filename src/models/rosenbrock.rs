@@ -25,6 +25,8 @@ impl ChainedRosenbrock {
 }
 
 impl Model for ChainedRosenbrock {
+    /// Every term and block reads two variables.
+    const MAX_ELEMENT_VARS: usize = 2;
     fn name(&self) -> String {
         format!("rosenbrock-{}", self.n)
     }

@@ -245,7 +245,7 @@ fn first_derivatives(nlp: &dyn Nlp, x: &[f64]) -> EvalResult<DMatrix<f64>> {
     let pattern = nlp.jacobian_pattern();
     let mut values = vec![0.0; pattern.nnz()];
     nlp.jacobian(x, &mut values)?;
-    for ((&r, &c), v) in pattern.rows.iter().zip(&pattern.cols).zip(&values) {
+    for ((r, c), v) in pattern.entries().zip(&values) {
         d[(r, c)] += v;
     }
     let mut g = vec![0.0; n];
@@ -350,7 +350,7 @@ fn compare_second(nlp: &dyn Nlp, x: &[f64], options: &CheckOptions) -> EvalResul
         let mut values = vec![0.0; pattern.nnz()];
         nlp.hessian(x, sigma, &lambda, &mut values)?;
         let mut exact = DMatrix::zeros(n, n);
-        for ((&r, &c), v) in pattern.rows.iter().zip(&pattern.cols).zip(&values) {
+        for ((r, c), v) in pattern.entries().zip(&values) {
             exact[(r, c)] += v;
         }
         for r in 0..n {

@@ -90,6 +90,12 @@ pub struct Structure {
 /// A model is `Sync`: its terms and blocks are evaluated in parallel on the current rayon pool
 /// (always with the same result, whatever the number of threads).
 pub trait Model: Sync {
+    /// The most variables of any objective term or constraint block, or n for a model without
+    /// [`structure`](Model::structure) (default: no bound). Declaring it lets the derivative
+    /// drivers compile only the dual widths the model can need (e.g. a 4-variable problem
+    /// skips the width-32 Jacobian and the 16×16 hyper-dual Hessian passes); a model whose
+    /// elements are larger is rejected by [`ModelNlp::new`](super::ModelNlp::new).
+    const MAX_ELEMENT_VARS: usize = usize::MAX;
     /// A short name for logs and reports.
     fn name(&self) -> String {
         "model".into()

@@ -106,6 +106,21 @@ pub enum ModelError {
         /// What is wrong.
         source: StructureError,
     },
+    /// An element has more variables than the model declares
+    /// ([`Model::MAX_ELEMENT_VARS`](super::Model::MAX_ELEMENT_VARS)).
+    #[error(
+        "model '{model}': {element} has {vars} variables but the model declares MAX_ELEMENT_VARS = {max}"
+    )]
+    ElementTooLarge {
+        /// Model name.
+        model: String,
+        /// Which element ("objective term k" or "constraint block k").
+        element: String,
+        /// Its number of variables.
+        vars: usize,
+        /// The declared bound.
+        max: usize,
+    },
     /// A constraint row is computed by no block.
     #[error("model '{model}': constraint row '{row}' is not computed by any constraint block")]
     UncoveredRow {
@@ -146,6 +161,7 @@ struct Stacked<'a, M> {
 }
 
 impl<M: Model> ElementFn for Stacked<'_, M> {
+    const MAX_ELEMENT_VARS: usize = M::MAX_ELEMENT_VARS;
     fn eval_element<D: Scalar>(&self, e: usize, x: &[D], out: &mut [D]) -> EvalResult<()> {
         if e < self.n_terms {
             out[0] = self.model.objective_term(e, x)?;
@@ -170,24 +186,16 @@ struct Split {
 
 impl Split {
     fn new(stacked: &SparsityPattern, m: usize) -> Self {
-        let mut pattern = SparsityPattern {
-            nrows: m,
-            ncols: stacked.ncols,
-            rows: Vec::new(),
-            cols: Vec::new(),
-        };
         let (mut jacobian, mut gradient) = (Vec::new(), Vec::new());
-        for (k, (&row, &col)) in stacked.rows.iter().zip(&stacked.cols).enumerate() {
+        for (k, (row, col)) in stacked.entries().enumerate() {
             if row < m {
-                pattern.rows.push(row);
-                pattern.cols.push(col);
                 jacobian.push(k);
             } else {
                 gradient.push((col, k));
             }
         }
         Self {
-            pattern,
+            pattern: stacked.filtered(m, |row, _| row < m),
             jacobian,
             gradient,
         }
@@ -235,6 +243,7 @@ impl<M: Model> ModelNlp<M> {
         let (n, m) = (info.n(), info.m());
         let structure = model.structure().unwrap_or_else(|| dense_structure(n, m));
         check_row_coverage(&model, &info, &structure)?;
+        check_element_sizes::<M>(&info, &structure)?;
         let n_terms = structure.objective_terms.len();
         let terms = structure.objective_terms.iter().map(|vars| Element {
             vars: vars.clone(),
@@ -465,6 +474,29 @@ fn check_bounds(
         }
     }
     Ok(())
+}
+
+/// Every element within [`Model::MAX_ELEMENT_VARS`](super::Model::MAX_ELEMENT_VARS).
+fn check_element_sizes<M: Model>(
+    info: &ProblemInfo,
+    structure: &super::Structure,
+) -> Result<(), ModelError> {
+    let terms = (structure.objective_terms.iter().enumerate())
+        .map(|(k, vars)| (format!("objective term {k}"), vars.len()));
+    let blocks = (structure.constraint_blocks.iter().enumerate())
+        .map(|(k, b)| (format!("constraint block {k}"), b.vars.len()));
+    match terms
+        .chain(blocks)
+        .find(|(_, vars)| *vars > M::MAX_ELEMENT_VARS)
+    {
+        Some((element, vars)) => Err(ModelError::ElementTooLarge {
+            model: info.name.clone(),
+            element,
+            vars,
+            max: M::MAX_ELEMENT_VARS,
+        }),
+        None => Ok(()),
+    }
 }
 
 fn check_row_coverage<M: Model>(

@@ -56,8 +56,8 @@ pub trait Nlp {
 
 /// Checks what a solver relies on before it evaluates or indexes anything: every length of the
 /// [`ProblemInfo`] matches n and m, no bound pair is crossed or NaN, the start point is finite,
-/// and both sparsity patterns have the problem's dimensions, indices in range, entries sorted
-/// by column then row without duplicates, and (the Hessian) only lower-triangle entries.
+/// and both sparsity patterns have the problem's dimensions and (the Hessian) only
+/// lower-triangle entries (range and order are [`SparsityPattern::new`]'s invariant).
 pub fn validate(nlp: &dyn Nlp) -> Result<(), String> {
     let info = nlp.info();
     let (n, m) = (info.n(), info.m());
@@ -103,34 +103,17 @@ fn check_pattern(
     ncols: usize,
     lower: bool,
 ) -> Result<(), String> {
-    if (p.nrows, p.ncols) != (nrows, ncols) {
+    if (p.nrows(), p.ncols()) != (nrows, ncols) {
         return Err(format!(
             "the {what} pattern is {} x {}, expected {nrows} x {ncols}",
-            p.nrows, p.ncols
+            p.nrows(),
+            p.ncols()
         ));
     }
-    if p.rows.len() != p.cols.len() {
-        return Err(format!(
-            "the {what} pattern has {} row indices but {} column indices",
-            p.rows.len(),
-            p.cols.len()
-        ));
+    match p.entries().enumerate().find(|&(_, (r, c))| lower && r < c) {
+        Some((k, (r, c))) => Err(format!(
+            "the {what} pattern's entry {k}, ({r}, {c}), is above the diagonal"
+        )),
+        None => Ok(()),
     }
-    let mut previous = None;
-    for (k, (&r, &c)) in p.rows.iter().zip(&p.cols).enumerate() {
-        let fault = if r >= nrows || c >= ncols {
-            "is out of range"
-        } else if lower && r < c {
-            "is above the diagonal"
-        } else if previous.is_some_and(|prev| prev >= (c, r)) {
-            "is out of order (entries are sorted by column, then row, without duplicates)"
-        } else {
-            previous = Some((c, r));
-            continue;
-        };
-        return Err(format!(
-            "the {what} pattern's entry {k}, ({r}, {c}), {fault}"
-        ));
-    }
-    Ok(())
 }

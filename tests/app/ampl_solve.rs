@@ -139,7 +139,7 @@ impl<N: Nlp> NlpDyn for N {
         let mut v = vec![0.0; p.nnz()];
         self.hessian(x, 1.0, &vec![l; self.info().m()], &mut v)
             .unwrap();
-        (p.rows.clone(), p.cols.clone(), v)
+        (p.rows().to_vec(), p.cols().to_vec(), v)
     }
 }
 

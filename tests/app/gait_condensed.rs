@@ -24,8 +24,8 @@ fn max_rel_gap(a: &[f64], b: &[f64]) -> f64 {
 
 /// The value of a dense pattern's entry (row, col), whatever the order of the entries.
 fn dense(pattern: &stride::ad::SparsityPattern, values: &[f64], n: usize) -> Vec<f64> {
-    let mut full = vec![0.0; pattern.nrows * n];
-    for ((&r, &c), v) in pattern.rows.iter().zip(&pattern.cols).zip(values) {
+    let mut full = vec![0.0; pattern.nrows() * n];
+    for ((r, c), v) in pattern.entries().zip(values) {
         full[r * n + c] = *v;
     }
     full

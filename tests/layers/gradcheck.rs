@@ -19,13 +19,11 @@ struct HandHs071 {
 impl HandHs071 {
     fn new(drop_jacobian_entry: bool) -> Self {
         let nlp = ModelNlp::exact(Hs071).unwrap();
-        let mut jac = nlp.jacobian_pattern().clone();
-        if drop_jacobian_entry {
-            // Forget ∂(sphere)/∂x[3]: row 1, column 3.
-            let k = jac.find(1, 3).unwrap();
-            jac.rows.remove(k);
-            jac.cols.remove(k);
-        }
+        let full = nlp.jacobian_pattern();
+        // Without ∂(sphere)/∂x[3], row 1 and column 3, if asked to forget it.
+        let kept = |(r, c): &(usize, usize)| !(drop_jacobian_entry && (*r, *c) == (1, 3));
+        let (rows, cols) = full.entries().filter(kept).unzip();
+        let jac = SparsityPattern::new(full.nrows(), full.ncols(), rows, cols).unwrap();
         let hess = nlp.hessian_pattern().clone();
         Self {
             info: nlp.info().clone(),
@@ -61,7 +59,7 @@ impl Nlp for HandHs071 {
     }
     fn jacobian(&self, x: &[f64], values: &mut [f64]) -> EvalResult<()> {
         let p: f64 = x.iter().product();
-        for (k, (&r, &c)) in self.jac.rows.iter().zip(&self.jac.cols).enumerate() {
+        for (k, (r, c)) in self.jac.entries().enumerate() {
             values[k] = if r == 0 { p / x[c] } else { 2.0 * x[c] };
             if (r, c) == (0, 2) {
                 values[k] *= self.jac_scale;
@@ -73,7 +71,7 @@ impl Nlp for HandHs071 {
         &self.hess
     }
     fn hessian(&self, x: &[f64], s: f64, l: &[f64], values: &mut [f64]) -> EvalResult<()> {
-        for (k, (&r, &c)) in self.hess.rows.iter().zip(&self.hess.cols).enumerate() {
+        for (k, (r, c)) in self.hess.entries().enumerate() {
             let f = match (r, c) {
                 (0, 0) => 2.0 * x[3],
                 (1, 0) | (2, 0) => x[3],

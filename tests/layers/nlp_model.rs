@@ -38,8 +38,8 @@ impl<M: Model> Model for Dense<M> {
 }
 
 fn dense(pattern: &SparsityPattern, values: &[f64]) -> DMatrix<f64> {
-    let mut m = DMatrix::zeros(pattern.nrows, pattern.ncols);
-    for ((&r, &c), v) in pattern.rows.iter().zip(&pattern.cols).zip(values) {
+    let mut m = DMatrix::zeros(pattern.nrows(), pattern.ncols());
+    for ((r, c), v) in pattern.entries().zip(values) {
         m[(r, c)] += v;
     }
     m

@@ -61,7 +61,7 @@ fn qp_of(nlp: &impl Nlp) -> Qp {
     let mut hess = vec![0.0; nlp.hessian_pattern().nnz()];
     nlp.hessian(&zero, 1.0, &vec![0.0; m], &mut hess).unwrap();
     let hp = nlp.hessian_pattern();
-    let p_entries = (0..hess.len()).map(|k| (hp.cols[k], hp.rows[k], hess[k]));
+    let p_entries = hp.entries().zip(&hess).map(|((r, c), &v)| (c, r, v));
     let mut g0 = vec![0.0; m];
     nlp.constraints(&zero, &mut g0).unwrap();
     let mut jac = vec![0.0; nlp.jacobian_pattern().nnz()];
@@ -87,8 +87,8 @@ fn qp_of(nlp: &impl Nlp) -> Qp {
         match *row {
             Row::Constraint(j, side) => {
                 let sign = if side < 0 { -1.0 } else { 1.0 };
-                for k in (0..jac.len()).filter(|&k| jp.rows[k] == j) {
-                    triplets.push((r, jp.cols[k], sign * jac[k]));
+                for ((_, c), v) in jp.entries().zip(&jac).filter(|((row, _), _)| *row == j) {
+                    triplets.push((r, c, sign * v));
                 }
                 let bound = if side < 0 { cb.lower[j] } else { cb.upper[j] };
                 b.push(sign * (bound - g0[j]));

@@ -52,8 +52,8 @@ fn violation(nlp: &dyn Nlp, x: &[f64]) -> f64 {
     let mut values = vec![0.0; pattern.nnz()];
     nlp.jacobian(x, &mut values).expect("jacobian evaluates");
     let mut row_scale = vec![1.0f64; m];
-    for k in 0..pattern.nnz() {
-        row_scale[pattern.rows[k]] += (values[k] * x[pattern.cols[k]]).abs();
+    for ((r, c), v) in pattern.entries().zip(&values) {
+        row_scale[r] += (v * x[c]).abs();
     }
     let gb = &info.constraint_bounds;
     for j in 0..m {

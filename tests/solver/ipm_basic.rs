@@ -261,12 +261,32 @@ fn hand_written_nlp_with_a_bad_pattern_is_an_error_not_a_panic() {
             Ok(())
         }
     }
-    let pattern = |nrows, ncols, rows: &[usize], cols: &[usize]| SparsityPattern {
-        nrows,
-        ncols,
-        rows: rows.to_vec(),
-        cols: cols.to_vec(),
+    let pattern = |nrows, ncols, rows: &[usize], cols: &[usize]| {
+        SparsityPattern::new(nrows, ncols, rows.to_vec(), cols.to_vec())
     };
+    // Indices that do not form a pattern are refused when the pattern is built.
+    let refused = [
+        (
+            pattern(1, 2, &[0, 3], &[0, 1]),
+            "entry 1, (3, 1), is out of range of a 1 x 2 pattern",
+        ),
+        (
+            pattern(1, 2, &[0, 0], &[1, 0]),
+            "entry 1, (0, 0), is out of order",
+        ),
+        (
+            pattern(1, 2, &[0, 0], &[0, 0]),
+            "entry 1, (0, 0), is out of order",
+        ),
+        (
+            pattern(2, 2, &[0, 1, 1], &[0, 1]),
+            "3 row indices but 2 column indices",
+        ),
+    ];
+    for (built, expected) in refused {
+        let e = built.unwrap_err().to_string();
+        assert!(e.contains(expected), "{e}");
+    }
     let info = ProblemInfo {
         name: "patterned".into(),
         variable_bounds: Bounds::free(2),
@@ -275,33 +295,19 @@ fn hand_written_nlp_with_a_bad_pattern_is_an_error_not_a_panic() {
         variable_names: vec!["x".into(), "y".into()],
         constraint_names: vec!["sum".into()],
     };
-    let good_jacobian = pattern(1, 2, &[0, 0], &[0, 1]);
-    let good_hessian = pattern(2, 2, &[0, 1], &[0, 1]);
+    let good_jacobian = pattern(1, 2, &[0, 0], &[0, 1]).unwrap();
+    let good_hessian = pattern(2, 2, &[0, 1], &[0, 1]).unwrap();
+    // Valid patterns that do not fit the problem are refused by the solve's problem check.
     let cases = [
         (
-            pattern(1, 2, &[0, 3], &[0, 1]),
-            good_hessian.clone(),
-            "the Jacobian pattern's entry 1, (3, 1), is out of range",
-        ),
-        (
-            pattern(2, 2, &[0, 1], &[0, 1]),
+            pattern(2, 2, &[0, 1], &[0, 1]).unwrap(),
             good_hessian.clone(),
             "the Jacobian pattern is 2 x 2, expected 1 x 2",
         ),
         (
-            pattern(1, 2, &[0, 0], &[1, 0]),
-            good_hessian.clone(),
-            "the Jacobian pattern's entry 1, (0, 0), is out of order",
-        ),
-        (
             good_jacobian.clone(),
-            pattern(2, 2, &[0, 0], &[0, 1]),
+            pattern(2, 2, &[0, 0], &[0, 1]).unwrap(),
             "the Hessian pattern's entry 1, (0, 1), is above the diagonal",
-        ),
-        (
-            good_jacobian.clone(),
-            pattern(2, 2, &[0, 1, 1], &[0, 1]),
-            "the Hessian pattern has 3 row indices but 2 column indices",
         ),
     ];
     for (jacobian, hessian, expected) in cases {

@@ -7,7 +7,9 @@ use std::path::Path;
 
 /// The sibling modules each file of `src/<dir>` names through `super::`, by file stem.
 fn sibling_imports(dir: &str) -> BTreeMap<String, BTreeSet<String>> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src").join(dir);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../src")
+        .join(dir);
     let mut graph = BTreeMap::new();
     for entry in std::fs::read_dir(&root).unwrap() {
         let path = entry.unwrap().path();
@@ -91,7 +93,7 @@ fn the_cycle_finder_finds_a_cycle() {
 
 #[test]
 fn ad_imports_no_problem_solver_or_application_module() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/ad");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../src/ad");
     for entry in std::fs::read_dir(&root).unwrap() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
