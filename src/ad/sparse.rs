@@ -90,7 +90,7 @@ pub enum PatternError {
 impl SparsityPattern {
     /// The pattern with entries `(rows[k], cols[k])` of an `nrows` × `ncols` matrix; the
     /// entries must be in range and sorted by column, then row, without duplicates (the value
-    /// arrays of an [`Nlp`](crate::nlp::Nlp) follow this order).
+    /// arrays of an NLP follow this order).
     pub fn new(
         nrows: usize,
         ncols: usize,

@@ -226,6 +226,43 @@ fn error_of<M: Model>(model: M) -> String {
     }
 }
 
+/// Σ x_i² over n = 3 variables in one dense element, declaring elements of at most 2.
+struct UnderDeclared;
+
+impl Model for UnderDeclared {
+    const MAX_ELEMENT_VARS: usize = 2;
+    fn num_variables(&self) -> usize {
+        3
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![1.0; 3]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x.iter().fold(D::from(0.0), |s, &v| s + v * v))
+    }
+}
+
+#[test]
+fn declared_element_bound_keeps_derivatives_and_rejects_larger_elements() {
+    // Hs071 declares MAX_ELEMENT_VARS = 4 = n; Dense(Hs071) declares no bound.
+    let (bounded, unbounded) = (
+        ModelNlp::exact(Hs071).unwrap(),
+        ModelNlp::exact(Dense(Hs071)).unwrap(),
+    );
+    let (x, lambda) = ([1.1, 4.7, 3.9, 1.3], [0.7, -1.9]);
+    assert_eq!(gradient(&bounded, &x), gradient(&unbounded, &x));
+    assert_eq!(jacobian(&bounded, &x), jacobian(&unbounded, &x));
+    assert_eq!(
+        hessian_values(&bounded, &x, 0.8, &lambda),
+        hessian_values(&unbounded, &x, 0.8, &lambda)
+    );
+    let e = error_of(UnderDeclared);
+    assert_eq!(
+        e,
+        "model 'model': objective term 0 has 3 variables but the model declares MAX_ELEMENT_VARS = 2"
+    );
+}
+
 #[test]
 fn consistent_faulty_model_is_accepted() {
     assert!(ModelNlp::exact(Faulty::default()).is_ok());

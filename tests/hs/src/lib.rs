@@ -1,10 +1,10 @@
 //! The Hock–Schittkowski problems of `stride::models::hs` as a registry: each problem's name,
 //! its published reference values and a constructor of its `Box<dyn Nlp>`.
 //!
-//! The registry is a crate of its own so that the generic model code of the 82 problems (every
-//! dual width of their derivatives) is compiled once, here, with the default codegen units, for
-//! every test and benchmark that runs the set, and not into the stride library that every user
-//! builds.
+//! The registry is a crate of its own so that the generic model code of the 82 problems (the
+//! dual widths of their derivatives) is compiled once, here, with a profile of its own (opt-level
+//! 1, default codegen units; the root manifest), for every test that runs the set, and not into
+//! the stride library that every user builds.
 
 use stride::models::hs::*;
 use stride::nlp::{DerivativeMode, ModelError, ModelNlp, Nlp};
