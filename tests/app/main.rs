@@ -1,6 +1,6 @@
-//! Integration tests of the applications and interfaces: the ODE integrators, the gait
-//! model and its transcriptions, the paper study, the AMPL interface and the command line.
-//! One binary, the library linked once.
+//! Integration tests of the applications and interfaces: the gait transcriptions and their
+//! solves, the paper study, the AMPL interface and the command line. One binary, the library
+//! linked once; it is in the `stride` package because it runs the `stride` binary.
 
 mod ampl_cli;
 mod ampl_mutation;
@@ -10,7 +10,5 @@ mod ampl_solve;
 mod cli;
 mod cli_sweep;
 mod gait_condensed;
-mod gait_leg;
 mod gait_solve;
-mod ode;
 mod paper_quick;

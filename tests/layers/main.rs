@@ -1,10 +1,13 @@
-//! Integration tests of the layers under the solver: AD drivers, linear algebra, the NLP layer
-//! and its derivative checker, decision variables, and the scalable models. One binary (beside
-//! `solver` and `app`, so the three compile in parallel), the library linked once.
+//! Integration tests of the layers under the solver and the paper's model: AD drivers, linear
+//! algebra, the NLP layer and its derivative checker, decision variables, the scalable models,
+//! the ODE integrators and the gait's leg kinematics. One binary (beside `solver` and `app`, so
+//! the three compile in parallel), the library linked once.
 
 mod ad_drivers;
+mod gait_leg;
 mod gradcheck;
 mod linsol;
 mod nlp_model;
+mod ode;
 mod scalable_models;
 mod variables;
