@@ -5,7 +5,10 @@
 //! * Runtime sizes: the variables are seeded in chunks of a fixed width
 //!   `W ∈ {1, 2, 4, 8, 12, 16, 32}` (the smallest that covers n, else 32), so every dual is a
 //!   `Copy` stack value and a gradient costs ⌈n/W⌉ passes of a width-W dual. (Wider duals measured
-//!   slower: at W = 64 the copies of the dual numbers dominate; `benches/ad.rs`.)
+//!   slower: at W = 64 the copies of the dual numbers dominate; `benches/ad.rs`.) A function
+//!   that declares `VectorFn::MAX_INPUTS` gets only the widths (and Hessian passes) up to it
+//!   compiled: the rest of the ladder is behind `if const` guards, which rustc does not
+//!   instantiate when false.
 //! * Hessians up to n = 6 take one second-order pass of [`SymDual2`](super::SymDual2) (value,
 //!   gradient and packed lower-triangular Hessian); from 7 to 16 the lower triangle of 4×4
 //!   blocks is filled by hyper-dual passes (`HyperDualSVec64<4, 4>`), one per block, and beyond
