@@ -376,7 +376,9 @@ impl ElementStructure {
 
     /// `work(id, element, out)` for every element in parallel on the current rayon pool, each
     /// writing its own window of `size(element)` entries. The first error in element order is
-    /// returned, so the outcome does not depend on the number of threads.
+    /// returned, so the outcome does not depend on the number of threads. Fewer than
+    /// [`PARALLEL_MIN_ELEMENTS`] elements are evaluated in order on the calling thread: the
+    /// same bits, without the hand-over to the pool that costs more than a small model's work.
     ///
     /// `work` is a trait object so that the parallel iteration is compiled once, here, and
     /// not once per element function (one virtual call per element, next to its AD pass).
@@ -386,8 +388,14 @@ impl ElementStructure {
         work: &ElementWork<'_>,
     ) -> EvalResult<Windows> {
         let mut local = Windows::new(self.elements.iter().map(size));
-        let outcomes: Vec<EvalResult<()>> = local
-            .windows_mut()
+        let windows = local.windows_mut();
+        if self.elements.len() < PARALLEL_MIN_ELEMENTS {
+            for (out, (&id, e)) in windows.into_iter().zip(self.ids.iter().zip(&self.elements)) {
+                work(id, e, out)?;
+            }
+            return Ok(local);
+        }
+        let outcomes: Vec<EvalResult<()>> = windows
             .into_par_iter()
             .zip(self.ids.par_iter().zip(&self.elements))
             .map(|(out, (&id, e))| work(id, e, out))
@@ -396,6 +404,9 @@ impl ElementStructure {
         Ok(local)
     }
 }
+
+/// The fewest elements evaluated in parallel ([`ElementStructure::per_element`]).
+pub const PARALLEL_MIN_ELEMENTS: usize = 16;
 
 /// What [`ElementStructure::per_element`] does for element `id` into its output window.
 type ElementWork<'a> = dyn Fn(usize, &Element, &mut [f64]) -> EvalResult<()> + Sync + 'a;

@@ -74,6 +74,7 @@ struct Sweep {
 struct IntervalMap<'a>(&'a SingleShooting);
 
 impl VectorFn for IntervalMap<'_> {
+    const MAX_INPUTS: usize = INPUTS;
     fn len_out(&self) -> usize {
         OUTPUTS
     }

@@ -205,6 +205,9 @@ impl MultipleShooting {
 }
 
 impl Model for MultipleShooting {
+    /// The largest block is the periodicity condition on the first and last states (4 + 4);
+    /// an interval has 6 variables (its start state and the two node forces).
+    const MAX_ELEMENT_VARS: usize = 8;
     fn name(&self) -> String {
         format!(
             "gait-{}-{}-multiple",
