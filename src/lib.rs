@@ -13,6 +13,7 @@ pub mod ipm;
 pub mod linsol;
 pub mod models;
 pub mod nlp;
+pub mod ocp;
 pub mod ode;
 #[cfg(feature = "app")]
 pub mod paper;

@@ -9,3 +9,4 @@ mod ipm_basic;
 mod ipm_robustness;
 mod ipm_scaling;
 mod module_graph;
+mod ocp;

@@ -1,0 +1,77 @@
+//! The NLP's variable and constraint bounds and names from the problem's, placed by the
+//! [`Layout`].
+
+use crate::nlp::Bounds;
+
+use super::layout::Layout;
+use super::problem::Ocp;
+
+fn place(b: &mut Bounds, at: std::ops::Range<usize>, from: &Bounds) {
+    b.lower[at.clone()].copy_from_slice(&from.lower);
+    b.upper[at].copy_from_slice(&from.upper);
+}
+
+/// State bounds on every node and collocation state (the initial and final ones at the first
+/// and last node), control and parameter bounds.
+pub(super) fn variables<P: Ocp>(problem: &P, l: &Layout) -> Bounds {
+    let mut b = Bounds::free(l.num_variables());
+    let states = problem.state_bounds();
+    for i in 0..=l.intervals {
+        let node = match i {
+            0 => problem.initial_state_bounds(),
+            i if i == l.intervals => problem.final_state_bounds(),
+            _ => states.clone(),
+        };
+        place(&mut b, l.state(i), &node);
+        if i < l.intervals {
+            for j in 1..=l.interior {
+                place(&mut b, l.interior_state(i, j), &states);
+            }
+        }
+    }
+    let controls = problem.control_bounds();
+    for k in 0..l.num_control_nodes() {
+        place(&mut b, l.control(k), &controls);
+    }
+    place(&mut b, l.parameters(), &problem.parameter_bounds());
+    b
+}
+
+/// Dynamics rows are equalities; path and boundary rows take the problem's bounds.
+pub(super) fn constraints<P: Ocp>(problem: &P, l: &Layout) -> Bounds {
+    let mut b = Bounds::equal(l.num_constraints(), 0.0);
+    let path = problem.path_bounds();
+    for i in 0..=l.intervals {
+        place(&mut b, l.path(i), &path);
+    }
+    place(&mut b, l.boundary_rows(), &problem.boundary_bounds());
+    b
+}
+
+/// `x1[3]` for state x1 at node 3, `x1[3.2]` at interval 3's second collocation point, `u0[3]`
+/// for control vector 3, and the parameter names.
+pub(super) fn variable_names<P: Ocp>(problem: &P, l: &Layout) -> Vec<String> {
+    let mut names = vec![String::new(); l.num_variables()];
+    let (states, controls) = (problem.state_names(), problem.control_names());
+    for i in 0..=l.intervals {
+        for (v, s) in l.state(i).zip(&states) {
+            names[v] = format!("{s}[{i}]");
+        }
+        if i < l.intervals {
+            for j in 1..=l.interior {
+                for (v, s) in l.interior_state(i, j).zip(&states) {
+                    names[v] = format!("{s}[{i}.{j}]");
+                }
+            }
+        }
+    }
+    for k in 0..l.num_control_nodes() {
+        for (v, c) in l.control(k).zip(&controls) {
+            names[v] = format!("{c}[{k}]");
+        }
+    }
+    for (v, p) in l.parameters().zip(problem.parameter_names()) {
+        names[v] = p;
+    }
+    names
+}

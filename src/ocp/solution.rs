@@ -1,0 +1,84 @@
+//! A solved transcription read back as trajectories: states, controls and parameters at the
+//! nodes, and the costates from the multipliers of the dynamics.
+
+use super::model::OcpModel;
+use super::problem::Ocp;
+
+/// Values on the grid's nodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The node times t₀ … t_N.
+    pub times: Vec<f64>,
+    /// The state at each node.
+    pub states: Vec<Vec<f64>>,
+    /// The control in force at each node (for piecewise-constant controls the last node
+    /// repeats the last interval's).
+    pub controls: Vec<Vec<f64>>,
+    /// The static parameters.
+    pub parameters: Vec<f64>,
+}
+
+/// Costate estimates λ(t) at the times where the multipliers of the dynamics give them, with
+/// the Hamiltonian H = L + λᵀf (so λ̇ = −∂H/∂x).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Costates {
+    /// The times.
+    pub times: Vec<f64>,
+    /// λ at each time.
+    pub values: Vec<Vec<f64>>,
+}
+
+impl<P: Ocp> OcpModel<P> {
+    /// The node trajectory at the NLP point `x`.
+    pub fn trajectory(&self, x: &[f64]) -> Trajectory {
+        let l = self.layout();
+        Trajectory {
+            times: self.node_times(x),
+            states: (0..=l.intervals).map(|i| x[l.state(i)].to_vec()).collect(),
+            controls: (0..=l.intervals)
+                .map(|i| x[l.node_control(i)].to_vec())
+                .collect(),
+            parameters: x[l.parameters()].to_vec(),
+        }
+    }
+
+    /// The costates from the constraint multipliers `lambda` (IPOPT's sign convention,
+    /// [`Solution::lambda`](crate::solve::Solution::lambda)) at the point `x`.
+    ///
+    /// Multiple shooting: the multiplier of interval i's continuity rows is λ(t_{i+1}) (the
+    /// adjoint recursion of the discrete problem is that of the costate), so the times are
+    /// t₁ … t_N. Radau collocation: λ(t_ij) = −Λ_ij / w_j at every collocation point, the
+    /// costate mapping of Garg et al. (Automatica 46, 2010) for defects in the interval's own
+    /// time.
+    pub fn costates(&self, x: &[f64], lambda: &[f64]) -> Costates {
+        let l = self.layout();
+        let times = self.node_times(x);
+        let mut out = Costates {
+            times: Vec::new(),
+            values: Vec::new(),
+        };
+        for i in 0..l.intervals {
+            let rows = &lambda[l.dynamics(i)];
+            match self.radau() {
+                None => {
+                    out.times.push(times[i + 1]);
+                    out.values.push(rows.to_vec());
+                }
+                Some(radau) => {
+                    let h = times[i + 1] - times[i];
+                    for j in 1..=radau.degree() {
+                        out.times.push(times[i] + radau.points[j] * h);
+                        let w = radau.weights[j - 1];
+                        out.values.push(
+                            rows[(j - 1) * l.nx..j * l.nx]
+                                .iter()
+                                .map(|v| -v / w)
+                                .collect(),
+                        );
+                    }
+                }
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,400 @@
+//! The optimal-control layer against independent references: the minimum-energy double
+//! integrator (closed form, and the exact optimum of its piecewise-constant discretisation), a
+//! pendulum swing-up re-simulated by an independent integration, and a Lotka–Volterra fit on
+//! seeded noisy data.
+
+use stride::ad::Scalar;
+use stride::nlp::{Bounds, Model, ModelNlp};
+use stride::ocp::{
+    Controls, Horizon, Integrator, Measurement, Ocp, OcpError, OcpModel, Transcription,
+};
+use stride::ode::{Dop853, Options};
+use stride::solve::{Settings, Solution, Status, solve};
+
+/// ẍ = u from rest at 0 to rest at 1 in unit time, minimising ∫u²: u* = 6 − 12t, J* = 12,
+/// costates λ = (−24, 24t − 12) for H = u² + λ₁v + λ₂u.
+struct DoubleIntegrator;
+
+impl Ocp for DoubleIntegrator {
+    fn name(&self) -> String {
+        "double integrator".into()
+    }
+    fn num_states(&self) -> usize {
+        2
+    }
+    fn num_controls(&self) -> usize {
+        1
+    }
+    fn horizon(&self) -> Horizon {
+        Horizon::Fixed(1.0)
+    }
+    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], _p: &[D], dx: &mut [D]) {
+        dx[0] = x[1];
+        dx[1] = u[0];
+    }
+    fn running_cost<D: Scalar>(&self, _t: D, _x: &[D], u: &[D], _p: &[D]) -> D {
+        u[0] * u[0]
+    }
+    fn initial_state_bounds(&self) -> Bounds {
+        Bounds::equal(2, 0.0)
+    }
+    fn final_state_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![1.0, 0.0],
+            upper: vec![1.0, 0.0],
+        }
+    }
+}
+
+fn quiet() -> Settings {
+    Settings {
+        print_level: 0,
+        tol: 1e-10,
+        ..Settings::default()
+    }
+}
+
+fn solved<P: Ocp>(model: OcpModel<P>) -> (ModelNlp<OcpModel<P>>, Solution) {
+    let nlp = ModelNlp::exact(model).unwrap();
+    let (solution, report) = solve(&nlp, &quiet()).unwrap();
+    assert_eq!(report.status, Status::Optimal, "{}", nlp.model().name());
+    (nlp, solution)
+}
+
+/// The optimum of min h Σ u_k² s.t. v(1) = h Σ u_k = 0, x(1) = h Σ u_k (1 − (k + ½)h) = 1
+/// (piecewise-constant u on N intervals, exact integration): J = h cᵀ(AAᵀ)⁻¹c with c = (0, 1).
+fn piecewise_constant_optimum(n: usize) -> f64 {
+    let h = 1.0 / n as f64;
+    let a: Vec<f64> = vec![h; n];
+    let b: Vec<f64> = (0..n).map(|k| h * (1.0 - (k as f64 + 0.5) * h)).collect();
+    let dot = |p: &[f64], q: &[f64]| p.iter().zip(q).map(|(x, y)| x * y).sum::<f64>();
+    let (aa, ab, bb) = (dot(&a, &a), dot(&a, &b), dot(&b, &b));
+    // (AAᵀ)⁻¹ applied to (0, 1): second component is aa / det
+    h * aa / (aa * bb - ab * ab)
+}
+
+fn transcriptions(n: usize) -> [Transcription; 3] {
+    [
+        Transcription::multiple_shooting(n),
+        Transcription::multiple_shooting(n).with_integrator(Integrator::Rk4 { steps: 4 }),
+        Transcription::collocation(n, 3),
+    ]
+}
+
+#[test]
+fn three_transcriptions_reach_the_discrete_optimum_and_converge_at_second_order() {
+    let mut errors = Vec::new();
+    for n in [10, 20, 40] {
+        let reference = piecewise_constant_optimum(n);
+        for t in transcriptions(n) {
+            let (_, s) = solved(OcpModel::new(DoubleIntegrator, t).unwrap());
+            // RK4 and Radau-3 are exact for these piecewise-quadratic states; the end states
+            // are equal bounds, which the solver relaxes by its bound_relax_factor (1e-8, as
+            // IPOPT), and the objective moves by the multiplier (~24) times that
+            assert!(
+                (s.objective - reference).abs() < 2e-7 * reference,
+                "{t}: {} vs {reference}",
+                s.objective
+            );
+        }
+        errors.push(reference - 12.0);
+    }
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!((order - 2.0).abs() < 0.05, "observed order {order}");
+    }
+}
+
+#[test]
+fn linear_controls_recover_the_closed_form_control_and_costates() {
+    for t in transcriptions(8) {
+        let t = t.with_controls(Controls::Linear);
+        let (nlp, s) = solved(OcpModel::new(DoubleIntegrator, t).unwrap());
+        assert!((s.objective - 12.0).abs() < 2e-6, "{t}: {}", s.objective);
+        let model = nlp.model();
+        let traj = model.trajectory(&s.x);
+        for (time, u) in traj.times.iter().zip(&traj.controls) {
+            assert!(
+                (u[0] - (6.0 - 12.0 * time)).abs() < 1e-6,
+                "{t}: u({time}) = {}",
+                u[0]
+            );
+        }
+        let costates = model.costates(&s.x, &s.lambda);
+        assert!(!costates.times.is_empty());
+        for (time, l) in costates.times.iter().zip(&costates.values) {
+            assert!((l[0] + 24.0).abs() < 1e-5, "{t}: λ1({time}) = {}", l[0]);
+            assert!(
+                (l[1] - (24.0 * time - 12.0)).abs() < 1e-5,
+                "{t}: λ2({time}) = {}",
+                l[1]
+            );
+        }
+    }
+}
+
+/// θ̈ = −sin θ + u (g/l = 1), |u| ≤ 0.45, from hanging at rest to upright at rest in T = 12,
+/// minimising ∫u² (without the limit the optimum needs |u| up to 0.59; the problem has several
+/// local optima, and the transcriptions may find different ones).
+struct SwingUp;
+
+impl Ocp for SwingUp {
+    fn num_states(&self) -> usize {
+        2
+    }
+    fn num_controls(&self) -> usize {
+        1
+    }
+    fn horizon(&self) -> Horizon {
+        Horizon::Fixed(12.0)
+    }
+    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], u: &[D], _p: &[D], dx: &mut [D]) {
+        dx[0] = x[1];
+        dx[1] = u[0] - x[0].sin();
+    }
+    fn running_cost<D: Scalar>(&self, _t: D, _x: &[D], u: &[D], _p: &[D]) -> D {
+        u[0] * u[0]
+    }
+    fn initial_state_bounds(&self) -> Bounds {
+        Bounds::equal(2, 0.0)
+    }
+    fn final_state_bounds(&self) -> Bounds {
+        let pi = std::f64::consts::PI;
+        Bounds {
+            lower: vec![pi, 0.0],
+            upper: vec![pi, 0.0],
+        }
+    }
+    fn control_bounds(&self) -> Bounds {
+        Bounds::uniform(1, -0.45, 0.45)
+    }
+}
+
+/// The end state of the pendulum driven by piecewise-constant `controls` over [0, T],
+/// integrated in f64 at 1e-12 (independent of the transcription's elements).
+fn simulate_swing_up(controls: &[f64], horizon: f64) -> [f64; 2] {
+    let mut y = [0.0, 0.0];
+    let h = horizon / controls.len() as f64;
+    for (i, &u) in controls.iter().enumerate() {
+        let mut ode = Dop853::<f64>::new(Options::with_tol(1e-12, 1e-12));
+        ode.integrate(
+            |_t, y: &[f64], dy: &mut [f64]| {
+                dy[0] = y[1];
+                dy[1] = u - y[0].sin();
+            },
+            i as f64 * h,
+            (i + 1) as f64 * h,
+            &mut y,
+        )
+        .unwrap();
+    }
+    y
+}
+
+#[test]
+fn pendulum_swing_up_reaches_the_upright_state() {
+    let n = 60;
+    for (t, tol) in [
+        (Transcription::multiple_shooting(n), 1e-6),
+        (Transcription::collocation(n, 3), 1e-3),
+    ] {
+        let (nlp, s) = solved(OcpModel::new(SwingUp, t).unwrap());
+        let model = nlp.model();
+        let traj = model.trajectory(&s.x);
+        let controls: Vec<f64> = traj.controls[..n].iter().map(|u| u[0]).collect();
+        assert!(
+            controls.iter().all(|u| u.abs() <= 0.45 + 1e-7),
+            "{t}: torque limit"
+        );
+        let end = simulate_swing_up(&controls, 12.0);
+        assert!(
+            (end[0] - std::f64::consts::PI).abs() < tol && end[1].abs() < tol,
+            "{t}: re-simulated end state {end:?}"
+        );
+    }
+}
+
+/// Lotka–Volterra with unknown (α, β, δ, γ): ẋ = αx − βxy, ẏ = δxy − γy from (10, 5), both
+/// populations measured every 0.5 time units with σ = 0.25.
+struct PredatorPrey {
+    data: Vec<Measurement>,
+}
+
+const TRUE_PARAMETERS: [f64; 4] = [1.0, 0.1, 0.075, 1.5];
+
+fn lotka_volterra<D: Scalar>(x: &[D], p: &[D], dx: &mut [D]) {
+    dx[0] = p[0] * x[0] - p[1] * x[0] * x[1];
+    dx[1] = p[2] * x[0] * x[1] - p[3] * x[1];
+}
+
+impl Ocp for PredatorPrey {
+    fn num_states(&self) -> usize {
+        2
+    }
+    fn num_parameters(&self) -> usize {
+        4
+    }
+    fn horizon(&self) -> Horizon {
+        Horizon::Fixed(10.0)
+    }
+    fn dynamics<D: Scalar>(&self, _t: D, x: &[D], _u: &[D], p: &[D], dx: &mut [D]) {
+        lotka_volterra(x, p, dx)
+    }
+    fn initial_state_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![10.0, 5.0],
+            upper: vec![10.0, 5.0],
+        }
+    }
+    fn state_bounds(&self) -> Bounds {
+        Bounds::uniform(2, 0.0, f64::INFINITY)
+    }
+    fn parameter_bounds(&self) -> Bounds {
+        Bounds::uniform(4, 0.0, 10.0)
+    }
+    fn measurements(&self) -> Vec<Measurement> {
+        self.data.clone()
+    }
+}
+
+/// A seeded standard normal sample (xorshift64* and Box–Muller), so the data are the same
+/// on every machine.
+struct Normal(u64);
+
+impl Normal {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn sample(&mut self) -> f64 {
+        let (a, b) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    }
+}
+
+fn noisy_data(sigma: f64, seed: u64) -> Vec<Measurement> {
+    let times: Vec<f64> = (1..=20).map(|k| 0.5 * k as f64).collect();
+    let mut y = [10.0, 5.0];
+    let mut states = Vec::new();
+    Dop853::<f64>::new(Options::with_tol(1e-12, 1e-12))
+        .integrate_to_times(
+            |_t, x: &[f64], dx: &mut [f64]| lotka_volterra(x, &TRUE_PARAMETERS, dx),
+            0.0,
+            &times,
+            &mut y,
+            |_, _, s| states.push([s[0], s[1]]),
+        )
+        .unwrap();
+    let mut noise = Normal(seed);
+    times
+        .iter()
+        .zip(states)
+        .map(|(&time, s)| Measurement {
+            time,
+            values: s.iter().map(|v| v + sigma * noise.sample()).collect(),
+            std_dev: vec![sigma; 2],
+        })
+        .collect()
+}
+
+#[test]
+fn lotka_volterra_fit_recovers_the_parameters_within_two_standard_errors() {
+    let sigma = 0.25;
+    let problem = PredatorPrey {
+        data: noisy_data(sigma, 0x5EED_1234),
+    };
+    let guess = stride::ocp::Guess {
+        parameters: Some(vec![0.8, 0.12, 0.06, 1.2]),
+        states: problem
+            .data
+            .iter()
+            .map(|m| (m.time, m.values.clone()))
+            .collect(),
+        ..Default::default()
+    };
+    for t in [
+        Transcription::multiple_shooting(20),
+        Transcription::collocation(40, 4),
+    ] {
+        let data = problem.data.clone();
+        let model = OcpModel::new(PredatorPrey { data }, t)
+            .unwrap()
+            .with_guess(&guess)
+            .unwrap();
+        let (nlp, s) = solved(model);
+        let model = nlp.model();
+        let p = &s.x[model.layout().parameters()];
+        let fit = stride::ocp::estimate::fit(model.problem(), p, 1e-10).unwrap();
+        for j in 0..4 {
+            let z = (p[j] - TRUE_PARAMETERS[j]) / fit.standard_errors[j];
+            assert!(
+                z.abs() < 2.0,
+                "{t}: parameter {j} = {} is {z:.2} SE from the truth",
+                p[j]
+            );
+            assert!(
+                fit.standard_errors[j] < 0.1 * TRUE_PARAMETERS[j],
+                "{t}: SE {j}"
+            );
+        }
+        // the weighted misfit of a right model is about half the number of residuals
+        assert!((5.0..40.0).contains(&fit.misfit), "misfit {}", fit.misfit);
+    }
+}
+
+#[test]
+fn inconsistent_problems_are_named_errors() {
+    struct Bad(Bounds);
+    impl Ocp for Bad {
+        fn name(&self) -> String {
+            "bad".into()
+        }
+        fn num_states(&self) -> usize {
+            2
+        }
+        fn horizon(&self) -> Horizon {
+            Horizon::Parameter(0)
+        }
+        fn num_parameters(&self) -> usize {
+            1
+        }
+        fn parameter_bounds(&self) -> Bounds {
+            self.0.clone()
+        }
+        fn dynamics<D: Scalar>(&self, _t: D, x: &[D], _u: &[D], _p: &[D], dx: &mut [D]) {
+            dx.copy_from_slice(x);
+        }
+    }
+    let err = |b: Bounds| match OcpModel::new(Bad(b), Transcription::multiple_shooting(4)) {
+        Err(OcpError::Problem { problem, message }) => format!("{problem}: {message}"),
+        Err(e) => panic!("unexpected {e}"),
+        Ok(_) => panic!("accepted"),
+    };
+    assert!(
+        err(Bounds::uniform(1, 0.0, 5.0)).contains("horizon parameter 0 needs a lower bound > 0")
+    );
+    assert!(err(Bounds::uniform(2, 1.0, 5.0)).contains("parameter bounds have 2 lower"));
+    assert!(err(Bounds::uniform(1, 5.0, 1.0)).contains("parameter bounds[0]: [5, 1] is empty"));
+    let t = Transcription::collocation(4, 12);
+    assert!(matches!(
+        OcpModel::new(Bad(Bounds::uniform(1, 1.0, 2.0)), t),
+        Err(OcpError::Transcription(..))
+    ));
+    let measured = PredatorPrey {
+        data: vec![Measurement {
+            time: 11.0,
+            values: vec![1.0, 1.0],
+            std_dev: vec![0.1, 0.1],
+        }],
+    };
+    let e = OcpModel::new(measured, Transcription::multiple_shooting(4))
+        .err()
+        .unwrap();
+    assert!(
+        e.to_string()
+            .contains("measurement 0 at t = 11 is outside [0, 10]"),
+        "{e}"
+    );
+}
