@@ -6,7 +6,7 @@
 //! Truncation error: forward O(h), central O(h²); rounding error O(ε/h). The best steps are
 //! h ≈ √ε ≈ 1e-8 (forward) and h ≈ ε^{1/3} ≈ 6e-6 (central).
 
-use super::EvalResult;
+use super::{EvalError, EvalResult};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -36,68 +36,157 @@ pub fn step(xi: f64, h: f64) -> f64 {
     (xi + raw) - xi
 }
 
-/// Partial derivatives of a vector function with respect to variable `i`, into `col`.
-fn column(
-    f: &mut impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
-    x: &mut [f64],
-    i: usize,
-    f0: &[f64],
-    h: f64,
-    scheme: Scheme,
-    col: &mut [f64],
-) -> EvalResult<()> {
-    let xi = x[i];
+/// The differences taken for one variable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Steps {
+    Central(f64),
+    Forward(f64),
+    Backward(f64),
+    /// The one-sided second-order rule (−3f(x) + 4f(x ± h) − f(x ± 2h)) / (±2h), for a
+    /// central scheme at a bound: the same O(h²) truncation as the central difference.
+    OneSided2(f64),
+}
+
+/// The scheme's steps for variable value `xi`, kept inside `[lower, upper]`: a central
+/// difference that would leave the bounds becomes the one-sided second-order rule towards the
+/// inside (first order when only one step fits), and a step wider than the room inside is
+/// shortened to that room. A fixed variable (no room at all) keeps the scheme's steps.
+fn steps_within(xi: f64, h: f64, scheme: Scheme, lower: f64, upper: f64) -> Steps {
     let hi = step(xi, h);
-    let mut plus = vec![0.0; col.len()];
-    x[i] = xi + hi;
-    let result = f(x, &mut plus);
-    match (result, scheme) {
-        (Err(e), _) => {
-            x[i] = xi;
-            Err(e)
-        }
-        (Ok(()), Scheme::Forward) => {
-            x[i] = xi;
-            for ((c, p), f0) in col.iter_mut().zip(&plus).zip(f0) {
-                *c = (p - f0) / hi;
-            }
-            Ok(())
-        }
-        (Ok(()), Scheme::Central) => {
-            x[i] = xi - hi;
-            let mut minus = vec![0.0; col.len()];
-            let result = f(x, &mut minus);
-            x[i] = xi;
-            result?;
-            for ((c, p), m) in col.iter_mut().zip(&plus).zip(&minus) {
-                *c = (p - m) / (2.0 * hi);
-            }
-            Ok(())
-        }
+    let fits = |d: f64| (lower..=upper).contains(&(xi + d));
+    let (room_up, room_down) = (upper - xi, xi - lower);
+    match scheme {
+        Scheme::Central if fits(hi) && fits(-hi) => Steps::Central(hi),
+        Scheme::Central if fits(2.0 * hi) => Steps::OneSided2(hi),
+        Scheme::Central if fits(-2.0 * hi) => Steps::OneSided2(-hi),
+        _ if fits(hi) => Steps::Forward(hi),
+        _ if fits(-hi) => Steps::Backward(xi - (xi - hi)),
+        _ if room_up >= room_down && room_up > 0.0 => Steps::Forward((xi + room_up) - xi),
+        _ if room_down > 0.0 => Steps::Backward(xi - (xi - room_down)),
+        Scheme::Central => Steps::Central(hi),
+        Scheme::Forward => Steps::Forward(hi),
     }
 }
 
-/// Finite-difference Jacobian (m × n) of `f: Rⁿ → Rᵐ` at `x`.
-pub fn jacobian(
+/// A difference column that could not be evaluated.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ColumnFailure {
+    /// The variable differenced.
+    pub variable: usize,
+    /// The value it was stepped to when the evaluation failed.
+    pub at: f64,
+    /// The evaluation's error.
+    pub message: String,
+}
+
+/// A difference Jacobian with the columns that failed (their entries are NaN).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundedJacobian {
+    /// The m × n Jacobian.
+    pub jacobian: DMatrix<f64>,
+    /// The failed columns, by variable.
+    pub failures: Vec<ColumnFailure>,
+}
+
+/// Finite-difference Jacobian (m × n) of `f: Rⁿ → Rᵐ` at `x` whose steps stay within the
+/// variable bounds (see `steps_within`: one-sided differences at a bound). A column whose
+/// evaluation fails is NaN and listed in [`BoundedJacobian::failures`]; the others are still
+/// computed. Only a failure of `f(x)` itself, when a one-sided difference needs it, is an error.
+pub fn jacobian_within(
     mut f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
+    m: usize,
+    x: &[f64],
+    (h, scheme): (f64, Scheme),
+    lower: &[f64],
+    upper: &[f64],
+) -> EvalResult<BoundedJacobian> {
+    let n = x.len();
+    let mut f0: Option<Vec<f64>> = None;
+    let mut xw = x.to_vec();
+    let mut jac = DMatrix::zeros(m, n);
+    let mut failures = Vec::new();
+    let (mut plus, mut minus) = (vec![0.0; m], vec![0.0; m]);
+    for i in 0..n {
+        let xi = x[i];
+        let steps = steps_within(xi, h, scheme, lower[i], upper[i]);
+        if !matches!(steps, Steps::Central(_)) && f0.is_none() {
+            let mut v = vec![0.0; m];
+            f(x, &mut v)?;
+            f0 = Some(v);
+        }
+        let mut at = |value: f64, out: &mut [f64]| {
+            xw[i] = value;
+            let r = f(&xw, out);
+            xw[i] = xi;
+            r.map_err(|e| ColumnFailure {
+                variable: i,
+                at: value,
+                message: e.to_string(),
+            })
+        };
+        let column = match steps {
+            Steps::Central(hi) => at(xi + hi, &mut plus)
+                .and_then(|()| at(xi - hi, &mut minus))
+                .map(|()| {
+                    for (p, q) in plus.iter_mut().zip(&minus) {
+                        *p = (*p - q) / (2.0 * hi);
+                    }
+                }),
+            Steps::Forward(hi) | Steps::Backward(hi) => {
+                let (d, sign) = match steps {
+                    Steps::Forward(_) => (hi, 1.0),
+                    _ => (-hi, -1.0),
+                };
+                let f0 = f0.as_ref().expect("f(x) evaluated");
+                at(xi + d, &mut plus).map(|()| {
+                    for (p, q) in plus.iter_mut().zip(f0) {
+                        *p = sign * (*p - q) / hi;
+                    }
+                })
+            }
+            Steps::OneSided2(d) => {
+                let f0 = f0.as_ref().expect("f(x) evaluated");
+                at(xi + d, &mut plus)
+                    .and_then(|()| at(xi + 2.0 * d, &mut minus))
+                    .map(|()| {
+                        for ((p, q), r) in plus.iter_mut().zip(&minus).zip(f0) {
+                            *p = (4.0 * *p - q - 3.0 * r) / (2.0 * d);
+                        }
+                    })
+            }
+        };
+        match column {
+            Ok(()) => jac.column_mut(i).copy_from_slice(&plus),
+            Err(failure) => {
+                jac.column_mut(i).fill(f64::NAN);
+                failures.push(failure);
+            }
+        }
+    }
+    Ok(BoundedJacobian {
+        jacobian: jac,
+        failures,
+    })
+}
+
+/// Finite-difference Jacobian (m × n) of `f: Rⁿ → Rᵐ` at `x`, without bounds; the first failed
+/// evaluation is the error.
+pub fn jacobian(
+    f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
     m: usize,
     x: &[f64],
     h: f64,
     scheme: Scheme,
 ) -> EvalResult<DMatrix<f64>> {
-    let n = x.len();
-    let mut f0 = vec![0.0; m];
-    if scheme == Scheme::Forward {
-        f(x, &mut f0)?;
+    let free = (
+        vec![f64::NEG_INFINITY; x.len()],
+        vec![f64::INFINITY; x.len()],
+    );
+    let d = jacobian_within(f, m, x, (h, scheme), &free.0, &free.1)?;
+    match d.failures.into_iter().next() {
+        Some(failure) => Err(EvalError::new(failure.message)),
+        None => Ok(d.jacobian),
     }
-    let mut xw = x.to_vec();
-    let mut jac = DMatrix::zeros(m, n);
-    let mut col = vec![0.0; m];
-    for i in 0..n {
-        column(&mut f, &mut xw, i, &f0, h, scheme, &mut col)?;
-        jac.column_mut(i).copy_from_slice(&col);
-    }
-    Ok(jac)
 }
 
 /// Finite-difference gradient of `f: Rⁿ → R` at `x`.
@@ -167,6 +256,69 @@ mod tests {
             (central_ratio - 4.0).abs() < 0.02,
             "central ratio {central_ratio}"
         );
+    }
+
+    /// At a bound the central scheme turns one-sided and keeps its second order, the forward
+    /// scheme steps backward; nothing is evaluated outside the bounds.
+    #[test]
+    fn differences_at_a_bound_stay_inside_and_keep_their_order() {
+        let x = [0.3, 0.7];
+        let exact = grad_exact(&x);
+        let err = |h: f64, s: Scheme, lower: [f64; 2], upper: [f64; 2]| {
+            let f = |y: &[f64], out: &mut [f64]| {
+                assert!(
+                    y[0] >= lower[0] && y[0] <= upper[0],
+                    "stepped outside: {}",
+                    y[0]
+                );
+                out[0] = f(y)?;
+                Ok(())
+            };
+            let d = jacobian_within(f, 1, &x, (h, s), &lower, &upper).unwrap();
+            assert!(d.failures.is_empty());
+            (d.jacobian[(0, 0)] - exact[0]).abs()
+        };
+        let inf = f64::INFINITY;
+        for (lower, upper) in [([0.3, -inf], [inf, inf]), ([-inf, -inf], [0.3, inf])] {
+            let ratio =
+                err(1e-2, Scheme::Central, lower, upper) / err(5e-3, Scheme::Central, lower, upper);
+            assert!(
+                (ratio - 4.0).abs() < 0.1,
+                "one-sided second order: ratio {ratio}"
+            );
+            let ratio =
+                err(1e-3, Scheme::Forward, lower, upper) / err(5e-4, Scheme::Forward, lower, upper);
+            assert!(
+                (ratio - 2.0).abs() < 0.05,
+                "one-sided first order: ratio {ratio}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_failing_column_is_reported_and_the_others_computed() {
+        let f = |y: &[f64], out: &mut [f64]| {
+            if y[1] > 0.7 {
+                return Err(crate::ad::EvalError::new("too far"));
+            }
+            out[0] = f(y)?;
+            Ok(())
+        };
+        let inf = [f64::INFINITY; 2];
+        let d = jacobian_within(
+            f,
+            1,
+            &[0.3, 0.7],
+            (6e-6, Scheme::Central),
+            &[-inf[0]; 2],
+            &inf,
+        )
+        .unwrap();
+        assert_eq!(d.failures.len(), 1);
+        assert_eq!(d.failures[0].variable, 1);
+        assert!(d.failures[0].at > 0.7 && d.failures[0].message == "too far");
+        assert!(d.jacobian[(0, 1)].is_nan());
+        assert!((d.jacobian[(0, 0)] - grad_exact(&[0.3, 0.7])[0]).abs() < 1e-9);
     }
 
     #[test]

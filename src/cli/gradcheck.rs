@@ -10,9 +10,7 @@ use crate::models::{
     self, Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, Hs071, MinimalSurface,
     OdeChain,
 };
-use crate::nlp::check::{
-    CheckOptions, CheckPoint, CheckReport, EntryCheck, SweepRow, check_derivatives,
-};
+use crate::nlp::check::{CheckOptions, CheckPoint, CheckReport, SweepRow, check_derivatives};
 use crate::nlp::{Model, ModelNlp};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,8 +18,8 @@ use std::process::ExitCode;
 /// Arguments of `stride gradcheck`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Model to check: one of the built-in names, `gait` or `gait-single` (the paper's NLP), or
-    /// `all` (the built-in example models).
+    /// Model to check: one of the built-in names, `gait` or `gait-single` (the paper's NLP),
+    /// `all` (the built-in example models), or an AMPL file `FILE.nl` (Pyomo, JuMP, AMPL).
     #[arg(long, default_value = "all")]
     model: String,
     /// Size of the scalable models: variables (rosenbrock), state dimension (ode-chain),
@@ -77,6 +75,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let names: Vec<&str> = match args.model.as_str() {
         "all" => models::NAMES.to_vec(),
         name if models::NAMES.contains(&name) || GAIT_NAMES.contains(&name) => vec![name],
+        path if path.ends_with(".nl") => vec![path],
         other => {
             let known = [&models::NAMES[..], &GAIT_NAMES[..]].concat().join(", ");
             let message = format!("unknown model '{other}' (known: {known}, all)");
@@ -105,8 +104,11 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             serde_json::to_string_pretty(&reports).map_err(|e| CliError::Failed(e.to_string()))?;
         println!("{text}");
     } else {
+        let mut out = std::io::stdout().lock();
         for report in &reports {
-            print_report(report, args.top);
+            report
+                .write_text(&mut out, args.top)
+                .map_err(|e| CliError::Failed(format!("writing the report: {e}")))?;
         }
     }
     let passed = reports.iter().all(CheckReport::passed);
@@ -182,6 +184,14 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
                 CondensedSingleShooting::new(model).map_err(|e| CliError::Failed(e.to_string()))?;
             check_derivatives(&nlp, options)
                 .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
+        }
+        path if path.ends_with(".nl") => {
+            let nl = crate::ampl::read_nl(std::path::Path::new(path))
+                .map_err(|e| CliError::Failed(e.to_string()))?;
+            let nlp = crate::ampl::AmplNlp::new(&nl, None)
+                .map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
+            check_derivatives(&nlp, options)
+                .map_err(|e| CliError::Failed(format!("{path}: evaluation failed: {e}")))
         }
         "hanging-chain" => {
             let chain = HangingChain::new(n, 1.5).map_err(|e| CliError::Failed(e.to_string()))?;
@@ -270,59 +280,4 @@ fn sweep_svg(report: &CheckReport, path: &std::path::Path) -> Result<(), crate::
         series("central", |r| r.central),
     ];
     crate::plot::loglog_svg(path, &labels, &lines)
-}
-
-fn print_report(report: &CheckReport, top: usize) {
-    let o = &report.options;
-    let point = match &o.point {
-        CheckPoint::Start => "the start point".to_string(),
-        CheckPoint::Perturbed { radius, seed } => {
-            format!("the start point perturbed (radius {radius}, seed {seed})")
-        }
-        CheckPoint::Given(_) => "the given point".to_string(),
-    };
-    println!("Derivative check of '{}' at {point}", report.problem);
-    println!(
-        "  {:?} differences, h = {:.1e}, tol = {:.1e}",
-        o.scheme, o.step, o.tol
-    );
-    println!(
-        "  {} entries compared, {} flagged ({} outside the declared pattern); max abs error {:.2e}, max rel error {:.2e}",
-        report.entries.len(),
-        report.flagged,
-        report.missing_from_pattern,
-        report.max_abs_error,
-        report.max_rel_error
-    );
-    println!(
-        "  {:<36} {:>16} {:>16} {:>10} {:>10}",
-        "worst entries", "exact (AD)", "finite diff.", "abs err", "rel err"
-    );
-    for e in report.entries.iter().take(top) {
-        print_entry(e);
-    }
-    if !report.sweep.is_empty() {
-        println!("  FD step sweep, max |FD - AD| over all first derivatives:");
-        println!("  {:>8} {:>12} {:>12}", "h", "forward", "central");
-        for row in &report.sweep {
-            println!(
-                "  {:>8.0e} {:>12.3e} {:>12.3e}",
-                row.h, row.forward, row.central
-            );
-        }
-    }
-    let verdict = if report.passed() { "PASSED" } else { "FAILED" };
-    println!("  {verdict}\n");
-}
-
-fn print_entry(e: &EntryCheck) {
-    let mark = match (e.flagged, e.in_pattern) {
-        (true, false) => "* (not in pattern)",
-        (true, true) => "*",
-        _ => "",
-    };
-    println!(
-        "  {:<36} {:>16.9e} {:>16.9e} {:>10.2e} {:>10.2e} {mark}",
-        e.name, e.ad, e.fd, e.abs_error, e.rel_error
-    );
 }

@@ -115,6 +115,8 @@ pub struct SweepRow {
     pub forward: f64,
     /// Max absolute error of central differences.
     pub central: f64,
+    /// Variables whose differences failed at this step (left out of the maxima).
+    pub failed_columns: usize,
 }
 
 /// Result of a derivative check.
@@ -138,28 +140,67 @@ pub struct CheckReport {
     pub max_rel_error: f64,
     /// The FD step sweep (empty unless requested).
     pub sweep: Vec<SweepRow>,
+    /// Difference columns whose evaluation failed at the stepped point (a model that cannot
+    /// evaluate outside its domain): their entries are not compared, the rest are.
+    pub failures: Vec<CheckFailure>,
+}
+
+/// A variable whose finite differences could not be evaluated.
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckFailure {
+    /// The variable's index.
+    pub variable: usize,
+    /// Its name.
+    pub name: String,
+    /// The value it was stepped to.
+    pub at: f64,
+    /// The evaluation's error.
+    pub message: String,
+    /// The derivative entries left unchecked (the variable's gradient and Jacobian entries,
+    /// or its Hessian column in the second-order check).
+    pub affected: Vec<String>,
 }
 
 impl CheckReport {
-    /// True when no entry is flagged.
+    /// True when no entry is flagged and every difference could be evaluated.
     pub fn passed(&self) -> bool {
-        self.flagged == 0
+        self.flagged == 0 && self.failures.is_empty()
     }
 }
 
 /// Checks the NLP's gradient, Jacobian (and optionally Hessians) against finite differences.
+///
+/// Difference steps stay within the variable bounds (one-sided at a bound). A variable whose
+/// stepped point cannot be evaluated is listed in [`CheckReport::failures`] with that point and
+/// the entries it leaves unchecked; the other entries are still compared. Only a failure at the
+/// check point itself is an error, and it says which point.
 pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<CheckReport> {
     let x = check_point(nlp, &options.point)?;
-    let exact = first_derivatives(nlp, &x)?;
-    let values = |x: &[f64], out: &mut [f64]| stacked_values(nlp, x, out);
+    let at_point = |e: EvalError| {
+        EvalError::new(format!(
+            "at the check point ({}): {e}",
+            describe(&options.point)
+        ))
+    };
+    let exact = first_derivatives(nlp, &x).map_err(at_point)?;
     let m1 = nlp.info().m() + 1;
-    let approx = fd::jacobian(values, m1, &x, options.step, options.scheme)?;
     let mut f0 = vec![0.0; m1];
-    stacked_values(nlp, &x, &mut f0)?;
+    stacked_values(nlp, &x, &mut f0).map_err(at_point)?;
+    let approx = differences(nlp, &x, options.step, options.scheme)?;
     let noise = noise_floor(&f0, options.step);
-    let mut entries = compare_first(nlp, &exact, &approx, &noise, options.tol);
+    let failed: Vec<usize> = approx.failures.iter().map(|f| f.variable).collect();
+    let mut entries = compare_first(
+        nlp,
+        (&exact, &approx.jacobian),
+        &failed,
+        &noise,
+        options.tol,
+    );
+    let mut failures = first_order_failures(nlp, &approx.failures);
     if options.second_order {
-        entries.extend(compare_second(nlp, &x, options)?);
+        let (second, failed) = compare_second(nlp, &x, options)?;
+        entries.extend(second);
+        failures.extend(failed);
     }
     entries.sort_by(|a, b| {
         b.rel_error
@@ -184,7 +225,138 @@ pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<Ch
         x,
         entries,
         sweep,
+        failures,
     })
+}
+
+/// The stacked (constraints, objective) difference Jacobian within the variable bounds.
+fn differences(
+    nlp: &dyn Nlp,
+    x: &[f64],
+    h: f64,
+    scheme: Scheme,
+) -> EvalResult<fd::BoundedJacobian> {
+    let b = &nlp.info().variable_bounds;
+    let values = |x: &[f64], out: &mut [f64]| stacked_values(nlp, x, out);
+    fd::jacobian_within(
+        values,
+        nlp.info().m() + 1,
+        x,
+        (h, scheme),
+        &b.lower,
+        &b.upper,
+    )
+}
+
+/// The failed columns of the first-order differences with the entries they leave unchecked.
+fn first_order_failures(nlp: &dyn Nlp, failed: &[fd::ColumnFailure]) -> Vec<CheckFailure> {
+    let info = nlp.info();
+    let pattern = nlp.jacobian_pattern();
+    failed
+        .iter()
+        .map(|f| {
+            let var = &info.variable_names[f.variable];
+            let mut affected = vec![format!("grad_f[{var}]")];
+            affected.extend(
+                pattern
+                    .entries()
+                    .filter(|&(_, c)| c == f.variable)
+                    .map(|(r, _)| format!("jac_g[{}, {var}]", info.constraint_names[r])),
+            );
+            CheckFailure {
+                variable: f.variable,
+                name: var.clone(),
+                at: f.at,
+                message: f.message.clone(),
+                affected,
+            }
+        })
+        .collect()
+}
+
+fn describe(point: &CheckPoint) -> String {
+    match point {
+        CheckPoint::Start => "the start point".to_string(),
+        CheckPoint::Perturbed { radius, seed } => {
+            format!("the start point perturbed (radius {radius}, seed {seed})")
+        }
+        CheckPoint::Given(_) => "the given point".to_string(),
+    }
+}
+
+impl CheckReport {
+    /// The report as text: the settings, the counts, the `top` worst entries, the failed
+    /// differences, the step sweep and the verdict (what `stride gradcheck` prints).
+    pub fn write_text(&self, out: &mut dyn std::io::Write, top: usize) -> std::io::Result<()> {
+        let o = &self.options;
+        writeln!(
+            out,
+            "Derivative check of '{}' at {}",
+            self.problem,
+            describe(&o.point)
+        )?;
+        writeln!(
+            out,
+            "  {:?} differences, h = {:.1e}, tol = {:.1e}",
+            o.scheme, o.step, o.tol
+        )?;
+        writeln!(
+            out,
+            "  {} entries compared, {} flagged ({} outside the declared pattern); max abs error {:.2e}, max rel error {:.2e}",
+            self.entries.len(),
+            self.flagged,
+            self.missing_from_pattern,
+            self.max_abs_error,
+            self.max_rel_error
+        )?;
+        writeln!(
+            out,
+            "  {:<36} {:>16} {:>16} {:>10} {:>10}",
+            "worst entries", "exact (AD)", "finite diff.", "abs err", "rel err"
+        )?;
+        for e in self.entries.iter().take(top) {
+            let mark = match (e.flagged, e.in_pattern) {
+                (true, false) => "* (not in pattern)",
+                (true, true) => "*",
+                _ => "",
+            };
+            writeln!(
+                out,
+                "  {:<36} {:>16.9e} {:>16.9e} {:>10.2e} {:>10.2e} {mark}",
+                e.name, e.ad, e.fd, e.abs_error, e.rel_error
+            )?;
+        }
+        for f in &self.failures {
+            writeln!(
+                out,
+                "  * {} = {:e}: evaluation failed ({}); unchecked: {}",
+                f.name,
+                f.at,
+                f.message,
+                f.affected.join(", ")
+            )?;
+        }
+        if !self.sweep.is_empty() {
+            writeln!(
+                out,
+                "  FD step sweep, max |FD - AD| over all first derivatives:"
+            )?;
+            writeln!(
+                out,
+                "  {:>8} {:>12} {:>12} {:>7}",
+                "h", "forward", "central", "failed"
+            )?;
+            for row in &self.sweep {
+                writeln!(
+                    out,
+                    "  {:>8.0e} {:>12.3e} {:>12.3e} {:>7}",
+                    row.h, row.forward, row.central, row.failed_columns
+                )?;
+            }
+        }
+        let verdict = if self.passed() { "PASSED" } else { "FAILED" };
+        writeln!(out, "  {verdict}\n")
+    }
 }
 
 /// The check point: start, perturbed start (clipped to bounds) or a given point.
@@ -261,10 +433,12 @@ fn noise_floor(y: &[f64], h: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Every pattern entry and every FD non-zero outside the pattern, except in the `failed`
+/// columns.
 fn compare_first(
     nlp: &dyn Nlp,
-    exact: &DMatrix<f64>,
-    approx: &DMatrix<f64>,
+    (exact, approx): (&DMatrix<f64>, &DMatrix<f64>),
+    failed: &[usize],
     noise: &[f64],
     tol: f64,
 ) -> Vec<EntryCheck> {
@@ -273,7 +447,7 @@ fn compare_first(
     let pattern = nlp.jacobian_pattern();
     let mut entries = Vec::new();
     for r in 0..=m {
-        for c in 0..info.n() {
+        for c in (0..info.n()).filter(|c| !failed.contains(c)) {
             let in_pattern = r == m || pattern.find(r, c).is_some();
             let (ad, fd) = (exact[(r, c)], approx[(r, c)]);
             if !in_pattern && fd.abs() <= noise[r] {
@@ -324,21 +498,45 @@ fn entry(
 }
 
 /// Hessians of f and of each g_k: the NLP's Hessian against central differences of its exact
-/// first derivatives (step 1e-4·max(1, |x_i|): truncation O(h²) ≈ 1e-8 relative).
-fn compare_second(nlp: &dyn Nlp, x: &[f64], options: &CheckOptions) -> EvalResult<Vec<EntryCheck>> {
+/// first derivatives (step 1e-4·max(1, |x_i|): truncation O(h²) ≈ 1e-8 relative), within the
+/// variable bounds like the first-order differences.
+fn compare_second(
+    nlp: &dyn Nlp,
+    x: &[f64],
+    options: &CheckOptions,
+) -> EvalResult<(Vec<EntryCheck>, Vec<CheckFailure>)> {
     let info = nlp.info();
     let (n, m) = (info.n(), info.m());
-    let mut columns = Vec::with_capacity(n);
-    let mut xw = x.to_vec();
-    for i in 0..n {
-        let h = fd::step(x[i], 1e-4);
-        xw[i] = x[i] + h;
-        let plus = first_derivatives(nlp, &xw)?;
-        xw[i] = x[i] - h;
-        let minus = first_derivatives(nlp, &xw)?;
-        xw[i] = x[i];
-        columns.push((plus - minus) / (2.0 * h));
-    }
+    let b = &info.variable_bounds;
+    let flat = |x: &[f64], out: &mut [f64]| {
+        out.copy_from_slice(first_derivatives(nlp, x)?.as_slice());
+        Ok(())
+    };
+    let d = fd::jacobian_within(
+        flat,
+        (m + 1) * n,
+        x,
+        (1e-4, Scheme::Central),
+        &b.lower,
+        &b.upper,
+    )?;
+    // column c of d holds ∂D/∂x_c for the (m + 1) × n first-derivative matrix D, column-major
+    let second = |k: usize, r: usize, c: usize| d.jacobian[(r * (m + 1) + k, c)];
+    let failed: Vec<usize> = d.failures.iter().map(|f| f.variable).collect();
+    let failures = d
+        .failures
+        .iter()
+        .map(|f| CheckFailure {
+            variable: f.variable,
+            name: info.variable_names[f.variable].clone(),
+            at: f.at,
+            message: f.message.clone(),
+            affected: vec![format!(
+                "the Hessian column of {}",
+                info.variable_names[f.variable]
+            )],
+        })
+        .collect();
     let pattern = nlp.hessian_pattern();
     let mut entries = Vec::new();
     for k in 0..=m {
@@ -355,7 +553,10 @@ fn compare_second(nlp: &dyn Nlp, x: &[f64], options: &CheckOptions) -> EvalResul
         }
         for r in 0..n {
             for c in 0..=r {
-                let fd = 0.5 * (columns[c][(k, r)] + columns[r][(k, c)]);
+                if failed.contains(&r) || failed.contains(&c) {
+                    continue;
+                }
+                let fd = 0.5 * (second(k, r, c) + second(k, c, r));
                 let in_pattern = pattern.find(r, c).is_some();
                 if !in_pattern && fd.abs() <= 1e-6 {
                     continue;
@@ -382,7 +583,7 @@ fn compare_second(nlp: &dyn Nlp, x: &[f64], options: &CheckOptions) -> EvalResul
             }
         }
     }
-    Ok(entries)
+    Ok((entries, failures))
 }
 
 fn unit(m: usize, k: usize) -> Vec<f64> {
@@ -391,21 +592,27 @@ fn unit(m: usize, k: usize) -> Vec<f64> {
     e
 }
 
-/// Max absolute FD error over all first-derivative entries for h = 1e-1 … 1e-14.
+/// Max absolute FD error over the first-derivative entries for h = 1e-1 … 1e-14, leaving out
+/// the variables whose differences fail at that step.
 fn step_sweep(nlp: &dyn Nlp, x: &[f64], exact: &DMatrix<f64>) -> EvalResult<Vec<SweepRow>> {
-    let m1 = nlp.info().m() + 1;
-    let values = |x: &[f64], out: &mut [f64]| stacked_values(nlp, x, out);
     (1..=14)
         .map(|k| {
             let h = 10f64.powi(-k);
-            let err = |scheme| -> EvalResult<f64> {
-                let approx = fd::jacobian(values, m1, x, h, scheme)?;
-                Ok((approx - exact).abs().max())
+            let err = |scheme| -> EvalResult<(f64, usize)> {
+                let d = differences(nlp, x, h, scheme)?;
+                let worst = (d.jacobian - exact)
+                    .iter()
+                    .filter(|v| v.is_finite())
+                    .fold(0.0, |a: f64, v| a.max(v.abs()));
+                Ok((worst, d.failures.len()))
             };
+            let (forward, failed_forward) = err(Scheme::Forward)?;
+            let (central, failed_central) = err(Scheme::Central)?;
             Ok(SweepRow {
                 h,
-                forward: err(Scheme::Forward)?,
-                central: err(Scheme::Central)?,
+                forward,
+                central,
+                failed_columns: failed_forward.max(failed_central),
             })
         })
         .collect()

@@ -216,3 +216,45 @@ pub(super) fn terminal<P: Ocp, D: Scalar>(problem: &P, v: &[D]) -> D {
     let (xf, p) = v.split_at(problem.num_states());
     problem.terminal_cost(xf, p)
 }
+
+/// The states of shooting interval i (inputs as [`shooting_interval`]) at the interval times
+/// `sigmas` (increasing, in [0, 1]), integrated in `f64`.
+pub(super) fn shooting_samples<P: Ocp>(
+    problem: &P,
+    grid: &Grid,
+    integrator: Integrator,
+    i: usize,
+    v: &[f64],
+    sigmas: &[f64],
+) -> EvalResult<Vec<Vec<f64>>> {
+    let (nx, nu) = (problem.num_states(), problem.num_controls());
+    let (x0, rest) = v.split_at(nx);
+    let (uin, p) = rest.split_at(control_inputs(grid.controls, nu));
+    let (h, ti) = grid.node_time(p, i);
+    let mut u = vec![0.0; nu];
+    let rhs = |s: f64, y: &[f64], dy: &mut [f64]| {
+        controls_at(grid.controls, uin, nu, s, &mut u);
+        problem.dynamics(ti + h * s, y, &u, p, dy);
+        dy.iter_mut().for_each(|d| *d *= h);
+    };
+    let mut y = x0.to_vec();
+    let mut out = Vec::with_capacity(sigmas.len());
+    let keep = |_: usize, _: f64, state: &[f64]| out.push(state.to_vec());
+    match integrator {
+        Integrator::Dop853 { tol } => Dop853::new(Options::with_tol(tol, tol))
+            .integrate_to_times(rhs, 0.0, sigmas, &mut y, keep)
+            .map(|_| ()),
+        Integrator::Rk4 { steps } => Rk4::new(steps)
+            .integrate_to_times(rhs, 0.0, sigmas, &mut y, keep)
+            .map(|_| ()),
+    }
+    .map_err(|e| EvalError::new(format!("interval {i}: {e}")))?;
+    Ok(out)
+}
+
+/// The controls of interval i at σ from its control inputs.
+pub(super) fn interval_controls_at(grid: &Grid, nu: usize, inputs: &[f64], sigma: f64) -> Vec<f64> {
+    let mut u = vec![0.0; nu];
+    controls_at(grid.controls, inputs, nu, sigma, &mut u);
+    u
+}

@@ -154,6 +154,40 @@ impl<P: Ocp> OcpModel<P> {
             .collect()
     }
 
+    pub(super) fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The states of interval i at the interval times `sigmas` (increasing, in [0, 1]): the
+    /// shooting interval integrated again, or the collocation polynomial evaluated.
+    pub(super) fn interval_states(
+        &self,
+        x: &[f64],
+        i: usize,
+        sigmas: &[f64],
+    ) -> EvalResult<Vec<Vec<f64>>> {
+        let v: Vec<f64> = self.block(i).vars.iter().map(|&j| x[j]).collect();
+        let nx = self.layout.nx;
+        match (&self.transcription.method, &self.radau) {
+            (Method::MultipleShooting(integrator), _) => {
+                elements::shooting_samples(&self.problem, &self.grid, *integrator, i, &v, sigmas)
+            }
+            (_, Some(radau)) => Ok(sigmas
+                .iter()
+                .map(|&s| {
+                    let mut state = vec![0.0; nx];
+                    for (l, b) in radau.basis(s).iter().enumerate() {
+                        for (xr, p) in state.iter_mut().zip(&v[l * nx..(l + 1) * nx]) {
+                            *xr += p * b;
+                        }
+                    }
+                    state
+                })
+                .collect()),
+            (Method::Collocation { .. }, None) => unreachable!("collocation has its scheme"),
+        }
+    }
+
     pub(super) fn radau(&self) -> Option<&Radau> {
         self.radau.as_ref()
     }

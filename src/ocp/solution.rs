@@ -1,6 +1,8 @@
 //! A solved transcription read back as trajectories: states, controls and parameters at the
 //! nodes, and the costates from the multipliers of the dynamics.
 
+use crate::ad::EvalResult;
+
 use super::model::OcpModel;
 use super::problem::Ocp;
 
@@ -80,5 +82,42 @@ impl<P: Ocp> OcpModel<P> {
             }
         }
         out
+    }
+}
+
+impl<P: Ocp> OcpModel<P> {
+    /// The trajectory at `per_interval` equal steps inside every interval (both ends
+    /// included, N·per_interval + 1 samples) at the NLP point `x`: shooting intervals are
+    /// integrated again from their node states; collocation states come from each interval's
+    /// collocation polynomial. Controls are those in force at each time (at an interval's end,
+    /// the interval's own).
+    pub fn sample(&self, x: &[f64], per_interval: usize) -> EvalResult<Trajectory> {
+        let per = per_interval.max(1);
+        let l = self.layout();
+        let times = self.node_times(x);
+        let sigmas: Vec<f64> = (0..=per).map(|k| k as f64 / per as f64).collect();
+        let mut t = Trajectory {
+            times: Vec::new(),
+            states: Vec::new(),
+            controls: Vec::new(),
+            parameters: x[l.parameters()].to_vec(),
+        };
+        for i in 0..l.intervals {
+            let inputs: Vec<f64> = l.interval_controls(i).iter().map(|&j| x[j]).collect();
+            let states = self.interval_states(x, i, &sigmas)?;
+            let first = if i == 0 { 0 } else { 1 };
+            for (k, state) in states.into_iter().enumerate().skip(first) {
+                t.times
+                    .push(times[i] + sigmas[k] * (times[i + 1] - times[i]));
+                t.states.push(state);
+                t.controls.push(super::elements::interval_controls_at(
+                    self.grid(),
+                    l.nu,
+                    &inputs,
+                    sigmas[k],
+                ));
+            }
+        }
+        Ok(t)
     }
 }

@@ -22,6 +22,7 @@
 mod callback;
 mod counted;
 mod errors;
+mod multi_start;
 mod report;
 mod scaling;
 mod session;
@@ -33,6 +34,7 @@ mod warm_start;
 pub use callback::{Callback, Flow, PhaseKind, Snapshot};
 pub use counted::EvalCounts;
 pub use errors::Errors;
+pub use multi_start::{ContinuationStep, FromStart, MultiStart, Run, continuation, multi_start};
 pub use report::{IterationRecord, KktStats, Solution, SolveReport, Timings};
 pub use scaling::Scaling;
 pub use session::Session;

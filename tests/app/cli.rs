@@ -106,6 +106,25 @@ fn gradcheck_json_has_entries_and_sweep() {
 }
 
 #[test]
+fn gradcheck_reads_ampl_files_and_names_a_bad_one() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/ampl/hs071.nl");
+    let out = stride(&["gradcheck", "--model", path, "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let reports: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+    // the AMPL model of HS071: 4 gradient and 8 Jacobian entries, all agreeing with FD
+    assert_eq!(reports[0]["entries"].as_array().unwrap().len(), 4 + 8);
+    assert_eq!(reports[0]["flagged"], 0);
+    assert!(reports[0]["failures"].as_array().unwrap().is_empty());
+    let out = stride(&["gradcheck", "--model", "no/such/model.nl"]);
+    let err = stderr(&out);
+    assert_ne!(out.status.code(), Some(0));
+    assert!(
+        err.contains("no/such/model.nl") && !err.contains("panicked"),
+        "{err}"
+    );
+}
+
+#[test]
 fn gradcheck_tables_for_all_models() {
     let out = stride(&["gradcheck"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));

@@ -292,3 +292,93 @@ fn given_point_of_wrong_length_is_an_error() {
     let msg = check_derivatives(&nlp, &opts).unwrap_err().to_string();
     assert_eq!(msg, "check point has 3 entries, the problem has 4");
 }
+
+/// f = 3 ln x0 + √(2 − x1) + x1², evaluated only for x0 ≥ 1 and x1 ≤ 2: x0 is bounded below by
+/// 1 (the edge of its domain), x1 is not, so a step past 2 fails.
+struct EdgeOfDomain;
+
+impl Model for EdgeOfDomain {
+    fn name(&self) -> String {
+        "edge of domain".into()
+    }
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn variable_bounds(&self) -> stride::nlp::Bounds {
+        stride::nlp::Bounds {
+            lower: vec![1.0, f64::NEG_INFINITY],
+            upper: vec![f64::INFINITY, f64::INFINITY],
+        }
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![1.0, 2.0 - 1e-9]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        if x[0].re() < 1.0 || x[1].re() > 2.0 {
+            return Err(stride::ad::EvalError::new(format!(
+                "outside the domain at ({}, {})",
+                x[0].re(),
+                x[1].re()
+            )));
+        }
+        Ok(x[0].ln() * 3.0 + (-x[1] + 2.0).sqrt() + x[1] * x[1])
+    }
+}
+
+#[test]
+fn a_model_failing_outside_its_domain_is_checked_where_it_can_be() {
+    let nlp = ModelNlp::exact(EdgeOfDomain).unwrap();
+    let opts = CheckOptions {
+        point: CheckPoint::Start,
+        ..CheckOptions::default()
+    };
+    let report = check_derivatives(&nlp, &opts).unwrap();
+    // x0 sits on its bound: its difference is one-sided into the domain and agrees with AD;
+    // x1's step past 2 fails and is reported with the point and the entry it leaves unchecked
+    assert_eq!(report.failures.len(), 1, "{:?}", report.failures);
+    let failure = &report.failures[0];
+    assert_eq!(failure.variable, 1);
+    assert!(
+        failure.at > 2.0 && failure.message.contains("outside the domain"),
+        "{failure:?}"
+    );
+    assert_eq!(failure.affected, vec!["grad_f[x[1]]".to_string()]);
+    let x0 = report
+        .entries
+        .iter()
+        .find(|e| e.name == "grad_f[x[0]]")
+        .unwrap();
+    assert!(!x0.flagged && (x0.ad - 3.0).abs() < 1e-12, "{x0:?}");
+    assert!(report.entries.iter().all(|e| e.col == 0));
+    assert!(!report.passed());
+    let mut text = Vec::new();
+    report.write_text(&mut text, 5).unwrap();
+    let text = String::from_utf8(text).unwrap();
+    assert!(
+        text.contains("x[1] = 2") && text.contains("evaluation failed"),
+        "{text}"
+    );
+    // the sweep survives too: x1's steps 2h reach past 2 down to h = 1e-9
+    for row in &report.sweep {
+        assert_eq!(
+            row.failed_columns,
+            usize::from(row.h >= 1e-9),
+            "h = {}",
+            row.h
+        );
+    }
+}
+
+#[test]
+fn steps_at_a_bound_are_one_sided_and_accurate() {
+    // away from x1's edge: x0 on its bound is off-limits to a central step (x0 − h is outside
+    // the domain), so the check steps forward only, and every entry passes
+    let nlp = ModelNlp::exact(EdgeOfDomain).unwrap();
+    let opts = CheckOptions {
+        point: CheckPoint::Given(vec![1.0, 1.0]),
+        ..CheckOptions::default()
+    };
+    let report = check_derivatives(&nlp, &opts).unwrap();
+    assert!(report.passed(), "{:?}", report.entries);
+    assert!(report.failures.is_empty());
+}

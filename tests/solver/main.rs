@@ -9,4 +9,5 @@ mod ipm_basic;
 mod ipm_robustness;
 mod ipm_scaling;
 mod module_graph;
+mod multi_start;
 mod ocp;

@@ -398,3 +398,84 @@ fn inconsistent_problems_are_named_errors() {
         "{e}"
     );
 }
+
+/// The double integrator reaching x(1) = a at rest: u* = a(6 − 12t), J* = 12a².
+struct Reach(f64);
+
+impl Ocp for Reach {
+    fn num_states(&self) -> usize {
+        2
+    }
+    fn num_controls(&self) -> usize {
+        1
+    }
+    fn horizon(&self) -> Horizon {
+        Horizon::Fixed(1.0)
+    }
+    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D], dx: &mut [D]) {
+        DoubleIntegrator.dynamics(t, x, u, p, dx)
+    }
+    fn running_cost<D: Scalar>(&self, _t: D, _x: &[D], u: &[D], _p: &[D]) -> D {
+        u[0] * u[0]
+    }
+    fn initial_state_bounds(&self) -> Bounds {
+        Bounds::equal(2, 0.0)
+    }
+    fn final_state_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![self.0, 0.0],
+            upper: vec![self.0, 0.0],
+        }
+    }
+}
+
+#[test]
+fn continuation_warm_starts_each_step_and_reaches_every_optimum() {
+    let values = [1.0, 1.25, 1.5, 1.75, 2.0];
+    let t = Transcription::collocation(10, 3).with_controls(Controls::Linear);
+    let build = |a: f64| {
+        let model = OcpModel::new(Reach(a), t)
+            .map_err(|e| stride::solve::SolveError::Problem(e.to_string()))?;
+        ModelNlp::exact(model).map_err(|e| stride::solve::SolveError::Problem(e.to_string()))
+    };
+    let steps = stride::solve::continuation(&values, build, &quiet());
+    assert_eq!(steps.len(), values.len());
+    for (k, step) in steps.iter().enumerate() {
+        let (s, report) = step.run.as_ref().unwrap();
+        assert_eq!(report.status, Status::Optimal);
+        let exact = 12.0 * step.value * step.value;
+        assert!(
+            (s.objective - exact).abs() < 1e-6 * exact,
+            "a = {}: {}",
+            step.value,
+            s.objective
+        );
+        assert_eq!(step.warm, k > 0);
+    }
+    // a warm step needs no more iterations than the same problem from its cold start
+    let cold = solve(&build(2.0).unwrap(), &quiet()).unwrap().1.iterations;
+    let warm = steps[4].run.as_ref().unwrap().1.iterations;
+    assert!(warm <= cold, "warm {warm} vs cold {cold} iterations");
+}
+
+#[test]
+fn dense_samples_follow_the_closed_form_states() {
+    // with linear controls every transcription is exact: x(t) = 3t² − 2t³, v(t) = 6t − 6t²
+    for t in transcriptions(6) {
+        let t = t.with_controls(Controls::Linear);
+        let (nlp, s) = solved(OcpModel::new(DoubleIntegrator, t).unwrap());
+        let dense = nlp.model().sample(&s.x, 7).unwrap();
+        assert_eq!(dense.times.len(), 6 * 7 + 1);
+        for ((time, x), u) in dense.times.iter().zip(&dense.states).zip(&dense.controls) {
+            let (pos, vel) = (
+                3.0 * time * time - 2.0 * time.powi(3),
+                6.0 * time - 6.0 * time * time,
+            );
+            assert!(
+                (x[0] - pos).abs() < 1e-6 && (x[1] - vel).abs() < 1e-6,
+                "{t}: x({time}) = {x:?}"
+            );
+            assert!((u[0] - (6.0 - 12.0 * time)).abs() < 1e-6, "{t}: u({time})");
+        }
+    }
+}
