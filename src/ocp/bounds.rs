@@ -75,3 +75,31 @@ pub(super) fn variable_names<P: Ocp>(problem: &P, l: &Layout) -> Vec<String> {
     }
     names
 }
+
+/// `x1'[3]` for the continuity of state x1 over interval 3 (shooting), `x1'[3.2]` for its
+/// collocation condition at the interval's second point, `path0[3]` for path constraint 0 at
+/// node 3, `boundary1` for boundary constraint 1.
+pub(super) fn constraint_names<P: Ocp>(problem: &P, l: &Layout) -> Vec<String> {
+    let mut names = vec![String::new(); l.num_constraints()];
+    let states = problem.state_names();
+    let points = l.dynamics_rows / l.nx.max(1);
+    for i in 0..l.intervals {
+        for (r, row) in l.dynamics(i).enumerate() {
+            let s = &states[r % l.nx];
+            names[row] = if points == 1 {
+                format!("{s}'[{i}]")
+            } else {
+                format!("{s}'[{i}.{}]", r / l.nx + 1)
+            };
+        }
+    }
+    for i in 0..=l.intervals {
+        for (k, row) in l.path(i).enumerate() {
+            names[row] = format!("path{k}[{i}]");
+        }
+    }
+    for (k, row) in l.boundary_rows().enumerate() {
+        names[row] = format!("boundary{k}");
+    }
+    names
+}

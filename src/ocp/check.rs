@@ -76,6 +76,18 @@ pub(super) fn problem<P: Ocp>(problem: &P) -> Result<(), OcpError> {
         &problem.boundary_bounds(),
         nb,
     )?;
+    for (what, names, len) in [
+        ("state names", problem.state_names(), nx),
+        ("control names", problem.control_names(), nu),
+        ("parameter names", problem.parameter_names(), np),
+    ] {
+        if names.len() != len {
+            return Err(invalid(
+                problem,
+                format!("{} {what} for {len} entries", names.len()),
+            ));
+        }
+    }
     match problem.horizon() {
         Horizon::Fixed(t) if !(t > 0.0 && t.is_finite()) => Err(invalid(
             problem,

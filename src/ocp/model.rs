@@ -334,6 +334,9 @@ impl<P: Ocp> Model for OcpModel<P> {
     fn variable_names(&self) -> Vec<String> {
         super::bounds::variable_names(&self.problem, &self.layout)
     }
+    fn constraint_names(&self) -> Vec<String> {
+        super::bounds::constraint_names(&self.problem, &self.layout)
+    }
     fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
         let mut f = D::from(0.0);
         let rows = self.layout.dynamics_rows;

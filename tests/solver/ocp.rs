@@ -377,6 +377,16 @@ fn inconsistent_problems_are_named_errors() {
     );
     assert!(err(Bounds::uniform(2, 1.0, 5.0)).contains("parameter bounds have 2 lower"));
     assert!(err(Bounds::uniform(1, 5.0, 1.0)).contains("parameter bounds[0]: [5, 1] is empty"));
+    let names = stride::nlp::Model::constraint_names(
+        &OcpModel::new(SwingUp, Transcription::collocation(2, 2)).unwrap(),
+    );
+    assert_eq!(
+        names,
+        [
+            "x0'[0.1]", "x1'[0.1]", "x0'[0.2]", "x1'[0.2]", "x0'[1.1]", "x1'[1.1]", "x0'[1.2]",
+            "x1'[1.2]"
+        ]
+    );
     let t = Transcription::collocation(4, 12);
     assert!(matches!(
         OcpModel::new(Bad(Bounds::uniform(1, 1.0, 2.0)), t),
