@@ -2,10 +2,10 @@
 //! transcription's grid.
 
 use super::error::OcpError;
-use super::model::OcpModel;
+use super::layout::Layout;
 use super::problem::{Horizon, Ocp};
+use super::radau::Radau;
 use super::transcription::Controls;
-use crate::nlp::Model;
 
 /// An initial guess. Samples are `(t, values)` at increasing times, interpolated linearly and
 /// held constant beyond the first and last; every value is then moved into its bounds.
@@ -60,10 +60,14 @@ fn check_samples(what: &str, samples: &[(f64, Vec<f64>)], len: usize) -> Result<
 }
 
 impl Guess {
-    /// The NLP start point of `model` from this guess.
-    pub fn pack<P: Ocp>(&self, model: &OcpModel<P>) -> Result<Vec<f64>, OcpError> {
-        let problem = model.problem();
-        let l = model.layout();
+    /// The NLP start point of `problem` transcribed with layout `l` (and `radau`'s interior
+    /// points for collocation) from this guess; see [`OcpModel::with_guess`](super::OcpModel::with_guess).
+    pub(super) fn pack<P: Ocp>(
+        &self,
+        problem: &P,
+        l: &Layout,
+        radau: Option<&Radau>,
+    ) -> Result<Vec<f64>, OcpError> {
         check_samples("state", &self.states, l.nx)?;
         check_samples("control", &self.controls, l.nu)?;
         let pb = problem.parameter_bounds();
@@ -103,9 +107,7 @@ impl Guess {
         let mut put = |range: std::ops::Range<usize>, v: Vec<f64>| {
             x[range].copy_from_slice(&v);
         };
-        let sigmas: Vec<f64> = model
-            .radau()
-            .map_or(Vec::new(), |r| r.points[1..r.degree()].to_vec());
+        let sigmas: Vec<f64> = radau.map_or(Vec::new(), |r| r.points[1..r.degree()].to_vec());
         for i in 0..=l.intervals {
             let t = t0 + h * i as f64;
             put(l.state(i), interpolate(state_samples, t));
@@ -131,7 +133,7 @@ impl Guess {
             put(l.control(k), u);
         }
         put(l.parameters(), parameters);
-        let b = model.variable_bounds();
+        let b = super::bounds::variables(problem, l);
         for (v, (lo, hi)) in x.iter_mut().zip(b.lower.iter().zip(&b.upper)) {
             *v = clamp(*v, *lo, *hi);
         }

@@ -108,13 +108,13 @@ impl<P: Ocp> OcpModel<P> {
             start: Vec::new(),
             values: Mutex::new(None),
         };
-        model.start = Guess::default().pack(&model)?;
+        model.start = Guess::default().pack(&model.problem, &model.layout, model.radau.as_ref())?;
         Ok(model)
     }
 
     /// The same model starting from `guess`.
     pub fn with_guess(mut self, guess: &Guess) -> Result<Self, OcpError> {
-        self.start = guess.pack(&self)?;
+        self.start = guess.pack(&self.problem, &self.layout, self.radau.as_ref())?;
         Ok(self)
     }
 

@@ -73,7 +73,7 @@ fn find_cycle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>>
 
 #[test]
 fn ipm_and_gait_files_import_each_other_without_circles() {
-    for dir in ["ipm", "gait", "solve", "nlp"] {
+    for dir in ["ipm", "gait", "solve", "nlp", "ocp"] {
         let graph = sibling_imports(dir);
         assert!(graph.len() > 3, "{dir}: only {} files read", graph.len());
         if let Some(cycle) = find_cycle(&graph) {
