@@ -4,12 +4,12 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use stride::gait::MultipleShooting;
 use stride::gait::{
     CostKind, GaitOptions, GaitProblem, Leg, LegKind, Transcription, gait_settings, solve_gait,
 };
 use stride::ipm::{Settings, Status};
-use stride::nlp::{ModelNlp, Nlp};
+use stride::nlp::Nlp;
+use stride::ocp::OcpNlp;
 
 fn gait_solve(c: &mut Criterion) {
     let mut group = c.benchmark_group("gait/solve-n20");
@@ -48,7 +48,7 @@ fn gait_evaluations(c: &mut Criterion) {
     for cost in [CostKind::Tcot, CostKind::Mcot] {
         let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), cost);
         problem.nodes = 20;
-        let nlp = ModelNlp::exact(MultipleShooting::new(problem).unwrap()).unwrap();
+        let nlp = OcpNlp::new(problem.model(Transcription::Multiple).unwrap()).unwrap();
         let x = nlp.info().start.clone();
         let m = nlp.info().m();
         let mut g = vec![0.0; m];

@@ -3,11 +3,12 @@
 //! needs, so the optimum pumps energy in over several swings.
 //!
 //! Run with `cargo run --release --example swing_up -- [TRANSCRIPTION]`, e.g.
-//! `collocation:N=80,degree=3` or `multiple-shooting:N=60,rk4=8` (default `multiple-shooting:N=60`).
+//! `collocation:N=80,degree=3`, `single-shooting:N=60` or `multiple-shooting:N=60,rk4=8`
+//! (default `multiple-shooting:N=60`).
 
 use stride::ad::Scalar;
-use stride::nlp::{Bounds, ModelNlp};
-use stride::ocp::{Horizon, Ocp, OcpModel, Transcription};
+use stride::nlp::Bounds;
+use stride::ocp::{Horizon, Ocp, OcpModel, OcpNlp, Transcription};
 use stride::solve::{Settings, solve};
 
 struct SwingUp;
@@ -48,7 +49,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let arg = std::env::args().nth(1);
     let transcription: Transcription =
         arg.as_deref().unwrap_or("multiple-shooting:N=60").parse()?;
-    let nlp = ModelNlp::exact(OcpModel::new(SwingUp, transcription)?)?;
+    let nlp = OcpNlp::new(OcpModel::new(SwingUp, transcription)?)?;
     let settings = Settings {
         print_level: 0,
         ..Settings::default()
@@ -58,7 +59,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{transcription}: {:?} after {} iterations, ∫u² = {:.6}",
         report.status, report.iterations, solution.objective
     );
-    let trajectory = nlp.model().trajectory(&solution.x);
+    let trajectory = nlp.model().trajectory(&solution.x)?;
     println!("{:>6} {:>9} {:>9} {:>7}", "t", "θ", "ω", "u");
     for i in (0..trajectory.times.len()).step_by(5) {
         let (x, u) = (&trajectory.states[i], &trajectory.controls[i]);

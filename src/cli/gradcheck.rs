@@ -2,16 +2,14 @@
 
 use super::CliError;
 use crate::ad::fd::Scheme;
-use crate::gait::{
-    CondensedSingleShooting, CostKind, GaitError, GaitProblem, Leg, LegKind, MultipleShooting,
-    SingleShooting,
-};
+use crate::gait::{CostKind, GaitError, GaitProblem, Leg, LegKind, Transcription};
 use crate::models::{
     self, Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, Hs071, MinimalSurface,
     OdeChain,
 };
 use crate::nlp::check::{CheckOptions, CheckPoint, CheckReport, SweepRow, check_derivatives};
 use crate::nlp::{Model, ModelNlp};
+use crate::ocp::OcpNlp;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -170,18 +168,16 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
         "brachistochrone" => check_model(Brachistochrone::new(n.max(1)), options),
         "minimal-surface" => check_model(MinimalSurface { cells: grid(n)? }, options),
         "elliptic-control" => check_model(EllipticControl::new(grid(n)?), options),
-        "gait" => check_model(
-            gait_problem(n)
-                .and_then(MultipleShooting::new)
-                .map_err(failed)?,
-            options,
-        ),
-        "gait-single" => {
+        "gait" | "gait-single" => {
+            let kind = if name == "gait" {
+                Transcription::Multiple
+            } else {
+                Transcription::Single
+            };
             let model = gait_problem(n)
-                .and_then(SingleShooting::new)
+                .and_then(|p| p.model(kind))
                 .map_err(failed)?;
-            let nlp =
-                CondensedSingleShooting::new(model).map_err(|e| CliError::Failed(e.to_string()))?;
+            let nlp = OcpNlp::new(model).map_err(|e| CliError::Failed(e.to_string()))?;
             check_derivatives(&nlp, options)
                 .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
         }

@@ -1,10 +1,9 @@
-//! The minimal biped in stance (eq 2) with a piecewise-linear leg force, and the costs of
-//! transport (eqs 4 and 5) integrated with it as a quadrature state by DOP853.
+//! The minimal biped in stance (eq 2) and the integrands of the costs of transport (eqs 4
+//! and 5), which `step.rs` makes an optimal-control problem.
 
 use super::leg::{Leg, VirtualLeg};
 use crate::ad::taylor::{InnerMap, transfer};
-use crate::ad::{EvalError, Scalar, smooth_abs};
-use crate::ode::{Dop853, Options};
+use crate::ad::{Scalar, smooth_abs};
 use serde::Serialize;
 use std::fmt;
 use std::str::FromStr;
@@ -64,15 +63,6 @@ pub struct Biped {
     pub tol: f64,
 }
 
-/// The state (X, Y, Ẋ, Ẏ) at the end of an interval and the cost integral over it.
-#[derive(Debug, Clone, Copy)]
-pub struct IntervalEnd<D> {
-    /// (X, Y, Ẋ, Ẏ) at the end of the interval.
-    pub state: [D; 4],
-    /// ∫ cost integrand dτ over the interval (not yet divided by the step length).
-    pub cost: D,
-}
-
 impl Biped {
     /// A biped with the default ε_abs = 1e-3 and tolerance 1e-12.
     pub fn new(leg: Leg, cost: CostKind) -> Self {
@@ -84,16 +74,14 @@ impl Biped {
         }
     }
 
-    /// The right-hand side of eq (2), X'' = F X/ℓ, Y'' = F Y/ℓ − 1, plus the cost integrand.
-    pub fn rhs<D: Scalar>(&self, y: &[D], force: D, dy: &mut [D]) {
-        let state = [y[0], y[1], y[2], y[3]];
+    /// The right-hand side of eq (2), X'' = F X/ℓ, Y'' = F Y/ℓ − 1, for the state (X, Y, Ẋ, Ẏ).
+    pub fn dynamics<D: Scalar>(&self, y: &[D], force: D, dy: &mut [D]) {
         let length = (y[0] * y[0] + y[1] * y[1]).sqrt();
         dy[0] = y[2];
         dy[1] = y[3];
         let per_length = force / length;
         dy[2] = per_length * y[0];
         dy[3] = per_length * y[1] - 1.0;
-        dy[4] = self.integrand(state, force);
     }
 
     /// The cost integrand at a state and leg force.
@@ -117,55 +105,6 @@ impl Biped {
                 w * force * force
             }
         }
-    }
-
-    /// Integrates one interval of duration `h` from `start` with the leg force linear from
-    /// `f0` to `f1`, by DOP853 at the biped's tolerance.
-    pub fn interval<D: Scalar>(
-        &self,
-        start: [D; 4],
-        f0: D,
-        f1: D,
-        h: f64,
-    ) -> Result<IntervalEnd<D>, EvalError> {
-        let mut y = [start[0], start[1], start[2], start[3], D::from(0.0)];
-        let mut ode = Dop853::new(Options::with_tol(self.tol, self.tol));
-        let slope = (f1 - f0) * (1.0 / h);
-        // The span is a plain number, so the time is real: the force ramp needs no dual product.
-        ode.integrate_span(
-            |t: D, y: &[D], dy: &mut [D]| self.rhs(y, f0 + slope * t.re(), dy),
-            0.0,
-            h,
-            &mut y,
-        )
-        .map_err(|e| EvalError::new(format!("stance integration: {e}")))?;
-        Ok(IntervalEnd {
-            state: [y[0], y[1], y[2], y[3]],
-            cost: y[4],
-        })
-    }
-
-    /// States at `samples + 1` equally spaced times of one interval (both ends included), for
-    /// plots and peak torques.
-    pub fn interval_samples(
-        &self,
-        start: [f64; 4],
-        f0: f64,
-        f1: f64,
-        h: f64,
-        samples: usize,
-    ) -> Result<Vec<[f64; 4]>, EvalError> {
-        let mut out = vec![start];
-        let mut y = start;
-        let dt = h / samples as f64;
-        for k in 0..samples {
-            let (a, b) = (k as f64 * dt, (k + 1) as f64 * dt);
-            let fa = f0 + (f1 - f0) * a / h;
-            let fb = f0 + (f1 - f0) * b / h;
-            y = self.interval(y, fa, fb, dt)?.state;
-            out.push(y);
-        }
-        Ok(out)
     }
 }
 

@@ -5,28 +5,24 @@
 //! telescopic stance leg, eq (2) — to the two actuated joints of a serial, parallel five-bar or
 //! symmetric five-bar leg (eqs 6–19), and the leg force to the joint torques by virtual work
 //! (eqs 20–22). Everything is generic over [`crate::ad::Scalar`], so exact derivatives of torques
-//! and joint speeds flow into the costs of eqs (4) and (5). [`biped`] integrates eq (2) with the
-//! cost as a quadrature state; [`problem`] states the NLP, transcribed by
-//! [`single_shooting`] (the paper's) or [`multiple_shooting`]; [`solve`] runs the multi-start.
+//! and joint speeds flow into the costs of eqs (4) and (5). [`biped`] gives eq (2) and the cost
+//! integrands; [`problem`] and [`step`] state the step as an optimal-control
+//! problem, transcribed by [`ocp`](crate::ocp)'s single shooting (the paper's) or multiple
+//! shooting; [`solve`] runs the multi-start.
 
 pub mod biped;
-pub mod condensed;
 pub mod leg;
-pub mod multiple_shooting;
 pub mod problem;
 pub mod profile;
-pub mod single_shooting;
 pub mod solve;
 pub mod start;
+pub mod step;
 pub mod trajectory;
 
 pub use biped::{Biped, CostKind};
-pub use condensed::CondensedSingleShooting;
 pub use leg::{DEFAULT_EPS_ACOS, Leg, LegError, LegKind, LegState, RadialStatics, VirtualLeg};
-pub use multiple_shooting::MultipleShooting;
 pub use problem::{GaitError, GaitProblem, Transcription};
 pub use profile::GaitProfile;
-pub use single_shooting::{InitialStateAndForces, SingleShooting};
 pub use solve::{
     GaitOptions, GaitResult, StartOutcome, best_of, gait_settings, solve_gait, solve_gait_with,
     solve_guess, solve_start,

@@ -3,8 +3,9 @@
 
 use super::biped::{Biped, CostKind};
 use super::leg::{Leg, LegError, LegKind};
-use crate::ad::{EvalError, Scalar};
+use crate::ad::EvalError;
 use crate::nlp::ModelError;
+use crate::ocp::OcpError;
 use crate::solve::SolveError;
 use crate::variables::LayoutError;
 use serde::Serialize;
@@ -15,7 +16,7 @@ use serde::Serialize;
 pub enum Transcription {
     /// The paper's: the initial state and the forces are the variables; one integration over
     /// the whole step (grid point to grid point) gives every constraint. Dense derivatives,
-    /// condensed from the intervals' ([`CondensedSingleShooting`](super::CondensedSingleShooting)).
+    /// condensed from the intervals' ([`CondensedNlp`](crate::ocp::CondensedNlp)).
     Single,
     /// Node states are variables too, with continuity constraints per interval: sparse,
     /// element-structured derivatives, one short integration per element.
@@ -69,6 +70,9 @@ pub enum GaitError {
     /// The transcription is not a valid model.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// The step could not be transcribed.
+    #[error(transparent)]
+    Ocp(#[from] OcpError),
     /// The solver could not start.
     #[error(transparent)]
     Solve(#[from] SolveError),
@@ -161,17 +165,6 @@ impl GaitProblem {
     /// Interval length h = T/N.
     pub fn interval(&self) -> f64 {
         self.duration() / self.nodes as f64
-    }
-
-    /// One interval as an element of six inputs: `v` = (X, Y, Ẋ, Ẏ) at its start and the
-    /// forces at its two ends; `out` = (X, Y, Ẋ, Ẏ) at its end and its cost (1/D) ∫.
-    pub fn interval_element<D: Scalar>(&self, v: &[D], out: &mut [D]) -> Result<(), EvalError> {
-        let end = self
-            .biped
-            .interval([v[0], v[1], v[2], v[3]], v[4], v[5], self.interval())?;
-        out[..4].copy_from_slice(&end.state);
-        out[4] = end.cost * (1.0 / self.step);
-        Ok(())
     }
 
     /// The leg geometry.

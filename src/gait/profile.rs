@@ -1,10 +1,9 @@
 //! Time series of a solved gait: the quantities the paper plots over one step (Figs 3, 4, 6
-//! and 8), sampled inside every interval by re-integrating eq (2).
+//! and 8), sampled inside every interval by integrating eq (2) again from the node states.
 
 use super::leg::VirtualLeg;
-use super::problem::GaitProblem;
+use super::problem::{GaitError, GaitProblem, Transcription};
 use super::trajectory::NodeTrajectory;
-use crate::ad::EvalError;
 use serde::Serialize;
 
 /// One step sampled in time (all quantities non-dimensional, as in the paper).
@@ -30,33 +29,33 @@ pub struct GaitProfile {
 
 impl GaitProfile {
     /// Samples `trajectory` of `problem` at `samples` points per interval (both ends of the
-    /// step included).
+    /// step included), each interval integrated from its node state as multiple shooting does.
     pub fn sample(
         problem: &GaitProblem,
         trajectory: &NodeTrajectory<f64>,
         samples: usize,
-    ) -> Result<Self, EvalError> {
-        let samples = samples.max(1);
-        let h = problem.interval();
+    ) -> Result<Self, GaitError> {
+        let model = problem.model(Transcription::Multiple)?;
+        let x = trajectory.pack(&model)?;
+        let sampled = model
+            .sample(&x, samples)
+            .map_err(|source| GaitError::Evaluation {
+                what: "the step's profile",
+                source,
+            })?;
         let mut p = Self::default();
-        for i in 0..problem.nodes {
-            let z = [
-                trajectory.x[i],
-                trajectory.y[i],
-                trajectory.vx[i],
-                trajectory.vy[i],
-            ];
-            let (f0, f1) = (trajectory.force[i], trajectory.force[i + 1]);
-            let states = problem.biped.interval_samples(z, f0, f1, h, samples)?;
-            let keep = if i + 1 == problem.nodes {
-                samples + 1
-            } else {
-                samples
-            };
-            for (k, state) in states.into_iter().enumerate().take(keep) {
-                let s = k as f64 / samples as f64;
-                p.push(problem, (i as f64 + s) * h, state, f0 + (f1 - f0) * s);
-            }
+        for ((time, state), force) in sampled
+            .times
+            .iter()
+            .zip(&sampled.states)
+            .zip(&sampled.controls)
+        {
+            p.push(
+                problem,
+                *time,
+                [state[0], state[1], state[2], state[3]],
+                force[0],
+            );
         }
         Ok(p)
     }

@@ -1,16 +1,13 @@
 //! Solving a gait: multi-start over the guesses of [`super::start`], keeping the best optimum,
 //! and the summary a user (or `stride solve --json`) reads.
 
-use super::condensed::CondensedSingleShooting;
-use super::multiple_shooting::MultipleShooting;
 use super::problem::{GaitError, GaitProblem, Transcription};
 use super::profile::GaitProfile;
-use super::single_shooting::SingleShooting;
 use super::start::guess;
 use super::trajectory::NodeTrajectory;
 use crate::ipm::{MuStrategy, Settings, SolveReport, Status, solve_with_output};
-use crate::nlp::{ModelNlp, Nlp};
-use crate::variables::Variables;
+use crate::nlp::Nlp;
+use crate::ocp::OcpNlp;
 use serde::Serialize;
 use std::io::Write;
 
@@ -245,70 +242,34 @@ fn best_start(starts: &[StartOutcome]) -> Option<usize> {
     (!starts.is_empty()).then_some(best)
 }
 
+/// Solves the transcription of `options` from `nodes` and maps the solution back to node form.
 fn solve_from(
     problem: &GaitProblem,
     options: &GaitOptions,
     nodes: &NodeTrajectory<f64>,
     out: &mut dyn Write,
 ) -> Result<(Run, SolveReport), GaitError> {
-    match options.transcription {
-        Transcription::Multiple => {
-            let model = MultipleShooting::new(problem.clone())?;
-            let x0 = model.pack(nodes)?;
-            let nlp = ModelNlp::exact(model.with_start(x0)?)?;
-            solve_nlp(&nlp, options, out, |x| Ok(nlp.model().unpack(x)?))
+    let model = problem.model(options.transcription)?;
+    let start = nodes.pack(&model)?;
+    let nlp = OcpNlp::new(model.with_start(start)?)?;
+    let (sol, report) = solve_with_output(&nlp, &options.settings, out)?;
+    let nodes = NodeTrajectory::from_model(nlp.model(), &sol.x).map_err(|source| {
+        GaitError::Evaluation {
+            what: "the solution's trajectory",
+            source,
         }
-        Transcription::Single => {
-            let model = SingleShooting::new(problem.clone())?;
-            let model = model.with_start(SingleShooting::from_nodes(nodes).to_vec())?;
-            let nlp = CondensedSingleShooting::new(model)?;
-            solve_nlp(&nlp, options, out, |x| {
-                single_to_nodes(nlp.model(), x).map_err(|source| GaitError::Evaluation {
-                    what: "the single-shooting trajectory",
-                    source,
-                })
-            })
-        }
-    }
-}
-
-/// Solves one transcription from its start and maps the solution back to node form.
-fn solve_nlp(
-    nlp: &impl Nlp,
-    options: &GaitOptions,
-    out: &mut dyn Write,
-    to_nodes: impl Fn(&[f64]) -> Result<NodeTrajectory<f64>, GaitError>,
-) -> Result<(Run, SolveReport), GaitError> {
-    let (sol, report) = solve_with_output(nlp, &options.settings, out)?;
+    })?;
     let run = Run {
         cost: sol.objective,
-        nodes: to_nodes(&sol.x)?,
+        nodes,
         x: sol.x,
         names: nlp.info().variable_names.clone(),
     };
     Ok((run, report))
 }
 
-/// The node trajectory of a single-shooting point (states by integration).
-fn single_to_nodes(
-    model: &SingleShooting,
-    x: &[f64],
-) -> Result<NodeTrajectory<f64>, crate::ad::EvalError> {
-    let (states, _) = model.simulate(x)?;
-    Ok(NodeTrajectory {
-        x: states.iter().map(|s| s[0]).collect(),
-        y: states.iter().map(|s| s[1]).collect(),
-        vx: states.iter().map(|s| s[2]).collect(),
-        vy: states.iter().map(|s| s[3]).collect(),
-        force: x[4..].to_vec(),
-    })
-}
-
 /// Peak |Γ| of each motor, sampling every interval 8 times.
-pub fn peak_torques(
-    problem: &GaitProblem,
-    t: &NodeTrajectory<f64>,
-) -> Result<[f64; 2], crate::ad::EvalError> {
+pub fn peak_torques(problem: &GaitProblem, t: &NodeTrajectory<f64>) -> Result<[f64; 2], GaitError> {
     Ok(GaitProfile::sample(problem, t, 8)?.peak_torques())
 }
 
@@ -320,11 +281,7 @@ fn summarise(
     agreed: usize,
     seconds: f64,
 ) -> Result<GaitResult, GaitError> {
-    let peak_torque =
-        peak_torques(problem, &run.nodes).map_err(|source| GaitError::Evaluation {
-            what: "peak torque",
-            source,
-        })?;
+    let peak_torque = peak_torques(problem, &run.nodes)?;
     Ok(GaitResult {
         leg: problem.leg_kind().name().into(),
         ratio: problem.biped.leg.ratio(),

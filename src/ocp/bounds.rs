@@ -16,7 +16,8 @@ fn place(b: &mut Bounds, at: std::ops::Range<usize>, from: &Bounds) {
 pub(super) fn variables<P: Ocp>(problem: &P, l: &Layout) -> Bounds {
     let mut b = Bounds::free(l.num_variables());
     let states = problem.state_bounds();
-    for i in 0..=l.intervals {
+    let nodes = if l.node_states { l.intervals } else { 0 };
+    for i in 0..=nodes {
         let node = match i {
             0 => problem.initial_state_bounds(),
             i if i == l.intervals => problem.final_state_bounds(),
@@ -37,7 +38,8 @@ pub(super) fn variables<P: Ocp>(problem: &P, l: &Layout) -> Bounds {
     b
 }
 
-/// Dynamics rows are equalities; path and boundary rows take the problem's bounds.
+/// Dynamics rows are equalities; path and boundary rows take the problem's bounds, and the
+/// state rows of single shooting the state bounds (the final state's at node N).
 pub(super) fn constraints<P: Ocp>(problem: &P, l: &Layout) -> Bounds {
     let mut b = Bounds::equal(l.num_constraints(), 0.0);
     let path = problem.path_bounds();
@@ -45,7 +47,31 @@ pub(super) fn constraints<P: Ocp>(problem: &P, l: &Layout) -> Bounds {
         place(&mut b, l.path(i), &path);
     }
     place(&mut b, l.boundary_rows(), &problem.boundary_bounds());
+    if !l.bounded_states.is_empty() {
+        let pick = |all: Bounds| Bounds {
+            lower: l.bounded_states.iter().map(|&j| all.lower[j]).collect(),
+            upper: l.bounded_states.iter().map(|&j| all.upper[j]).collect(),
+        };
+        let (states, last) = (
+            pick(problem.state_bounds()),
+            pick(problem.final_state_bounds()),
+        );
+        for i in 1..=l.intervals {
+            let node = if i == l.intervals { &last } else { &states };
+            place(&mut b, l.state_rows(i), node);
+        }
+    }
     b
+}
+
+/// The states with a finite bound on some node after the first: under single shooting those
+/// bounds become rows.
+pub(super) fn bounded_states<P: Ocp>(problem: &P) -> Vec<usize> {
+    let (states, last) = (problem.state_bounds(), problem.final_state_bounds());
+    let finite = |b: &Bounds, j: usize| b.lower[j].is_finite() || b.upper[j].is_finite();
+    (0..problem.num_states())
+        .filter(|&j| finite(&states, j) || finite(&last, j))
+        .collect()
 }
 
 /// `x1[3]` for state x1 at node 3, `x1[3.2]` at interval 3's second collocation point, `u0[3]`
@@ -53,7 +79,8 @@ pub(super) fn constraints<P: Ocp>(problem: &P, l: &Layout) -> Bounds {
 pub(super) fn variable_names<P: Ocp>(problem: &P, l: &Layout) -> Vec<String> {
     let mut names = vec![String::new(); l.num_variables()];
     let (states, controls) = (problem.state_names(), problem.control_names());
-    for i in 0..=l.intervals {
+    let nodes = if l.node_states { l.intervals } else { 0 };
+    for i in 0..=nodes {
         for (v, s) in l.state(i).zip(&states) {
             names[v] = format!("{s}[{i}]");
         }
@@ -78,7 +105,8 @@ pub(super) fn variable_names<P: Ocp>(problem: &P, l: &Layout) -> Vec<String> {
 
 /// `x1'[3]` for the continuity of state x1 over interval 3 (shooting), `x1'[3.2]` for its
 /// collocation condition at the interval's second point, `path0[3]` for path constraint 0 at
-/// node 3, `boundary1` for boundary constraint 1.
+/// node 3, `boundary1` for boundary constraint 1, `x1[3]` for the bound row of state x1 at
+/// node 3 (single shooting).
 pub(super) fn constraint_names<P: Ocp>(problem: &P, l: &Layout) -> Vec<String> {
     let mut names = vec![String::new(); l.num_constraints()];
     let states = problem.state_names();
@@ -100,6 +128,13 @@ pub(super) fn constraint_names<P: Ocp>(problem: &P, l: &Layout) -> Vec<String> {
     }
     for (k, row) in l.boundary_rows().enumerate() {
         names[row] = format!("boundary{k}");
+    }
+    if !l.bounded_states.is_empty() {
+        for i in 1..=l.intervals {
+            for (row, &j) in l.state_rows(i).zip(&l.bounded_states) {
+                names[row] = format!("{}[{i}]", states[j]);
+            }
+        }
     }
     names
 }

@@ -3,7 +3,7 @@
 //! terminal pieces. Each is generic over the scalar and reads only its own variables.
 
 use crate::ad::{EvalError, EvalResult, Scalar};
-use crate::ode::{Dop853, Integrator as _, Options, Rk4};
+use crate::ode::{Dop853, Integrator as _, OdeError, Options, Rk4};
 
 use super::problem::{Horizon, Measurement, Ocp};
 use super::radau::Radau;
@@ -49,7 +49,7 @@ impl Grid {
 }
 
 /// The controls at σ ∈ [0, 1] of an interval from its control inputs (one or two vectors).
-fn controls_at<D: Scalar>(controls: Controls, inputs: &[D], nu: usize, sigma: D, u: &mut [D]) {
+fn controls_at<D: Scalar>(controls: Controls, inputs: &[D], nu: usize, sigma: f64, u: &mut [D]) {
     match controls {
         Controls::Constant => u.copy_from_slice(&inputs[..nu]),
         Controls::Linear => {
@@ -67,10 +67,121 @@ fn control_inputs(controls: Controls, nu: usize) -> usize {
     }
 }
 
+/// The integration variable of a shooting interval. With a fixed horizon it is the time
+/// since the interval's start, s ∈ [0, h], and the ODE is integrated as given. With a free
+/// horizon it is σ ∈ [0, 1] with t = t_i + σh and dx/dσ = h f, so T enters through h and the
+/// integrator's span stays a plain number.
+struct Clock<D> {
+    ti: D,
+    h: D,
+    free: bool,
+}
+
+impl<D: Scalar> Clock<D> {
+    fn new(grid: &Grid, p: &[D], i: usize) -> Self {
+        let (h, ti) = grid.node_time(p, i);
+        let free = matches!(grid.horizon, Horizon::Parameter(_));
+        Self { ti, h, free }
+    }
+
+    /// The span of s: 1 or h.
+    fn span(&self) -> f64 {
+        if self.free { 1.0 } else { self.h.re() }
+    }
+
+    /// The time at s; with a fixed horizon a plain number, so it costs no dual product.
+    fn time(&self, s: D) -> D {
+        if self.free {
+            self.ti + self.h * s
+        } else {
+            D::from(self.ti.re() + s.re())
+        }
+    }
+
+    /// dx/ds from dx/dt.
+    fn scale(&self, d: &mut [D]) {
+        if self.free {
+            d.iter_mut().for_each(|v| *v *= self.h);
+        }
+    }
+}
+
+/// The controls of a shooting interval as a function of s: constant, or U_i + (U_{i+1} −
+/// U_i)·s/span with the slope formed once per interval.
+struct Ramp<D> {
+    start: Vec<D>,
+    slope: Option<Vec<D>>,
+}
+
+impl<D: Scalar> Ramp<D> {
+    fn new(controls: Controls, inputs: &[D], nu: usize, span: f64) -> Self {
+        let start = inputs[..nu].to_vec();
+        let slope = (controls == Controls::Linear).then(|| {
+            (0..nu)
+                .map(|j| (inputs[nu + j] - inputs[j]) * (1.0 / span))
+                .collect()
+        });
+        Self { start, slope }
+    }
+
+    fn at(&self, s: f64, u: &mut [D]) {
+        match &self.slope {
+            None => u.copy_from_slice(&self.start),
+            Some(slope) => {
+                for ((u, a), b) in u.iter_mut().zip(&self.start).zip(slope) {
+                    *u = *a + *b * s;
+                }
+            }
+        }
+    }
+}
+
+/// Integrates `rhs` over [0, span] from `y`, calling `observe(k, s, y(s))` at each of the
+/// output times `times` (increasing, inside [0, span]) without restarting there.
+fn integrate<D: Scalar>(
+    integrator: Integrator,
+    rhs: impl FnMut(D, &[D], &mut [D]),
+    span: f64,
+    times: &[f64],
+    y: &mut [D],
+    mut observe: impl FnMut(usize, D, &[D]),
+) -> Result<(), OdeError> {
+    if times.is_empty() {
+        return match integrator {
+            Integrator::Dop853 { tol } => {
+                Dop853::new(Options::with_tol(tol, tol)).integrate_span(rhs, 0.0, span, y)
+            }
+            Integrator::Rk4 { steps } => {
+                Rk4::new(steps).integrate(rhs, D::from(0.0), D::from(span), y)
+            }
+        }
+        .map(|_| ());
+    }
+    let ends: Vec<D> = times.iter().chain([&span]).map(|&s| D::from(s)).collect();
+    let outputs = times.len();
+    let observe = |k: usize, s: D, state: &[D]| {
+        if k < outputs {
+            observe(k, s, state);
+        }
+    };
+    match integrator {
+        Integrator::Dop853 { tol } => Dop853::new(Options::with_tol(tol, tol)).integrate_to_times(
+            rhs,
+            D::from(0.0),
+            &ends,
+            y,
+            observe,
+        ),
+        Integrator::Rk4 { steps } => {
+            Rk4::new(steps).integrate_to_times(rhs, D::from(0.0), &ends, y, observe)
+        }
+    }
+    .map(|_| ())
+}
+
 /// Shooting interval i: inputs (X_i, its controls, p); outputs (the state at t_{i+1}, the
-/// interval's running cost plus its measurement misfits). The ODE is integrated in the
-/// interval's own time σ ∈ [0, 1] (t = t_i + σh, dx/dσ = h f), so a free horizon enters
-/// through h and the integrator's span stays a plain number.
+/// interval's running cost plus its measurement misfits), the running cost integrated with
+/// the state as a quadrature (so the step control sees it).
 pub(super) fn shooting_interval<P: Ocp, D: Scalar>(
     problem: &P,
     grid: &Grid,
@@ -80,54 +191,31 @@ pub(super) fn shooting_interval<P: Ocp, D: Scalar>(
     out: &mut [D],
 ) -> EvalResult<()> {
     let (nx, nu) = (problem.num_states(), problem.num_controls());
-    let nuc = control_inputs(grid.controls, nu);
     let (x0, rest) = v.split_at(nx);
-    let (uin, p) = rest.split_at(nuc);
-    let (h, ti) = grid.node_time(p, i);
+    let (uin, p) = rest.split_at(control_inputs(grid.controls, nu));
+    let clock = Clock::new(grid, p, i);
+    let ramp = Ramp::new(grid.controls, uin, nu, clock.span());
     let mut u = vec![D::from(0.0); nu];
     let rhs = |s: D, y: &[D], dy: &mut [D]| {
-        controls_at(grid.controls, uin, nu, s, &mut u);
-        let t = ti + h * s;
+        ramp.at(s.re(), &mut u);
+        let t = clock.time(s);
         problem.dynamics(t, &y[..nx], &u, p, &mut dy[..nx]);
-        for d in &mut dy[..nx] {
-            *d *= h;
-        }
-        dy[nx] = problem.running_cost(t, &y[..nx], &u, p) * h;
+        dy[nx] = problem.running_cost(t, &y[..nx], &u, p);
+        clock.scale(dy);
     };
     let mut y: Vec<D> = x0.iter().copied().chain([D::from(0.0)]).collect();
-    let mut misfit = D::from(0.0);
     let measured = &grid.measured[i];
-    let result = if measured.is_empty() {
-        match integrator {
-            Integrator::Dop853 { tol } => Dop853::new(Options::with_tol(tol, tol))
-                .integrate_span(rhs, 0.0, 1.0, &mut y)
-                .map(|_| ()),
-            Integrator::Rk4 { steps } => Rk4::new(steps)
-                .integrate(rhs, D::from(0.0), D::from(1.0), &mut y)
-                .map(|_| ()),
-        }
-    } else {
-        let mut times: Vec<D> = measured.iter().map(|&(s, _)| D::from(s)).collect();
-        times.push(D::from(1.0));
-        let mut ybuf = vec![D::from(0.0); problem.num_outputs()];
-        let observe = |j: usize, s: D, state: &[D]| {
-            if let Some(&(_, k)) = measured.get(j) {
-                problem.output(ti + h * s, &state[..nx], p, &mut ybuf);
-                misfit += grid.misfit(k, &ybuf);
-            }
-        };
-        match integrator {
-            Integrator::Dop853 { tol } => Dop853::new(Options::with_tol(tol, tol))
-                .integrate_to_times(rhs, D::from(0.0), &times, &mut y, observe)
-                .map(|_| ()),
-            Integrator::Rk4 { steps } => Rk4::new(steps)
-                .integrate_to_times(rhs, D::from(0.0), &times, &mut y, observe)
-                .map(|_| ()),
-        }
+    let times: Vec<f64> = measured.iter().map(|&(s, _)| s * clock.span()).collect();
+    let mut misfit = D::from(0.0);
+    let mut outputs = vec![D::from(0.0); problem.num_outputs()];
+    let observe = |k: usize, s: D, state: &[D]| {
+        problem.output(clock.time(s), &state[..nx], p, &mut outputs);
+        misfit += grid.misfit(measured[k].1, &outputs);
     };
-    result.map_err(|e| EvalError::new(format!("interval {i}: {e}")))?;
+    integrate(integrator, rhs, clock.span(), &times, &mut y, observe)
+        .map_err(|e| EvalError::new(format!("interval {i}: {e}")))?;
     out[..nx].copy_from_slice(&y[..nx]);
-    out[nx] = y[nx] + misfit;
+    out[nx] = y[nx] * problem.running_cost_scale() + misfit;
     Ok(())
 }
 
@@ -153,7 +241,7 @@ pub(super) fn collocation_interval<P: Ocp, D: Scalar>(
     let mut f = vec![D::from(0.0); nx];
     let mut cost = D::from(0.0);
     for j in 1..=k {
-        let s = D::from(radau.points[j]);
+        let s = radau.points[j];
         controls_at(grid.controls, uin, nu, s, &mut u);
         let t = ti + h * s;
         problem.dynamics(t, point(j), &u, p, &mut f);
@@ -165,7 +253,8 @@ pub(super) fn collocation_interval<P: Ocp, D: Scalar>(
             }
             *row = d - h * f[r];
         }
-        cost += problem.running_cost(t, point(j), &u, p) * (h * radau.weights[j - 1]);
+        let weight = h * (radau.weights[j - 1] * problem.running_cost_scale());
+        cost += problem.running_cost(t, point(j), &u, p) * weight;
     }
     let mut x = vec![D::from(0.0); nx];
     let mut y = vec![D::from(0.0); problem.num_outputs()];
@@ -230,25 +319,20 @@ pub(super) fn shooting_samples<P: Ocp>(
     let (nx, nu) = (problem.num_states(), problem.num_controls());
     let (x0, rest) = v.split_at(nx);
     let (uin, p) = rest.split_at(control_inputs(grid.controls, nu));
-    let (h, ti) = grid.node_time(p, i);
+    let clock = Clock::new(grid, p, i);
+    let ramp = Ramp::new(grid.controls, uin, nu, clock.span());
     let mut u = vec![0.0; nu];
     let rhs = |s: f64, y: &[f64], dy: &mut [f64]| {
-        controls_at(grid.controls, uin, nu, s, &mut u);
-        problem.dynamics(ti + h * s, y, &u, p, dy);
-        dy.iter_mut().for_each(|d| *d *= h);
+        ramp.at(s, &mut u);
+        problem.dynamics(clock.time(s), y, &u, p, dy);
+        clock.scale(dy);
     };
+    let times: Vec<f64> = sigmas.iter().map(|s| s * clock.span()).collect();
     let mut y = x0.to_vec();
     let mut out = Vec::with_capacity(sigmas.len());
     let keep = |_: usize, _: f64, state: &[f64]| out.push(state.to_vec());
-    match integrator {
-        Integrator::Dop853 { tol } => Dop853::new(Options::with_tol(tol, tol))
-            .integrate_to_times(rhs, 0.0, sigmas, &mut y, keep)
-            .map(|_| ()),
-        Integrator::Rk4 { steps } => Rk4::new(steps)
-            .integrate_to_times(rhs, 0.0, sigmas, &mut y, keep)
-            .map(|_| ()),
-    }
-    .map_err(|e| EvalError::new(format!("interval {i}: {e}")))?;
+    integrate(integrator, rhs, clock.span(), &times, &mut y, keep)
+        .map_err(|e| EvalError::new(format!("interval {i}: {e}")))?;
     Ok(out)
 }
 

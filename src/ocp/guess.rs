@@ -108,7 +108,8 @@ impl Guess {
             x[range].copy_from_slice(&v);
         };
         let sigmas: Vec<f64> = radau.map_or(Vec::new(), |r| r.points[1..r.degree()].to_vec());
-        for i in 0..=l.intervals {
+        let nodes = if l.node_states { l.intervals } else { 0 };
+        for i in 0..=nodes {
             let t = t0 + h * i as f64;
             put(l.state(i), interpolate(state_samples, t));
             if i < l.intervals {

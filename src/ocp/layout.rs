@@ -4,8 +4,10 @@
 //! Variables, node by node so the KKT matrix is banded: for i = 0..=N the node state X_i, the
 //! node's control U_i (every node for linear controls, nodes 0..N−1 for constant ones), then
 //! for i < N the interval's K − 1 interior collocation states (none for shooting); the static
-//! parameters last. Rows: the dynamics of each interval (n_x continuity rows for shooting,
-//! K·n_x collocation rows), then the path constraints node by node, then the boundary rows.
+//! parameters last. Single shooting has the state at node 0 only. Rows: the dynamics of each
+//! interval (n_x continuity rows for multiple shooting, K·n_x collocation rows, none for
+//! single shooting), then the path constraints node by node, then the boundary rows, then
+//! (single shooting) the bounded states at nodes 1..=N.
 
 use std::ops::Range;
 
@@ -32,11 +34,19 @@ pub struct Layout {
     pub dynamics_rows: usize,
     /// The control parametrisation.
     pub controls: Controls,
+    /// Whether every node's state is a variable (false for single shooting: node 0 only).
+    pub node_states: bool,
+    /// The states whose bounds are rows at nodes 1..=N (single shooting; empty otherwise).
+    pub bounded_states: Vec<usize>,
 }
 
 impl Layout {
     fn stride(&self) -> usize {
-        self.nx + self.nu + self.interior * self.nx
+        if self.node_states {
+            self.nx + self.nu + self.interior * self.nx
+        } else {
+            self.nu
+        }
     }
 
     fn node_start(&self, i: usize) -> usize {
@@ -50,11 +60,15 @@ impl Layout {
 
     /// Number of constraint rows.
     pub fn num_constraints(&self) -> usize {
-        self.boundary_rows().end
+        self.last_row()
     }
 
-    /// The state at node i (0..=N).
+    /// The state at node i (0..=N; only node 0 without [`Layout::node_states`]).
     pub fn state(&self, i: usize) -> Range<usize> {
+        debug_assert!(
+            self.node_states || i == 0,
+            "single shooting has no state {i}"
+        );
         let s = self.node_start(i);
         s..s + self.nx
     }
@@ -120,6 +134,21 @@ impl Layout {
         let s = self.intervals * self.dynamics_rows + (self.intervals + 1) * self.nc;
         s..s + self.nb
     }
+
+    /// The rows of the [`Layout::bounded_states`] at node i (1..=N).
+    pub fn state_rows(&self, i: usize) -> Range<usize> {
+        let k = self.bounded_states.len();
+        let s = self.boundary_rows().end + (i - 1) * k;
+        s..s + k
+    }
+
+    fn last_row(&self) -> usize {
+        if self.bounded_states.is_empty() {
+            self.boundary_rows().end
+        } else {
+            self.state_rows(self.intervals).end
+        }
+    }
 }
 
 #[cfg(test)]
@@ -139,6 +168,8 @@ mod tests {
                 interior,
                 dynamics_rows: 2 * (interior + 1),
                 controls,
+                node_states: true,
+                bounded_states: Vec::new(),
             };
             let mut seen = vec![0; l.num_variables()];
             let mut mark = |r: Range<usize>| r.for_each(|v| seen[v] += 1);
@@ -162,5 +193,31 @@ mod tests {
             mark(l.boundary_rows());
             assert!(rows.iter().all(|&c| c == 1));
         }
+    }
+
+    #[test]
+    fn single_shooting_has_the_initial_state_controls_and_parameters() {
+        let l = Layout {
+            intervals: 3,
+            nx: 2,
+            nu: 1,
+            np: 2,
+            nc: 1,
+            nb: 2,
+            interior: 0,
+            dynamics_rows: 0,
+            controls: Controls::Linear,
+            node_states: false,
+            bounded_states: vec![1],
+        };
+        assert_eq!(l.state(0), 0..2);
+        assert_eq!(
+            (0..4).map(|k| l.control(k).start).collect::<Vec<_>>(),
+            [2, 3, 4, 5]
+        );
+        assert_eq!(l.parameters(), 6..8);
+        assert_eq!((l.path(0), l.boundary_rows()), (0..1, 4..6));
+        assert_eq!((l.state_rows(1), l.state_rows(3)), (6..7, 8..9));
+        assert_eq!(l.num_constraints(), 9);
     }
 }

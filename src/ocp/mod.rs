@@ -5,6 +5,9 @@
 //! least-squares fit — generic over the scalar. A [`Transcription`] turns it into an
 //! [`nlp::Model`](crate::nlp::Model) with element structure, [`OcpModel`]:
 //!
+//! * **single shooting** ([`Method::SingleShooting`]): the initial state, the controls and
+//!   the parameters are the variables; one pass along the grid integrates every interval, and
+//!   [`CondensedNlp`] chains the intervals' exact derivatives into the dense ones of the NLP;
 //! * **multiple shooting** ([`Method::MultipleShooting`]): node states are variables; each
 //!   interval is integrated by DOP853 (adaptive, exact derivatives of the discrete scheme) or
 //!   fixed-step RK4 together with its running cost, one element per interval, and continuity
@@ -13,7 +16,7 @@
 //!   every interval are variables and the dynamics hold at those points (Radau IIA, order
 //!   2K − 1; K = 1 is implicit Euler).
 //!
-//! Both give [`ModelNlp`](crate::nlp::ModelNlp) small elements, so Jacobians and Hessians are
+//! The last two give [`ModelNlp`](crate::nlp::ModelNlp) small elements, so Jacobians and Hessians are
 //! exact and sparse and cost O(N). The solution comes back as node [`Trajectory`]s and, from
 //! the multipliers of the dynamics, [`Costates`].
 //!
@@ -24,22 +27,27 @@
 
 mod bounds;
 mod check;
+pub mod condensed;
 mod elements;
 pub mod error;
 pub mod estimate;
 pub mod guess;
 pub mod layout;
 pub mod model;
+pub mod nlp;
 pub mod problem;
 pub mod radau;
+mod single;
 pub mod solution;
 pub mod transcription;
 
+pub use condensed::CondensedNlp;
 pub use error::OcpError;
 pub use estimate::{Fit, fit};
 pub use guess::Guess;
 pub use layout::Layout;
 pub use model::OcpModel;
+pub use nlp::OcpNlp;
 pub use problem::{Horizon, Measurement, Ocp};
 pub use radau::Radau;
 pub use solution::{Costates, Trajectory};

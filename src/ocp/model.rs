@@ -15,6 +15,7 @@ use super::guess::Guess;
 use super::layout::Layout;
 use super::problem::Ocp;
 use super::radau::Radau;
+use super::single::{Element, Pass};
 use super::transcription::{Method, Transcription};
 
 /// An [`Ocp`] transcribed into an NLP.
@@ -70,6 +71,21 @@ enum BlockKind {
     Boundary,
 }
 
+/// A copy with its own (empty) cache of interval values.
+impl<P: Ocp + Clone> Clone for OcpModel<P> {
+    fn clone(&self) -> Self {
+        Self {
+            problem: self.problem.clone(),
+            transcription: self.transcription,
+            layout: self.layout.clone(),
+            grid: self.grid.clone(),
+            radau: self.radau.clone(),
+            start: self.start.clone(),
+            values: Mutex::new(None),
+        }
+    }
+}
+
 impl<P: Ocp> OcpModel<P> {
     /// Transcribes `problem`; the start point is [`Guess::default`] (see
     /// [`OcpModel::with_guess`]). Errors name the dimension, bound, measurement or option
@@ -83,8 +99,9 @@ impl<P: Ocp> OcpModel<P> {
         let n = transcription.intervals;
         let radau = match transcription.method {
             Method::Collocation { degree } => Radau::new(degree),
-            Method::MultipleShooting(_) => None,
+            Method::SingleShooting(_) | Method::MultipleShooting(_) => None,
         };
+        let single = matches!(transcription.method, Method::SingleShooting(_));
         let k = radau.as_ref().map_or(1, Radau::degree);
         let nx = problem.num_states();
         let layout = Layout {
@@ -95,8 +112,14 @@ impl<P: Ocp> OcpModel<P> {
             nc: problem.num_path_constraints(),
             nb: problem.num_boundary_constraints(),
             interior: k - 1,
-            dynamics_rows: k * nx,
+            dynamics_rows: if single { 0 } else { k * nx },
             controls: transcription.controls,
+            node_states: !single,
+            bounded_states: if single {
+                super::bounds::bounded_states(&problem)
+            } else {
+                Vec::new()
+            },
         };
         let grid = super::check::grid(&problem, n, transcription.controls)?;
         let mut model = Self {
@@ -108,6 +131,7 @@ impl<P: Ocp> OcpModel<P> {
             start: Vec::new(),
             values: Mutex::new(None),
         };
+        model.check_element_sizes()?;
         model.start = Guess::default().pack(&model.problem, &model.layout, model.radau.as_ref())?;
         Ok(model)
     }
@@ -166,24 +190,33 @@ impl<P: Ocp> OcpModel<P> {
         i: usize,
         sigmas: &[f64],
     ) -> EvalResult<Vec<Vec<f64>>> {
-        let v: Vec<f64> = self.block(i).vars.iter().map(|&j| x[j]).collect();
         let nx = self.layout.nx;
         match (&self.transcription.method, &self.radau) {
-            (Method::MultipleShooting(integrator), _) => {
+            (Method::SingleShooting(integrator), _) => {
+                let states = self.node_states(x)?;
+                let pass = self.pass();
+                let v = pass.gather(&pass.element_inputs(Element::Interval(i)), &states, x);
                 elements::shooting_samples(&self.problem, &self.grid, *integrator, i, &v, sigmas)
             }
-            (_, Some(radau)) => Ok(sigmas
-                .iter()
-                .map(|&s| {
-                    let mut state = vec![0.0; nx];
-                    for (l, b) in radau.basis(s).iter().enumerate() {
-                        for (xr, p) in state.iter_mut().zip(&v[l * nx..(l + 1) * nx]) {
-                            *xr += p * b;
+            (Method::MultipleShooting(integrator), _) => {
+                let v: Vec<f64> = self.block(i).vars.iter().map(|&j| x[j]).collect();
+                elements::shooting_samples(&self.problem, &self.grid, *integrator, i, &v, sigmas)
+            }
+            (_, Some(radau)) => {
+                let v: Vec<f64> = self.block(i).vars.iter().map(|&j| x[j]).collect();
+                Ok(sigmas
+                    .iter()
+                    .map(|&s| {
+                        let mut state = vec![0.0; nx];
+                        for (l, b) in radau.basis(s).iter().enumerate() {
+                            for (xr, p) in state.iter_mut().zip(&v[l * nx..(l + 1) * nx]) {
+                                *xr += p * b;
+                            }
                         }
-                    }
-                    state
-                })
-                .collect()),
+                        state
+                    })
+                    .collect())
+            }
             (Method::Collocation { .. }, None) => unreachable!("collocation has its scheme"),
         }
     }
@@ -261,9 +294,9 @@ impl<P: Ocp> OcpModel<P> {
     }
 
     /// Interval i's outputs (dynamics rows, then its objective term) at its inputs `v`.
-    fn interval<D: Scalar>(&self, i: usize, v: &[D], out: &mut [D]) -> EvalResult<()> {
+    pub(super) fn interval<D: Scalar>(&self, i: usize, v: &[D], out: &mut [D]) -> EvalResult<()> {
         match (&self.transcription.method, &self.radau) {
-            (Method::MultipleShooting(integrator), _) => {
+            (Method::SingleShooting(integrator) | Method::MultipleShooting(integrator), _) => {
                 elements::shooting_interval(&self.problem, &self.grid, *integrator, i, v, out)
             }
             (Method::Collocation { .. }, Some(radau)) => {
@@ -281,38 +314,97 @@ impl<P: Ocp> OcpModel<P> {
         Ok(out)
     }
 
-    /// Calls `each(i, outputs)` for every interval at `x`. Values (`f64`) come from one
-    /// parallel pass per point, kept for the next call at the same point.
-    fn for_each_interval<D: Scalar>(
-        &self,
-        x: &[D],
-        mut each: impl FnMut(usize, &[D]),
-    ) -> EvalResult<()> {
+    /// Every interval's outputs at `x`: in order along the grid for single shooting, where
+    /// each interval starts from the previous one's end, else each from its own variables.
+    fn compute_intervals<D: Scalar>(&self, x: &[D]) -> EvalResult<Vec<Vec<D>>> {
+        let n = self.layout.intervals;
+        if !self.layout.node_states {
+            return self.pass().chain(x);
+        }
         if D::NDERIV > 0 {
-            for i in 0..self.layout.intervals {
-                each(i, &self.interval_outputs(x, i)?);
-            }
-            return Ok(());
+            (0..n).map(|i| self.interval_outputs(x, i)).collect()
+        } else {
+            let at: Vec<f64> = x.iter().map(|v| v.re()).collect();
+            let outputs = (0..n)
+                .into_par_iter()
+                .map(|i| self.interval_outputs(&at, i))
+                .collect::<EvalResult<Vec<_>>>()?;
+            Ok(outputs
+                .into_iter()
+                .map(|o| o.into_iter().map(D::from).collect())
+                .collect())
+        }
+    }
+
+    /// Every interval's outputs at `x` (the state rows or end state, then its objective
+    /// term). Values (`f64`) are kept for the next call at the same point: the objective and
+    /// the constraints both need every interval integrated.
+    pub(super) fn intervals_at<D: Scalar>(&self, x: &[D]) -> EvalResult<Vec<Vec<D>>> {
+        if D::NDERIV > 0 {
+            return self.compute_intervals(x);
         }
         let at: Vec<f64> = x.iter().map(|v| v.re()).collect();
         let mut kept = self.values.lock().unwrap_or_else(|e| e.into_inner());
         if kept.as_ref().is_none_or(|(point, _)| *point != at) {
-            let outputs = (0..self.layout.intervals)
-                .into_par_iter()
-                .map(|i| self.interval_outputs(&at, i))
-                .collect::<EvalResult<Vec<_>>>()?;
-            *kept = Some((at, outputs));
+            *kept = Some((at.clone(), self.compute_intervals(&at)?));
         }
         let (_, outputs) = kept.as_ref().expect("outputs just stored");
-        for (i, out) in outputs.iter().enumerate() {
-            let out: Vec<D> = out.iter().map(|&v| D::from(v)).collect();
-            each(i, &out);
+        Ok(outputs
+            .iter()
+            .map(|o| o.iter().map(|&v| D::from(v)).collect())
+            .collect())
+    }
+
+    /// The pass of single shooting (the only method that has one).
+    pub(super) fn pass(&self) -> Pass<'_, P> {
+        let Method::SingleShooting(integrator) = self.transcription.method else {
+            unreachable!("only single shooting integrates along the whole grid")
+        };
+        Pass {
+            problem: &self.problem,
+            grid: &self.grid,
+            layout: &self.layout,
+            integrator,
+        }
+    }
+
+    /// The node states s_0 … s_N of the single-shooting pass at `x`.
+    pub(super) fn node_states<D: Scalar>(&self, x: &[D]) -> EvalResult<Vec<Vec<D>>> {
+        let intervals = self.intervals_at(x)?;
+        Ok(self.pass().states_of(x, &intervals))
+    }
+
+    /// Checks that every element fits the problem's [`Ocp::MAX_ELEMENT_VARS`].
+    fn check_element_sizes(&self) -> Result<(), OcpError> {
+        let largest = if self.layout.node_states {
+            (0..self.num_blocks())
+                .map(|k| self.block(k).vars.len())
+                .chain([self.terminal_vars().len()])
+                .max()
+        } else {
+            let pass = self.pass();
+            pass.elements()
+                .into_iter()
+                .map(|e| pass.element_inputs(e).len())
+                .max()
+        }
+        .unwrap_or(0);
+        if largest > P::MAX_ELEMENT_VARS {
+            return Err(OcpError::Transcription(
+                self.problem.name(),
+                format!(
+                    "its largest element has {largest} variables, more than the problem's \
+                     MAX_ELEMENT_VARS = {}",
+                    P::MAX_ELEMENT_VARS
+                ),
+            ));
         }
         Ok(())
     }
 }
 
 impl<P: Ocp> Model for OcpModel<P> {
+    const MAX_ELEMENT_VARS: usize = P::MAX_ELEMENT_VARS;
     fn name(&self) -> String {
         format!("{} ({})", self.problem.name(), self.transcription)
     }
@@ -338,26 +430,34 @@ impl<P: Ocp> Model for OcpModel<P> {
         super::bounds::constraint_names(&self.problem, &self.layout)
     }
     fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        let intervals = self.intervals_at(x)?;
         let mut f = D::from(0.0);
-        let rows = self.layout.dynamics_rows;
-        self.for_each_interval(x, |_, out| f += out[rows])?;
+        for out in &intervals {
+            f += out[out.len() - 1];
+        }
+        if !self.layout.node_states {
+            return Ok(f + self.pass().terminal(x, &intervals));
+        }
         let v: Vec<D> = self.terminal_vars().iter().map(|&j| x[j]).collect();
         Ok(f + elements::terminal(&self.problem, &v))
     }
     fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
         let l = &self.layout;
+        let intervals = self.intervals_at(x)?;
+        if !l.node_states {
+            return self.pass().constraints(x, &intervals, g);
+        }
         let shooting = self.radau.is_none();
-        self.for_each_interval(x, |i, out| {
-            let rows = l.dynamics(i);
+        for (i, out) in intervals.iter().enumerate() {
             let next = l.state(i + 1);
-            for (r, row) in rows.clone().enumerate() {
+            for (r, row) in l.dynamics(i).enumerate() {
                 g[row] = if shooting {
                     out[r] - x[next.start + r]
                 } else {
                     out[r]
                 };
             }
-        })?;
+        }
         let n_interval_blocks = if shooting {
             2 * l.intervals
         } else {
@@ -370,16 +470,29 @@ impl<P: Ocp> Model for OcpModel<P> {
         }
         Ok(())
     }
+    /// Element structure for multiple shooting and collocation; none for single shooting,
+    /// whose derivatives [`CondensedNlp`](super::CondensedNlp) condenses.
     fn structure(&self) -> Option<Structure> {
+        if !self.layout.node_states {
+            return None;
+        }
         Some(Structure {
             objective_terms: vec![self.terminal_vars()],
             constraint_blocks: (0..self.num_blocks()).map(|k| self.block(k)).collect(),
         })
     }
+    /// The terminal cost; without structure (single shooting) the whole objective.
     fn objective_term<D: Scalar>(&self, _k: usize, x: &[D]) -> EvalResult<D> {
+        if !self.layout.node_states {
+            return self.objective(x);
+        }
         Ok(elements::terminal(&self.problem, x))
     }
+    /// Block k; without structure (single shooting) all the constraints.
     fn constraint_block<D: Scalar>(&self, k: usize, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        if !self.layout.node_states {
+            return self.constraints(x, g);
+        }
         match self.block_kind(k) {
             BlockKind::Interval(i) => self.interval(i, x, g)?,
             BlockKind::Join(_) => {

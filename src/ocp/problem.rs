@@ -40,6 +40,13 @@ pub struct Measurement {
 /// Turn a problem into an NLP with [`Transcription`](super::Transcription) and
 /// [`OcpModel`](super::OcpModel).
 pub trait Ocp: Sync {
+    /// An upper bound on the variables of the transcription's largest element, the dual-number
+    /// widths compiled for this problem: an interval has n_x + n_u + n_p inputs (2n_u for
+    /// linear controls), a collocation interval (K + 1)·n_x plus those controls and n_p, the
+    /// boundary 2n_x + n_p. The default compiles every width; a small bound cuts the build
+    /// time of a problem, and a transcription whose elements exceed it is refused with an
+    /// error.
+    const MAX_ELEMENT_VARS: usize = usize::MAX;
     /// A short name for logs.
     fn name(&self) -> String {
         "ocp".into()
@@ -66,6 +73,14 @@ pub trait Ocp: Sync {
     fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D]) -> D {
         let _ = (t, x, u, p);
         D::from(0.0)
+    }
+    /// A constant factor c the integrated running cost is multiplied by, c·∫L dt (default 1).
+    /// A shooting interval integrates L with the state, so DOP853's absolute tolerance
+    /// applies to ∫L: a cost defined as a constant times an integral (the biped's cost of
+    /// transport is (1/D)∫…) is best integrated in its own units and scaled afterwards,
+    /// rather than with the constant inside L.
+    fn running_cost_scale(&self) -> f64 {
+        1.0
     }
     /// The terminal (Mayer) cost Φ(x(t_f), p) (default 0) — the final time itself when the
     /// horizon is a parameter. It reads only the final state, so it adds no coupling of the

@@ -31,17 +31,22 @@ pub struct Costates {
 }
 
 impl<P: Ocp> OcpModel<P> {
-    /// The node trajectory at the NLP point `x`.
-    pub fn trajectory(&self, x: &[f64]) -> Trajectory {
+    /// The node trajectory at the NLP point `x` (single shooting integrates the states).
+    pub fn trajectory(&self, x: &[f64]) -> EvalResult<Trajectory> {
         let l = self.layout();
-        Trajectory {
+        let states = if l.node_states {
+            (0..=l.intervals).map(|i| x[l.state(i)].to_vec()).collect()
+        } else {
+            self.node_states(x)?
+        };
+        Ok(Trajectory {
             times: self.node_times(x),
-            states: (0..=l.intervals).map(|i| x[l.state(i)].to_vec()).collect(),
+            states,
             controls: (0..=l.intervals)
                 .map(|i| x[l.node_control(i)].to_vec())
                 .collect(),
             parameters: x[l.parameters()].to_vec(),
-        }
+        })
     }
 
     /// The costates from the constraint multipliers `lambda` (IPOPT's sign convention,
@@ -51,7 +56,7 @@ impl<P: Ocp> OcpModel<P> {
     /// adjoint recursion of the discrete problem is that of the costate), so the times are
     /// t₁ … t_N. Radau collocation: λ(t_ij) = −Λ_ij / w_j at every collocation point, the
     /// costate mapping of Garg et al. (Automatica 46, 2010) for defects in the interval's own
-    /// time.
+    /// time. Single shooting has no dynamics rows and so no costates here (empty).
     pub fn costates(&self, x: &[f64], lambda: &[f64]) -> Costates {
         let l = self.layout();
         let times = self.node_times(x);
@@ -59,6 +64,9 @@ impl<P: Ocp> OcpModel<P> {
             times: Vec::new(),
             values: Vec::new(),
         };
+        if !l.node_states {
+            return out;
+        }
         for i in 0..l.intervals {
             let rows = &lambda[l.dynamics(i)];
             match self.radau() {

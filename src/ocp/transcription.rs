@@ -34,6 +34,12 @@ pub enum Integrator {
 /// The discretisation method.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
+    /// Single shooting: the initial state, the controls and the parameters are the variables;
+    /// one pass over the grid integrates every interval from the end of the previous one.
+    /// Derivatives are condensed interval by interval ([`CondensedNlp`](super::CondensedNlp)):
+    /// dense, exact, O(N) element passes. State bounds after the initial node become
+    /// constraint rows at the nodes.
+    SingleShooting(Integrator),
     /// Multiple shooting: the states at the nodes are variables, each interval is integrated
     /// from its start state (one element per interval) and continuity rows join them.
     MultipleShooting(Integrator),
@@ -70,6 +76,15 @@ impl Transcription {
         }
     }
 
+    /// Single shooting with DOP853 at [`DEFAULT_TOL`] and piecewise-constant controls.
+    pub fn single_shooting(intervals: usize) -> Self {
+        Self {
+            method: Method::SingleShooting(Integrator::Dop853 { tol: DEFAULT_TOL }),
+            intervals,
+            controls: Controls::Constant,
+        }
+    }
+
     /// Radau collocation of `degree` points per interval, piecewise-constant controls.
     pub fn collocation(intervals: usize, degree: usize) -> Self {
         Self {
@@ -86,13 +101,12 @@ impl Transcription {
 
     /// The same transcription with another shooting integrator (no effect on collocation).
     pub fn with_integrator(self, integrator: Integrator) -> Self {
-        match self.method {
-            Method::MultipleShooting(_) => Self {
-                method: Method::MultipleShooting(integrator),
-                ..self
-            },
-            Method::Collocation { .. } => self,
-        }
+        let method = match self.method {
+            Method::SingleShooting(_) => Method::SingleShooting(integrator),
+            Method::MultipleShooting(_) => Method::MultipleShooting(integrator),
+            Method::Collocation { .. } => return self,
+        };
+        Self { method, ..self }
     }
 
     /// Checks the options; the message names the one that is wrong.
@@ -101,11 +115,14 @@ impl Transcription {
             return Err("intervals: must be at least 1".into());
         }
         match self.method {
-            Method::MultipleShooting(Integrator::Dop853 { tol }) if !(tol > 0.0 && tol < 1.0) => {
-                Err(format!("dop853 tolerance {tol}: must be in (0, 1)"))
-            }
-            Method::MultipleShooting(Integrator::Rk4 { steps: 0 }) => {
-                Err("rk4 steps: must be at least 1".into())
+            Method::SingleShooting(integrator) | Method::MultipleShooting(integrator) => {
+                match integrator {
+                    Integrator::Dop853 { tol } if !(tol > 0.0 && tol < 1.0) => {
+                        Err(format!("dop853 tolerance {tol}: must be in (0, 1)"))
+                    }
+                    Integrator::Rk4 { steps: 0 } => Err("rk4 steps: must be at least 1".into()),
+                    _ => Ok(()),
+                }
             }
             Method::Collocation { degree } if !(1..=MAX_DEGREE).contains(&degree) => Err(format!(
                 "collocation degree {degree}: must be in 1..={MAX_DEGREE}"
@@ -121,28 +138,34 @@ impl fmt::Display for Transcription {
             Controls::Constant => "constant",
             Controls::Linear => "linear",
         };
-        match self.method {
-            Method::MultipleShooting(Integrator::Dop853 { tol }) => write!(
+        let (name, integrator) = match self.method {
+            Method::SingleShooting(integrator) => ("single-shooting", integrator),
+            Method::MultipleShooting(integrator) => ("multiple-shooting", integrator),
+            Method::Collocation { degree } => {
+                return write!(
+                    f,
+                    "collocation:N={},degree={degree},controls={controls}",
+                    self.intervals
+                );
+            }
+        };
+        match integrator {
+            Integrator::Dop853 { tol } => write!(
                 f,
-                "multiple-shooting:N={},dop853={tol:e},controls={controls}",
+                "{name}:N={},dop853={tol:e},controls={controls}",
                 self.intervals
             ),
-            Method::MultipleShooting(Integrator::Rk4 { steps }) => write!(
+            Integrator::Rk4 { steps } => write!(
                 f,
-                "multiple-shooting:N={},rk4={steps},controls={controls}",
-                self.intervals
-            ),
-            Method::Collocation { degree } => write!(
-                f,
-                "collocation:N={},degree={degree},controls={controls}",
+                "{name}:N={},rk4={steps},controls={controls}",
                 self.intervals
             ),
         }
     }
 }
 
-/// Parses `METHOD[:key=value,...]` with METHOD `multiple-shooting` (alias `ms`) or
-/// `collocation` (alias `radau`) and keys `N`, `dop853` (tolerance), `rk4` (steps), `degree`
+/// Parses `METHOD[:key=value,...]` with METHOD `single-shooting` (alias `ss`),
+/// `multiple-shooting` (alias `ms`) or `collocation` (alias `radau`) and keys `N`, `dop853` (tolerance), `rk4` (steps), `degree`
 /// and `controls` (`constant` or `linear`), e.g. `collocation:N=40,degree=3` — the form
 /// [`Display`](fmt::Display) writes. Defaults: N = 20, DOP853 at [`DEFAULT_TOL`], degree 3,
 /// constant controls.
@@ -152,11 +175,12 @@ impl FromStr for Transcription {
     fn from_str(s: &str) -> Result<Self, String> {
         let (name, options) = s.split_once(':').unwrap_or((s, ""));
         let mut t = match name {
+            "single-shooting" | "ss" => Self::single_shooting(20),
             "multiple-shooting" | "ms" => Self::multiple_shooting(20),
             "collocation" | "radau" => Self::collocation(20, 3),
             other => {
                 return Err(format!(
-                    "unknown transcription '{other}' (expected multiple-shooting or collocation)"
+                    "unknown transcription '{other}' (expected single-shooting, multiple-shooting or collocation)"
                 ));
             }
         };
@@ -185,12 +209,12 @@ impl FromStr for Transcription {
                         }
                     }
                 }
-                ("dop853", Method::MultipleShooting(_)) => {
+                ("dop853", Method::SingleShooting(_) | Method::MultipleShooting(_)) => {
                     t = t.with_integrator(Integrator::Dop853 {
                         tol: number(value)?,
                     })
                 }
-                ("rk4", Method::MultipleShooting(_)) => {
+                ("rk4", Method::SingleShooting(_) | Method::MultipleShooting(_)) => {
                     t = t.with_integrator(Integrator::Rk4 {
                         steps: count(value)?,
                     })
@@ -221,6 +245,7 @@ mod tests {
         for t in [
             Transcription::multiple_shooting(7),
             Transcription::multiple_shooting(3).with_integrator(Integrator::Rk4 { steps: 5 }),
+            Transcription::single_shooting(9).with_controls(Controls::Linear),
             Transcription::collocation(12, 4).with_controls(Controls::Linear),
         ] {
             assert_eq!(t.to_string().parse::<Transcription>(), Ok(t));

@@ -234,15 +234,8 @@ fn finish_sweep(
         let result = best_of(&problem, &gait, starts).map_err(context)?;
         let profile = if speed == options.detail_speed {
             Some(
-                GaitProfile::sample(&problem, &result.trajectory, PROFILE_SAMPLES).map_err(
-                    |source| {
-                        let e = GaitError::Evaluation {
-                            what: "profile",
-                            source,
-                        };
-                        e.context(describe(sweep))
-                    },
-                )?,
+                GaitProfile::sample(&problem, &result.trajectory, PROFILE_SAMPLES)
+                    .map_err(|e| e.context(describe(sweep)))?,
             )
         } else {
             None

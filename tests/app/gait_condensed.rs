@@ -2,8 +2,56 @@
 //! second-order AD of the same model over all its variables: an independent computation of the
 //! same exact derivatives, so they must agree to rounding.
 
-use stride::gait::{CondensedSingleShooting, CostKind, GaitProblem, Leg, LegKind, SingleShooting};
-use stride::nlp::{ModelNlp, Nlp};
+use stride::ad::Scalar;
+use stride::gait::{CostKind, GaitProblem, Leg, LegKind, Transcription};
+use stride::nlp::{Bounds, ModelNlp, Nlp};
+use stride::ocp::{CondensedNlp, Horizon, Ocp, OcpModel};
+
+/// The step with every dual width compiled, so the dense reference can differentiate the
+/// whole single-shooting pass (the step itself declares elements of at most 8 variables).
+struct Wide(GaitProblem);
+
+impl Ocp for Wide {
+    fn name(&self) -> String {
+        self.0.name()
+    }
+    fn num_states(&self) -> usize {
+        self.0.num_states()
+    }
+    fn num_controls(&self) -> usize {
+        self.0.num_controls()
+    }
+    fn horizon(&self) -> Horizon {
+        self.0.horizon()
+    }
+    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D], dx: &mut [D]) {
+        self.0.dynamics(t, x, u, p, dx)
+    }
+    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D]) -> D {
+        self.0.running_cost(t, x, u, p)
+    }
+    fn num_path_constraints(&self) -> usize {
+        self.0.num_path_constraints()
+    }
+    fn path_constraints<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D], c: &mut [D]) {
+        self.0.path_constraints(t, x, u, p, c)
+    }
+    fn path_bounds(&self) -> Bounds {
+        self.0.path_bounds()
+    }
+    fn num_boundary_constraints(&self) -> usize {
+        self.0.num_boundary_constraints()
+    }
+    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], p: &[D], b: &mut [D]) {
+        self.0.boundary_constraints(x0, xf, p, b)
+    }
+    fn state_bounds(&self) -> Bounds {
+        self.0.state_bounds()
+    }
+    fn control_bounds(&self) -> Bounds {
+        self.0.control_bounds()
+    }
+}
 
 /// A point away from the start (forces varied along the step, state shifted), inside the
 /// bounds; `phase` makes another one.
@@ -34,12 +82,15 @@ fn dense(pattern: &stride::ad::SparsityPattern, values: &[f64], n: usize) -> Vec
 fn compare(kind: LegKind, cost: CostKind, nodes: usize) {
     let mut problem = GaitProblem::paper(Leg::new(kind, 2.0).unwrap(), cost);
     problem.nodes = nodes;
-    let model = SingleShooting::new(problem).unwrap();
-    let reference = ModelNlp::exact(model.clone()).unwrap();
-    let condensed = CondensedSingleShooting::new(model).unwrap();
+    let transcription = problem.transcription(Transcription::Single);
+    let wide = || OcpModel::new(Wide(problem.clone()), transcription).unwrap();
+    let reference = ModelNlp::exact(wide()).unwrap();
+    let condensed = CondensedNlp::new(wide()).unwrap();
+    let lengths = wide().layout().path(0).start..wide().layout().path(nodes).end;
     // The second point checks that nothing of the first is reused.
     for phase in [1.0, 2.0] {
-        compare_at(&reference, &condensed, &point(nodes, phase), kind, cost);
+        let x = point(nodes, phase);
+        compare_at(&reference, &condensed, &x, lengths.clone(), kind, cost);
     }
 }
 
@@ -47,6 +98,7 @@ fn compare_at(
     reference: &impl Nlp,
     condensed: &impl Nlp,
     x: &[f64],
+    lengths: std::ops::Range<usize>,
     kind: LegKind,
     cost: CostKind,
 ) {
@@ -56,7 +108,8 @@ fn compare_at(
     // ~1e-5 relative in the Hessian. The gaits the solver visits keep ℓ ≤ L_max = 1.
     let mut g = vec![0.0; m];
     reference.constraints(x, &mut g).unwrap();
-    assert!(g[4..].iter().all(|&l| l < 1.0), "leg lengths {:?}", &g[4..]);
+    let legs = &g[lengths];
+    assert!(legs.iter().all(|&l| l < 1.0), "leg lengths {legs:?}");
     assert_eq!((condensed.info().n(), condensed.info().m()), (n, m));
 
     let (mut gr, mut gc) = (vec![0.0; n], vec![0.0; n]);

@@ -79,15 +79,18 @@ fn headline_mcot_matches_the_paper_and_has_its_shape() {
 /// 1e-7, not the default 6e-6: near full extension the ε_acos = 1e-4 smoothing gives the
 /// functions curvature on a 1e-4 scale, and the step sweep of `stride gradcheck --model gait`
 /// shows the central-difference error falling as h² to 3e-8 at h = 1e-7 before rounding grows.
-/// The perturbation radius 0.05 keeps the leg near its working range; at radius 0.1 (leg
-/// over-extended) single shooting shows a ~1e-6 absolute AD-vs-FD floor, because DOP853's step
-/// control looks at the states and not at their dual tangents.
+/// The perturbation radius 0.05 keeps the leg near its working range. AD differentiates the
+/// discrete scheme on its own step sequence; a perturbed input may change that sequence, and
+/// the function jumps by the order of DOP853's tolerance (1e-12): a jump of 7e-14 in the
+/// objective moves a central difference at h = 1e-7 by 4e-7. So the threshold is 1e-3
+/// relative with 1e-3 as the floor of the denominator, i.e. |FD − AD| ≤ 1e-6 on entries below
+/// 1e-3; a wrong derivative term is off by far more. (The exact comparison with dense AD is
+/// `gait_condensed.rs`.)
 #[test]
 fn gait_derivatives_match_central_differences() {
     use stride::ad::fd::Scheme;
-    use stride::gait::{CondensedSingleShooting, MultipleShooting, SingleShooting};
-    use stride::nlp::ModelNlp;
     use stride::nlp::check::{CheckOptions, CheckPoint, check_derivatives};
+    use stride::ocp::OcpNlp;
     let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), CostKind::Tcot);
     problem.nodes = 6;
     let options = CheckOptions {
@@ -97,17 +100,14 @@ fn gait_derivatives_match_central_differences() {
         },
         scheme: Scheme::Central,
         step: 1e-7,
-        tol: 1e-4,
+        tol: 1e-3,
         second_order: false,
         sweep: false,
     };
-    let multiple = ModelNlp::exact(MultipleShooting::new(problem.clone()).unwrap()).unwrap();
-    let single = ModelNlp::exact(SingleShooting::new(problem.clone()).unwrap()).unwrap();
-    let condensed = CondensedSingleShooting::new(SingleShooting::new(problem).unwrap()).unwrap();
+    let nlp = |kind| OcpNlp::new(problem.model(kind).unwrap()).unwrap();
     for report in [
-        check_derivatives(&multiple, &options).unwrap(),
-        check_derivatives(&single, &options).unwrap(),
-        check_derivatives(&condensed, &options).unwrap(),
+        check_derivatives(&nlp(Transcription::Multiple), &options).unwrap(),
+        check_derivatives(&nlp(Transcription::Single), &options).unwrap(),
     ] {
         println!(
             "{}: {} entries, max rel error {:.2e}",

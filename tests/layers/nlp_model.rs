@@ -3,7 +3,7 @@
 
 use nalgebra::DMatrix;
 use stride::ad::{EvalResult, Scalar, SparsityPattern};
-use stride::gait::{CostKind, GaitProblem, Leg, LegKind, MultipleShooting};
+use stride::gait::{CostKind, GaitProblem, Leg, LegKind, Transcription};
 use stride::models::{ChainedRosenbrock, Hs071};
 use stride::nlp::{Block, Bounds, DerivativeMode, Model, ModelNlp, Nlp, Structure};
 
@@ -379,7 +379,7 @@ fn hessians_kept_by_the_jacobian_match_a_fresh_evaluation() {
 
     let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), CostKind::Mcot);
     problem.nodes = 3;
-    let gait = MultipleShooting::new(problem).unwrap();
+    let gait = problem.model(Transcription::Multiple).unwrap();
     let x = gait.start();
     let x2: Vec<f64> = x.iter().map(|v| v * 0.999).collect();
     kept_hessians_match_fresh_evaluation(gait, &x, &x2);

@@ -4,9 +4,10 @@
 //! seeded noisy data.
 
 use stride::ad::Scalar;
-use stride::nlp::{Bounds, Model, ModelNlp};
+use stride::nlp::{Bounds, Model, ModelNlp, Nlp};
 use stride::ocp::{
-    Controls, Horizon, Integrator, Measurement, Ocp, OcpError, OcpModel, Transcription,
+    CondensedNlp, Controls, Horizon, Integrator, Measurement, Method, Ocp, OcpError, OcpModel,
+    OcpNlp, Transcription,
 };
 use stride::ode::{Dop853, Options};
 use stride::solve::{Settings, Solution, Status, solve};
@@ -54,8 +55,8 @@ fn quiet() -> Settings {
     }
 }
 
-fn solved<P: Ocp>(model: OcpModel<P>) -> (ModelNlp<OcpModel<P>>, Solution) {
-    let nlp = ModelNlp::exact(model).unwrap();
+fn solved<P: Ocp>(model: OcpModel<P>) -> (OcpNlp<P>, Solution) {
+    let nlp = OcpNlp::new(model).unwrap();
     let (solution, report) = solve(&nlp, &quiet()).unwrap();
     assert_eq!(report.status, Status::Optimal, "{}", nlp.model().name());
     (nlp, solution)
@@ -73,8 +74,9 @@ fn piecewise_constant_optimum(n: usize) -> f64 {
     h * aa / (aa * bb - ab * ab)
 }
 
-fn transcriptions(n: usize) -> [Transcription; 3] {
+fn transcriptions(n: usize) -> [Transcription; 4] {
     [
+        Transcription::single_shooting(n),
         Transcription::multiple_shooting(n),
         Transcription::multiple_shooting(n).with_integrator(Integrator::Rk4 { steps: 4 }),
         Transcription::collocation(n, 3),
@@ -82,13 +84,13 @@ fn transcriptions(n: usize) -> [Transcription; 3] {
 }
 
 #[test]
-fn three_transcriptions_reach_the_discrete_optimum_and_converge_at_second_order() {
+fn every_transcription_reaches_the_discrete_optimum_and_converges_at_second_order() {
     let mut errors = Vec::new();
     for n in [10, 20, 40] {
         let reference = piecewise_constant_optimum(n);
         for t in transcriptions(n) {
             let (_, s) = solved(OcpModel::new(DoubleIntegrator, t).unwrap());
-            // RK4 and Radau-3 are exact for these piecewise-quadratic states; the end states
+            // RK4 and Radau-3 are exact for these piecewise-cubic states; the end states
             // are equal bounds, which the solver relaxes by its bound_relax_factor (1e-8, as
             // IPOPT), and the objective moves by the multiplier (~24) times that
             assert!(
@@ -112,7 +114,7 @@ fn linear_controls_recover_the_closed_form_control_and_costates() {
         let (nlp, s) = solved(OcpModel::new(DoubleIntegrator, t).unwrap());
         assert!((s.objective - 12.0).abs() < 2e-6, "{t}: {}", s.objective);
         let model = nlp.model();
-        let traj = model.trajectory(&s.x);
+        let traj = model.trajectory(&s.x).unwrap();
         for (time, u) in traj.times.iter().zip(&traj.controls) {
             assert!(
                 (u[0] - (6.0 - 12.0 * time)).abs() < 1e-6,
@@ -121,6 +123,13 @@ fn linear_controls_recover_the_closed_form_control_and_costates() {
             );
         }
         let costates = model.costates(&s.x, &s.lambda);
+        if matches!(t.method, Method::SingleShooting(_)) {
+            assert!(
+                costates.times.is_empty(),
+                "single shooting has no dynamics rows"
+            );
+            continue;
+        }
         assert!(!costates.times.is_empty());
         for (time, l) in costates.times.iter().zip(&costates.values) {
             assert!((l[0] + 24.0).abs() < 1e-5, "{t}: λ1({time}) = {}", l[0]);
@@ -195,12 +204,13 @@ fn simulate_swing_up(controls: &[f64], horizon: f64) -> [f64; 2] {
 fn pendulum_swing_up_reaches_the_upright_state() {
     let n = 60;
     for (t, tol) in [
+        (Transcription::single_shooting(n), 1e-6),
         (Transcription::multiple_shooting(n), 1e-6),
         (Transcription::collocation(n, 3), 1e-3),
     ] {
         let (nlp, s) = solved(OcpModel::new(SwingUp, t).unwrap());
         let model = nlp.model();
-        let traj = model.trajectory(&s.x);
+        let traj = model.trajectory(&s.x).unwrap();
         let controls: Vec<f64> = traj.controls[..n].iter().map(|u| u[0]).collect();
         assert!(
             controls.iter().all(|u| u.abs() <= 0.45 + 1e-7),
@@ -488,4 +498,132 @@ fn dense_samples_follow_the_closed_form_states() {
             assert!((u[0] - (6.0 - 12.0 * time)).abs() < 1e-6, "{t}: u({time})");
         }
     }
+}
+
+/// A problem using every piece single shooting condenses: a free horizon and a gain as
+/// parameters, linear controls, a running and a terminal cost, a path constraint, boundary
+/// constraints and a state bound (a row at every node after the first).
+struct Everything;
+
+impl Ocp for Everything {
+    fn num_states(&self) -> usize {
+        2
+    }
+    fn num_controls(&self) -> usize {
+        1
+    }
+    fn num_parameters(&self) -> usize {
+        2
+    }
+    fn horizon(&self) -> Horizon {
+        Horizon::Parameter(0)
+    }
+    fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D], dx: &mut [D]) {
+        dx[0] = x[1] + t * 0.1;
+        dx[1] = -x[0].sin() + u[0] * p[1];
+    }
+    fn running_cost<D: Scalar>(&self, _t: D, x: &[D], u: &[D], _p: &[D]) -> D {
+        u[0] * u[0] + x[0] * x[0] * x[1] * 0.1
+    }
+    fn terminal_cost<D: Scalar>(&self, xf: &[D], p: &[D]) -> D {
+        xf[0] * xf[0] * p[1] + xf[1].cos()
+    }
+    fn num_path_constraints(&self) -> usize {
+        1
+    }
+    fn path_constraints<D: Scalar>(&self, _t: D, x: &[D], u: &[D], _p: &[D], c: &mut [D]) {
+        c[0] = x[0] * u[0] + x[1] * x[1];
+    }
+    fn path_bounds(&self) -> Bounds {
+        Bounds::uniform(1, -10.0, 10.0)
+    }
+    fn num_boundary_constraints(&self) -> usize {
+        2
+    }
+    fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], p: &[D], b: &mut [D]) {
+        b[0] = xf[0] - x0[0] * p[1];
+        b[1] = xf[1] + x0[1] * x0[1];
+    }
+    fn state_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![-5.0, f64::NEG_INFINITY],
+            upper: vec![5.0, f64::INFINITY],
+        }
+    }
+    fn parameter_bounds(&self) -> Bounds {
+        Bounds::uniform(2, 0.5, 3.0)
+    }
+}
+
+/// Dense pattern values as a full row-major matrix.
+fn full(pattern: &stride::ad::SparsityPattern, values: &[f64]) -> Vec<f64> {
+    let n = pattern.ncols();
+    let mut m = vec![0.0; pattern.nrows() * n];
+    for ((r, c), v) in pattern.entries().zip(values) {
+        m[r * n + c] = *v;
+    }
+    m
+}
+
+/// Everything `nlp` says at `x`: objective, constraints, gradient, Jacobian and Hessian.
+fn derivatives(nlp: &dyn Nlp, x: &[f64]) -> Vec<Vec<f64>> {
+    let (n, m) = (nlp.info().n(), nlp.info().m());
+    let (mut c, mut g) = (vec![0.0; m], vec![0.0; n]);
+    nlp.constraints(x, &mut c).unwrap();
+    nlp.gradient(x, &mut g).unwrap();
+    let mut j = vec![0.0; nlp.jacobian_pattern().nnz()];
+    nlp.jacobian(x, &mut j).unwrap();
+    let lambda: Vec<f64> = (0..m).map(|k| (k as f64 * 0.7).cos()).collect();
+    let mut h = vec![0.0; nlp.hessian_pattern().nnz()];
+    nlp.hessian(x, 0.8, &lambda, &mut h).unwrap();
+    vec![
+        vec![nlp.objective(x).unwrap()],
+        c,
+        g,
+        full(nlp.jacobian_pattern(), &j),
+        full(nlp.hessian_pattern(), &h),
+    ]
+}
+
+#[test]
+fn condensed_single_shooting_equals_dense_ad_of_the_whole_pass() {
+    for integrator in [
+        Integrator::Dop853 { tol: 1e-10 },
+        Integrator::Rk4 { steps: 3 },
+    ] {
+        let t = Transcription::single_shooting(5)
+            .with_controls(Controls::Linear)
+            .with_integrator(integrator);
+        let model = || OcpModel::new(Everything, t).unwrap();
+        // n = 2 + 6 + 2; rows: 6 path, 2 boundary, 5 bounds of x0
+        assert_eq!(
+            (model().num_variables(), model().num_constraints()),
+            (10, 13)
+        );
+        let dense = ModelNlp::exact(model()).unwrap();
+        let condensed = CondensedNlp::new(model()).unwrap();
+        for shift in [0.0, 0.3] {
+            let x: Vec<f64> = (0..10)
+                .map(|j| 0.2 + 0.3 * ((j as f64) * 1.7 + shift).sin())
+                .map(|v| if v < 0.6 { v + 0.8 } else { v })
+                .collect();
+            let (a, b) = (derivatives(&dense, &x), derivatives(&condensed, &x));
+            for (what, (a, b)) in ["f", "g", "∇f", "J", "H"].iter().zip(a.iter().zip(&b)) {
+                let scale = a.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                let gap = a
+                    .iter()
+                    .zip(b)
+                    .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+                assert!(
+                    gap <= 1e-11 * scale,
+                    "{t}: {what} differs by {gap:.2e} (scale {scale:.1e})"
+                );
+            }
+        }
+    }
+    let multiple = OcpModel::new(Everything, Transcription::multiple_shooting(5)).unwrap();
+    assert!(matches!(
+        CondensedNlp::new(multiple),
+        Err(OcpError::Transcription(..))
+    ));
 }
