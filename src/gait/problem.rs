@@ -7,7 +7,6 @@ use crate::ad::EvalError;
 use crate::nlp::ModelError;
 use crate::ocp::OcpError;
 use crate::solve::SolveError;
-use crate::variables::LayoutError;
 use serde::Serialize;
 
 /// How the NLP is transcribed.
@@ -64,9 +63,6 @@ pub enum GaitError {
     /// The leg geometry is invalid.
     #[error(transparent)]
     Leg(#[from] LegError),
-    /// A variable vector does not fit the transcription's layout.
-    #[error(transparent)]
-    Layout(#[from] LayoutError),
     /// The transcription is not a valid model.
     #[error(transparent)]
     Model(#[from] ModelError),
@@ -160,11 +156,6 @@ impl GaitProblem {
     /// Step duration T = D/V.
     pub fn duration(&self) -> f64 {
         self.step / self.speed
-    }
-
-    /// Interval length h = T/N.
-    pub fn interval(&self) -> f64 {
-        self.duration() / self.nodes as f64
     }
 
     /// The leg geometry.

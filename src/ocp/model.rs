@@ -294,7 +294,7 @@ impl<P: Ocp> OcpModel<P> {
     }
 
     /// Interval i's outputs (dynamics rows, then its objective term) at its inputs `v`.
-    pub(super) fn interval<D: Scalar>(&self, i: usize, v: &[D], out: &mut [D]) -> EvalResult<()> {
+    fn interval<D: Scalar>(&self, i: usize, v: &[D], out: &mut [D]) -> EvalResult<()> {
         match (&self.transcription.method, &self.radau) {
             (Method::SingleShooting(integrator) | Method::MultipleShooting(integrator), _) => {
                 elements::shooting_interval(&self.problem, &self.grid, *integrator, i, v, out)
@@ -339,7 +339,7 @@ impl<P: Ocp> OcpModel<P> {
     /// Every interval's outputs at `x` (the state rows or end state, then its objective
     /// term). Values (`f64`) are kept for the next call at the same point: the objective and
     /// the constraints both need every interval integrated.
-    pub(super) fn intervals_at<D: Scalar>(&self, x: &[D]) -> EvalResult<Vec<Vec<D>>> {
+    fn intervals_at<D: Scalar>(&self, x: &[D]) -> EvalResult<Vec<Vec<D>>> {
         if D::NDERIV > 0 {
             return self.compute_intervals(x);
         }
