@@ -32,11 +32,9 @@ impl Ocp for GaitProblem {
     fn running_cost<D: Scalar>(&self, _t: D, x: &[D], u: &[D], _p: &[D]) -> D {
         self.biped.integrand([x[0], x[1], x[2], x[3]], u[0])
     }
-    /// The cost of transport is the integral over the step length, 1/D. Inside the
-    /// integrand it doubled ∫ at D = 0.5 against DOP853's absolute tolerance, and the
-    /// single-shooting objective came out noisier: central differences at h = 1e-7 differed
-    /// from AD by 6e-4 instead of 7e-8 (`stride gradcheck --model gait-single --n 6
-    /// --radius 0.05 --seed 7`).
+    /// The cost of transport divides the integral by the step length D: applied after the
+    /// integration, so DOP853's absolute tolerance sees ∫ in its own units (inside the
+    /// integrand it made the single-shooting objective noisier; benches/README.md).
     fn running_cost_scale(&self) -> f64 {
         1.0 / self.step
     }
