@@ -74,7 +74,8 @@ impl Biped {
         }
     }
 
-    /// The right-hand side of eq (2), X'' = F X/ℓ, Y'' = F Y/ℓ − 1, for the state (X, Y, Ẋ, Ẏ).
+    /// The right-hand side of eq (2), X'' = F X/ℓ, Y'' = F Y/ℓ − 1, for the state
+    /// (X, Y, Ẋ, Ẏ).
     pub fn dynamics<D: Scalar>(&self, y: &[D], force: D, dy: &mut [D]) {
         let length = (y[0] * y[0] + y[1] * y[1]).sqrt();
         dy[0] = y[2];

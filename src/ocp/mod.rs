@@ -16,8 +16,9 @@
 //!   every interval are variables and the dynamics hold at those points (Radau IIA, order
 //!   2K − 1; K = 1 is implicit Euler).
 //!
-//! The last two give [`ModelNlp`](crate::nlp::ModelNlp) small elements, so Jacobians and Hessians are
-//! exact and sparse and cost O(N). The solution comes back as node [`Trajectory`]s and, from
+//! The last two give [`ModelNlp`](crate::nlp::ModelNlp) small elements, so Jacobians and
+//! Hessians are exact and sparse and cost O(N); [`OcpNlp`] picks the NLP each method needs.
+//! The solution comes back as node [`Trajectory`]s and, from
 //! the multipliers of the dynamics, [`Costates`].
 //!
 //! Controls are piecewise constant or piecewise linear on the grid ([`Controls`]). A free

@@ -165,8 +165,9 @@ impl fmt::Display for Transcription {
 }
 
 /// Parses `METHOD[:key=value,...]` with METHOD `single-shooting` (alias `ss`),
-/// `multiple-shooting` (alias `ms`) or `collocation` (alias `radau`) and keys `N`, `dop853` (tolerance), `rk4` (steps), `degree`
-/// and `controls` (`constant` or `linear`), e.g. `collocation:N=40,degree=3` — the form
+/// `multiple-shooting` (alias `ms`) or `collocation` (alias `radau`) and keys `N`, `dop853`
+/// (tolerance), `rk4` (steps), `degree` and `controls` (`constant` or `linear`), e.g.
+/// `collocation:N=40,degree=3` — the form
 /// [`Display`](fmt::Display) writes. Defaults: N = 20, DOP853 at [`DEFAULT_TOL`], degree 3,
 /// constant controls.
 impl FromStr for Transcription {
