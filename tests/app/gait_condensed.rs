@@ -7,11 +7,13 @@ use stride::gait::{CostKind, GaitProblem, Leg, LegKind, Transcription};
 use stride::nlp::{Bounds, ModelNlp, Nlp};
 use stride::ocp::{CondensedNlp, Horizon, Ocp, OcpModel};
 
-/// The step with every dual width compiled, so the dense reference can differentiate the
-/// whole single-shooting pass (the step itself declares elements of at most 8 variables).
+/// The step with the dual widths up to 16 compiled, so the dense reference can differentiate
+/// the whole single-shooting pass of N ≤ 11 intervals (the step itself declares elements of
+/// at most 8 variables).
 struct Wide(GaitProblem);
 
 impl Ocp for Wide {
+    const MAX_ELEMENT_VARS: usize = 16;
     fn name(&self) -> String {
         self.0.name()
     }

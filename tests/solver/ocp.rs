@@ -506,6 +506,8 @@ fn dense_samples_follow_the_closed_form_states() {
 struct Everything;
 
 impl Ocp for Everything {
+    /// The dense reference differentiates all 10 variables at once.
+    const MAX_ELEMENT_VARS: usize = 12;
     fn num_states(&self) -> usize {
         2
     }
