@@ -27,6 +27,7 @@ use rayon::prelude::*;
 use crate::ad::drivers::{
     MAX_FUSED_VARS, jacobian_and_hessians_into, jacobian_into, weighted_hessian_into,
 };
+use crate::ad::sym_dual2::packed_index;
 use crate::ad::{EvalResult, Scalar, SparsityPattern, VectorFn};
 use crate::nlp::{Model, Nlp, ProblemInfo};
 
@@ -155,12 +156,6 @@ impl<P: Ocp> VectorFn for ElementFn<'_, P> {
     fn eval<D: Scalar>(&self, v: &[D], out: &mut [D]) -> EvalResult<()> {
         self.pass.eval_element(self.element, v, out)
     }
-}
-
-/// Entry (a, b) of a packed lower triangle.
-fn packed(h: &[f64], a: usize, b: usize) -> f64 {
-    let (a, b) = if a >= b { (a, b) } else { (b, a) };
-    h[a * (a + 1) / 2 + b]
 }
 
 impl<P: Ocp> CondensedNlp<P> {
@@ -359,7 +354,7 @@ impl<P: Ocp> CondensedNlp<P> {
                                 w[a * ne + b] = adjoint
                                     .iter()
                                     .enumerate()
-                                    .map(|(o, y)| y * packed(&h[o * packed_len..], a, b))
+                                    .map(|(o, y)| y * h[o * packed_len + packed_index(a, b)])
                                     .sum();
                             }
                         }
