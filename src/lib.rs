@@ -1,20 +1,16 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
-// Lets `#[derive(Variables)]` (which names `::stride`) be used inside this crate too.
-extern crate self as stride;
+// The models and their derivatives live in `stride-core` (`core/`), which compiles while faer
+// does; their modules are re-exported here under their own names.
+pub use stride_core::{ad, models, nlp, ocp, ode, variables};
 
-pub mod ad;
 pub mod ampl;
 #[cfg(feature = "app")]
 pub mod cli;
 pub mod gait;
 pub mod ipm;
 pub mod linsol;
-pub mod models;
-pub mod nlp;
-pub mod ocp;
-pub mod ode;
 #[cfg(feature = "app")]
 pub mod paper;
 #[cfg(feature = "app")]
@@ -22,7 +18,5 @@ pub mod plot;
 pub mod solve;
 #[cfg(feature = "app")]
 pub mod sweep;
-pub mod variables;
 
-pub use stride_derive::Variables;
-pub use variables::{Layout, LayoutError, Variables};
+pub use stride_core::{Layout, LayoutError, Variables};

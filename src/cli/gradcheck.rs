@@ -9,7 +9,6 @@ use crate::models::{
 };
 use crate::nlp::check::{CheckOptions, CheckPoint, CheckReport, SweepRow, check_derivatives};
 use crate::nlp::{Model, ModelNlp};
-use crate::ocp::OcpNlp;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -174,11 +173,10 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
             } else {
                 Transcription::Single
             };
-            let model = gait_problem(n)
-                .and_then(|p| p.model(kind))
+            let nlp = gait_problem(n)
+                .and_then(|p| GaitProblem::nlp(&p.model(kind)?))
                 .map_err(failed)?;
-            let nlp = OcpNlp::new(model).map_err(|e| CliError::Failed(e.to_string()))?;
-            check_derivatives(&nlp, options)
+            check_derivatives(nlp.as_ref(), options)
                 .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
         }
         path if path.ends_with(".nl") => {

@@ -1,30 +1,12 @@
-//! The walking study of `reference/seed-paper.md`: leg kinematics and statics of the three leg
-//! geometries (Section III-C), the minimal biped and its gait optimisation (III-A, III-B).
-//!
-//! [`leg`] maps the virtual leg of the minimal biped — length ℓ and angle α of the massless
-//! telescopic stance leg, eq (2) — to the two actuated joints of a serial, parallel five-bar or
-//! symmetric five-bar leg (eqs 6–19), and the leg force to the joint torques by virtual work
-//! (eqs 20–22). Everything is generic over [`crate::ad::Scalar`], so exact derivatives of torques
-//! and joint speeds flow into the costs of eqs (4) and (5). [`biped`] gives eq (2) and the cost
-//! integrands; [`problem`] and [`step`] state the step as an optimal-control
-//! problem, transcribed by [`ocp`](crate::ocp)'s single shooting (the paper's) or multiple
-//! shooting; [`solve`] runs the multi-start.
+//! The walking study of `reference/seed-paper.md`: the biped, its legs and the step as an
+//! optimal-control problem (re-exported from `stride-core`, see its module documentation), and
+//! [`solve`], the multi-start solve of a step.
 
-pub mod biped;
-pub mod leg;
-pub mod problem;
-pub mod profile;
+pub use stride_core::gait::*;
+
 pub mod solve;
-pub mod start;
-pub mod step;
-pub mod trajectory;
 
-pub use biped::{Biped, CostKind};
-pub use leg::{DEFAULT_EPS_ACOS, Leg, LegError, LegKind, LegState, RadialStatics, VirtualLeg};
-pub use problem::{GaitError, GaitProblem, Transcription};
-pub use profile::GaitProfile;
 pub use solve::{
     GaitOptions, GaitResult, StartOutcome, best_of, gait_settings, solve_gait, solve_gait_with,
     solve_guess, solve_start,
 };
-pub use trajectory::NodeTrajectory;

@@ -1,17 +1,34 @@
 //! The layering the design asks for, read off the sources: no import circles among the files
 //! of `ipm/` and `gait/`, and `ad` (which knows no problem) imports nothing from `nlp`, `ipm`,
-//! `solve` or the application modules.
+//! `solve` or the application modules. A module's files are in `src/` (the solvers and the
+//! application) or `core/src/` (the models, the `stride-core` crate), or in both (`gait`).
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// The sibling modules each file of `src/<dir>` names through `super::`, by file stem.
+/// The folders of module `dir` in the two crates, those that exist.
+fn module_dirs(dir: &str) -> Vec<PathBuf> {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    ["../src", "../core/src"]
+        .iter()
+        .map(|src| manifest.join(src).join(dir))
+        .filter(|path| path.is_dir())
+        .collect()
+}
+
+/// The sibling modules each file of module `dir` names through `super::`, by file stem.
 fn sibling_imports(dir: &str) -> BTreeMap<String, BTreeSet<String>> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../src")
-        .join(dir);
+    let roots = module_dirs(dir);
+    let is_module = |name: &str| {
+        roots
+            .iter()
+            .any(|root| root.join(format!("{name}.rs")).exists() || root.join(name).is_dir())
+    };
     let mut graph = BTreeMap::new();
-    for entry in std::fs::read_dir(&root).unwrap() {
+    let entries = roots
+        .iter()
+        .flat_map(|root| std::fs::read_dir(root).unwrap());
+    for entry in entries {
         let path = entry.unwrap().path();
         if path.extension().is_none_or(|e| e != "rs") {
             continue;
@@ -29,8 +46,7 @@ fn sibling_imports(dir: &str) -> BTreeMap<String, BTreeSet<String>> {
                 .chars()
                 .take_while(|c| c.is_alphanumeric() || *c == '_')
                 .collect();
-            let is_module = root.join(format!("{name}.rs")).exists() || root.join(&name).is_dir();
-            if is_module && name != stem {
+            if is_module(&name) && name != stem {
                 names.insert(name);
             }
         }
@@ -77,7 +93,7 @@ fn ipm_and_gait_files_import_each_other_without_circles() {
         let graph = sibling_imports(dir);
         assert!(graph.len() > 3, "{dir}: only {} files read", graph.len());
         if let Some(cycle) = find_cycle(&graph) {
-            panic!("import circle in src/{dir}: {}", cycle.join(" -> "));
+            panic!("import circle in module {dir}: {}", cycle.join(" -> "));
         }
     }
 }
@@ -93,8 +109,9 @@ fn the_cycle_finder_finds_a_cycle() {
 
 #[test]
 fn ad_imports_no_problem_solver_or_application_module() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../src/ad");
-    for entry in std::fs::read_dir(&root).unwrap() {
+    let roots = module_dirs("ad");
+    assert_eq!(roots.len(), 1, "ad is one folder: {roots:?}");
+    for entry in std::fs::read_dir(&roots[0]).unwrap() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
         for layer in [

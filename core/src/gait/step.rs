@@ -6,8 +6,8 @@
 use super::problem::{GaitError, GaitProblem, Transcription};
 use super::start::guess;
 use crate::ad::Scalar;
-use crate::nlp::Bounds;
-use crate::ocp::{self, Controls, Horizon, Integrator, Method, Ocp, OcpModel};
+use crate::nlp::{Bounds, Nlp};
+use crate::ocp::{self, Controls, Horizon, Integrator, Method, Ocp, OcpModel, OcpNlp};
 
 impl Ocp for GaitProblem {
     /// The largest element is the periodicity condition on the first and last states (4 + 4);
@@ -100,5 +100,13 @@ impl GaitProblem {
         let model = OcpModel::new(self.clone(), self.transcription(kind))?;
         let start = guess(self, 0).pack(&model)?;
         Ok(model.with_start(start)?)
+    }
+
+    /// The NLP of a step model, [`OcpNlp::new`] behind a trait object. The biped's derivative
+    /// code (DOP853 over every dual width, the condensed sensitivities) is compiled where
+    /// `OcpNlp<GaitProblem>` is made into a trait object; made here, that is once, in this
+    /// crate, instead of again in every crate that solves a step.
+    pub fn nlp(model: &OcpModel<GaitProblem>) -> Result<Box<dyn Nlp + Sync>, GaitError> {
+        Ok(Box::new(OcpNlp::new(model.clone())?))
     }
 }

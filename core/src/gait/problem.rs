@@ -6,7 +6,6 @@ use super::leg::{Leg, LegError, LegKind};
 use crate::ad::EvalError;
 use crate::nlp::ModelError;
 use crate::ocp::OcpError;
-use crate::solve::SolveError;
 use serde::Serialize;
 
 /// How the NLP is transcribed.
@@ -69,9 +68,10 @@ pub enum GaitError {
     /// The step could not be transcribed.
     #[error(transparent)]
     Ocp(#[from] OcpError),
-    /// The solver could not start.
+    /// The solver could not start (a `stride::solve::SolveError`: the solver is in the crate
+    /// above this one, which converts its error into this variant).
     #[error(transparent)]
-    Solve(#[from] SolveError),
+    Solve(Box<dyn std::error::Error + Send + Sync>),
     /// The model could not be evaluated where it had to be.
     #[error("{what}: {source}")]
     Evaluation {
