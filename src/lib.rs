@@ -1,7 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
-// The models and their derivatives live in `stride-core` (`core/`), which compiles while faer
+// The models and their derivatives live in `stride-core` (`src/core/`), which compiles while faer
 // does; their modules are re-exported here under their own names.
 pub use stride_core::{ad, models, nlp, ocp, ode, variables};
 

@@ -1,7 +1,7 @@
 //! The layering the design asks for, read off the sources: no import circles among the files
 //! of `ipm/` and `gait/`, and `ad` (which knows no problem) imports nothing from `nlp`, `ipm`,
 //! `solve` or the application modules. A module's files are in `src/` (the solvers and the
-//! application) or `core/src/` (the models, the `stride-core` crate), or in both (`gait`).
+//! application) or `src/core/` (the models, the `stride-core` crate), or in both (`gait`).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 /// The folders of module `dir` in the two crates, those that exist.
 fn module_dirs(dir: &str) -> Vec<PathBuf> {
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    ["../src", "../core/src"]
+    ["../src", "../src/core"]
         .iter()
         .map(|src| manifest.join(src).join(dir))
         .filter(|path| path.is_dir())
