@@ -107,9 +107,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..Settings::default()
         },
     )?;
-    let model = nlp.model();
-    let p = &solution.x[model.layout().parameters()];
-    let stats = fit(model.problem(), p, 1e-10)?;
+    let stats = fit(nlp.model(), &solution.x, 1e-10)?;
     println!(
         "{:?} after {} iterations; misfit ½‖r‖² = {:.3} for {} residuals",
         report.status,
@@ -117,8 +115,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         stats.misfit,
         stats.residuals.len()
     );
-    for (j, name) in model.problem().parameter_names().iter().enumerate() {
-        println!("{name:>6} = {:.4} ± {:.4}", p[j], stats.standard_errors[j]);
+    for (j, name) in stats.names.iter().enumerate() {
+        let (value, se) = (stats.estimates[j], stats.standard_errors[j]);
+        println!("{name:>6} = {value:.4} ± {se:.4}");
     }
     Ok(())
 }

@@ -225,10 +225,14 @@ fn pendulum_swing_up_reaches_the_upright_state() {
 }
 
 /// Lotka–Volterra with unknown (α, β, δ, γ): ẋ = αx − βxy, ẏ = δxy − γy from (10, 5), both
-/// populations measured every 0.5 time units with σ = 0.25.
+/// populations measured every 0.5 time units with σ = 0.25. Without `prey_known` the initial
+/// prey count is estimated too (bounds [0, 100]).
 struct PredatorPrey {
     data: Vec<Measurement>,
+    prey_known: bool,
 }
+
+const TRUE_INITIAL_PREY: f64 = 10.0;
 
 const TRUE_PARAMETERS: [f64; 4] = [1.0, 0.1, 0.075, 1.5];
 
@@ -251,9 +255,10 @@ impl Ocp for PredatorPrey {
         lotka_volterra(x, p, dx)
     }
     fn initial_state_bounds(&self) -> Bounds {
+        let prey = if self.prey_known { 10.0 } else { 100.0 };
         Bounds {
-            lower: vec![10.0, 5.0],
-            upper: vec![10.0, 5.0],
+            lower: vec![if self.prey_known { 10.0 } else { 0.0 }, 5.0],
+            upper: vec![prey, 5.0],
         }
     }
     fn state_bounds(&self) -> Bounds {
@@ -310,44 +315,50 @@ fn noisy_data(sigma: f64, seed: u64) -> Vec<Measurement> {
 }
 
 #[test]
-fn lotka_volterra_fit_recovers_the_parameters_within_two_standard_errors() {
+fn lotka_volterra_fit_recovers_the_estimates_within_two_standard_errors() {
     let sigma = 0.25;
-    let problem = PredatorPrey {
-        data: noisy_data(sigma, 0x5EED_1234),
-    };
+    let data = noisy_data(sigma, 0x5EED_1234);
     let guess = stride::ocp::Guess {
         parameters: Some(vec![0.8, 0.12, 0.06, 1.2]),
-        states: problem
-            .data
-            .iter()
-            .map(|m| (m.time, m.values.clone()))
-            .collect(),
+        states: data.iter().map(|m| (m.time, m.values.clone())).collect(),
         ..Default::default()
     };
-    for t in [
-        Transcription::multiple_shooting(20),
-        Transcription::collocation(40, 4),
-    ] {
-        let data = problem.data.clone();
-        let model = OcpModel::new(PredatorPrey { data }, t)
+    let cases = [
+        (Transcription::multiple_shooting(20), true),
+        (Transcription::collocation(40, 4), true),
+        (Transcription::multiple_shooting(20), false),
+        (Transcription::single_shooting(20), false),
+    ];
+    for (t, prey_known) in cases {
+        let problem = PredatorPrey {
+            data: data.clone(),
+            prey_known,
+        };
+        let model = OcpModel::new(problem, t)
             .unwrap()
             .with_guess(&guess)
             .unwrap();
         let (nlp, s) = solved(model);
-        let model = nlp.model();
-        let p = &s.x[model.layout().parameters()];
-        let fit = stride::ocp::estimate::fit(model.problem(), p, 1e-10).unwrap();
-        for j in 0..4 {
-            let z = (p[j] - TRUE_PARAMETERS[j]) / fit.standard_errors[j];
+        let fit = stride::ocp::fit(nlp.model(), &s.x, 1e-10).unwrap();
+        let (names, truth): (Vec<&str>, Vec<f64>) = if prey_known {
+            (vec!["p0", "p1", "p2", "p3"], TRUE_PARAMETERS.to_vec())
+        } else {
+            let truth = [&[TRUE_INITIAL_PREY][..], &TRUE_PARAMETERS].concat();
+            (vec!["x0[0]", "p0", "p1", "p2", "p3"], truth)
+        };
+        assert_eq!(fit.names, names, "{t}");
+        assert_eq!(
+            fit.estimates[fit.names.len() - 4..],
+            s.x[nlp.model().layout().parameters()]
+        );
+        for (j, name) in names.iter().enumerate() {
+            let (value, se) = (fit.estimates[j], fit.standard_errors[j]);
+            let z = (value - truth[j]) / se;
             assert!(
                 z.abs() < 2.0,
-                "{t}: parameter {j} = {} is {z:.2} SE from the truth",
-                p[j]
+                "{t}: {name} = {value} is {z:.2} SE from the truth"
             );
-            assert!(
-                fit.standard_errors[j] < 0.1 * TRUE_PARAMETERS[j],
-                "{t}: SE {j}"
-            );
+            assert!(se < 0.1 * truth[j], "{t}: SE of {name} {se}");
         }
         // the weighted misfit of a right model is about half the number of residuals
         assert!((5.0..40.0).contains(&fit.misfit), "misfit {}", fit.misfit);
@@ -403,6 +414,7 @@ fn inconsistent_problems_are_named_errors() {
         Err(OcpError::Transcription(..))
     ));
     let measured = PredatorPrey {
+        prey_known: true,
         data: vec![Measurement {
             time: 11.0,
             values: vec![1.0, 1.0],

@@ -1,6 +1,7 @@
 //! Parameter estimation at a solution: the weighted residuals of the measurements as a
-//! function of the parameters (single shooting from the known initial state), their exact
-//! Jacobian, and the Gauss–Newton covariance and standard errors.
+//! function of the estimated quantities — the parameters and the initial states that are not
+//! fixed — by single shooting from the initial state, their exact Jacobian, and the
+//! Gauss–Newton covariance and standard errors.
 
 use nalgebra::DMatrix;
 
@@ -8,27 +9,35 @@ use crate::ad::{EvalError, EvalResult, Scalar, VectorFn, jacobian};
 use crate::ode::{Dop853, Options};
 
 use super::error::OcpError;
+use super::model::OcpModel;
 use super::problem::{Horizon, Ocp};
 
-/// The statistics of a least-squares fit at the parameters p̂.
+/// The statistics of a least-squares fit at the estimates θ̂ = (free initial states, p̂).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fit {
+    /// The estimated quantities: the initial states with unequal bounds (by state name, as
+    /// `x[0]`), then the parameters (by parameter name).
+    pub names: Vec<String>,
+    /// Their values at the solution, in the order of `names`.
+    pub estimates: Vec<f64>,
     /// The weighted residuals r_kj = (y_j(t_k) − ŷ_kj)/σ_kj, measurement by measurement.
     pub residuals: Vec<f64>,
     /// ½‖r‖², the least-squares objective.
     pub misfit: f64,
-    /// The Gauss–Newton covariance (JᵀJ)⁻¹ of the parameters, J = ∂r/∂p: with the
-    /// measurements' σ the true standard deviations, the asymptotic covariance of p̂.
+    /// The Gauss–Newton covariance (JᵀJ)⁻¹ of the estimates, J = ∂r/∂θ: with the
+    /// measurements' σ the true standard deviations, the asymptotic covariance of θ̂.
     pub covariance: DMatrix<f64>,
-    /// The square roots of the covariance's diagonal.
+    /// The square roots of the covariance's diagonal, in the order of `names`.
     pub standard_errors: Vec<f64>,
 }
 
-/// The residual map p ↦ r(p): the states integrated by DOP853 at `tol` from the fixed initial
-/// state through the measurement times.
+/// The residual map θ ↦ r(θ): the states integrated by DOP853 at `tol` from the initial state
+/// through the measurement times.
 struct Residuals<'a, P: Ocp> {
     problem: &'a P,
+    /// The initial state at the solution; the entries `free` are replaced by θ's first ones.
     x0: Vec<f64>,
+    free: Vec<usize>,
     /// Measurement indices by increasing time.
     order: Vec<usize>,
     tol: f64,
@@ -39,8 +48,9 @@ impl<P: Ocp> VectorFn for Residuals<'_, P> {
     fn len_out(&self) -> usize {
         self.len
     }
-    fn eval<D: Scalar>(&self, p: &[D], out: &mut [D]) -> EvalResult<()> {
+    fn eval<D: Scalar>(&self, theta: &[D], out: &mut [D]) -> EvalResult<()> {
         let problem = self.problem;
+        let (x0, p) = theta.split_at(self.free.len());
         let measurements = problem.measurements();
         let nx = problem.num_states();
         let ny = problem.num_outputs();
@@ -50,6 +60,9 @@ impl<P: Ocp> VectorFn for Residuals<'_, P> {
             .map(|&k| D::from(measurements[k].time))
             .collect();
         let mut y: Vec<D> = self.x0.iter().map(|&v| D::from(v)).collect();
+        for (&i, &v) in self.free.iter().zip(x0) {
+            y[i] = v;
+        }
         let mut output = vec![D::from(0.0); ny];
         let mut row = 0;
         let u: [D; 0] = [];
@@ -80,12 +93,14 @@ fn invalid<P: Ocp>(problem: &P, message: &str) -> OcpError {
     }
 }
 
-/// The fit statistics of `problem` at the parameters `p` (a solution's, from
-/// [`Layout::parameters`](super::Layout::parameters)), re-integrated by DOP853 at `tol`.
+/// The fit statistics of the solution `x` of `model` (its variable vector, any
+/// transcription), re-integrated by single shooting with DOP853 at `tol`.
 ///
-/// The problem must be a pure estimation problem: measurements, a fixed horizon, no controls
-/// and a known initial state (equal initial bounds), so the residuals depend on p alone.
-pub fn fit<P: Ocp>(problem: &P, p: &[f64], tol: f64) -> Result<Fit, OcpError> {
+/// The problem must be an estimation problem: measurements, a fixed horizon and no controls,
+/// so the residuals depend on the initial state and the parameters alone. The initial states
+/// with equal bounds are known; the others are estimated with the parameters.
+pub fn fit<P: Ocp>(model: &OcpModel<P>, x: &[f64], tol: f64) -> Result<Fit, OcpError> {
+    let problem = model.problem();
     let measurements = problem.measurements();
     if measurements.is_empty() {
         return Err(invalid(problem, "measurements"));
@@ -96,24 +111,46 @@ pub fn fit<P: Ocp>(problem: &P, p: &[f64], tol: f64) -> Result<Fit, OcpError> {
     if !matches!(problem.horizon(), Horizon::Fixed(_)) {
         return Err(invalid(problem, "a fixed horizon"));
     }
-    if p.len() != problem.num_parameters() || p.is_empty() {
+    let layout = model.layout();
+    if x.len() != layout.num_variables() {
         return Err(invalid(
             problem,
-            "one value per parameter (and at least one parameter)",
+            &format!(
+                "the model's variable vector ({} values, got {})",
+                layout.num_variables(),
+                x.len()
+            ),
         ));
     }
     let b = problem.initial_state_bounds();
-    if b.lower != b.upper {
+    let free: Vec<usize> = (0..problem.num_states())
+        .filter(|&i| b.lower[i] != b.upper[i])
+        .collect();
+    let x0 = x[layout.state(0)].to_vec();
+    let p = &x[layout.parameters()];
+    let state_names = problem.state_names();
+    let names: Vec<String> = free
+        .iter()
+        .map(|&i| format!("{}[0]", state_names[i]))
+        .chain(problem.parameter_names())
+        .collect();
+    if names.is_empty() {
         return Err(invalid(
             problem,
-            "a known initial state (equal initial bounds)",
+            "something to estimate (parameters or free initial states)",
         ));
     }
+    let estimates: Vec<f64> = free
+        .iter()
+        .map(|&i| x0[i])
+        .chain(p.iter().copied())
+        .collect();
     let mut order: Vec<usize> = (0..measurements.len()).collect();
     order.sort_by(|&a, &c| measurements[a].time.total_cmp(&measurements[c].time));
     let map = Residuals {
         problem,
-        x0: b.lower,
+        x0,
+        free,
         order,
         tol,
         len: measurements.len() * problem.num_outputs(),
@@ -122,15 +159,19 @@ pub fn fit<P: Ocp>(problem: &P, p: &[f64], tol: f64) -> Result<Fit, OcpError> {
         problem: problem.name(),
         message: e.to_string(),
     };
-    let (r, j) = jacobian(&map, p).map_err(evaluation)?;
+    let (r, j) = jacobian(&map, &estimates).map_err(evaluation)?;
     let information = j.transpose() * &j;
     let covariance = information.try_inverse().ok_or_else(|| OcpError::Problem {
         problem: problem.name(),
-        message: "the parameters are not identifiable from the data (JᵀJ is singular)".into(),
+        message: "the estimates are not identifiable from the data (JᵀJ is singular)".into(),
     })?;
-    let standard_errors = (0..p.len()).map(|k| covariance[(k, k)].sqrt()).collect();
+    let standard_errors = (0..estimates.len())
+        .map(|k| covariance[(k, k)].sqrt())
+        .collect();
     let misfit = 0.5 * r.iter().map(|v| v * v).sum::<f64>();
     Ok(Fit {
+        names,
+        estimates,
         residuals: r,
         misfit,
         covariance,
