@@ -6,8 +6,8 @@
 use stride::ad::Scalar;
 use stride::nlp::{Bounds, Model, ModelNlp, Nlp};
 use stride::ocp::{
-    CondensedNlp, Controls, Horizon, Integrator, Measurement, Method, Ocp, OcpError, OcpModel,
-    OcpNlp, Transcription,
+    CondensedNlp, Controls, Horizon, Integrator, Measurement, Ocp, OcpError, OcpModel, OcpNlp,
+    Transcription,
 };
 use stride::ode::{Dop853, Options};
 use stride::solve::{Settings, Solution, Status, solve};
@@ -122,15 +122,9 @@ fn linear_controls_recover_the_closed_form_control_and_costates() {
                 u[0]
             );
         }
-        let costates = model.costates(&s.x, &s.lambda);
-        if matches!(t.method, Method::SingleShooting(_)) {
-            assert!(
-                costates.times.is_empty(),
-                "single shooting has no dynamics rows"
-            );
-            continue;
-        }
-        assert!(!costates.times.is_empty());
+        // single shooting's come from the adjoints of its pass, the others' from multipliers
+        let costates = nlp.costates(&s.x, &s.lambda).unwrap();
+        assert!(costates.times.len() >= 8, "{t}: {:?}", costates.times);
         for (time, l) in costates.times.iter().zip(&costates.values) {
             assert!((l[0] + 24.0).abs() < 1e-5, "{t}: λ1({time}) = {}", l[0]);
             assert!(

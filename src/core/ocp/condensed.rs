@@ -35,6 +35,7 @@ use super::error::OcpError;
 use super::model::OcpModel;
 use super::problem::Ocp;
 use super::single::{Element, Input, Pass};
+use super::solution::Costates;
 
 /// The single-shooting NLP of an [`OcpModel`] with condensed exact derivatives: dense
 /// Jacobian and Hessian, each assembled from the elements' own derivatives.
@@ -93,6 +94,14 @@ struct Sweep {
     derivatives: Vec<Derivatives>,
     /// `S_i = ∂s_i/∂w`, row-major n_x × n, for i = 0..=N.
     sensitivities: Vec<Vec<f64>>,
+}
+
+/// The adjoints of a pass for one σ and λ.
+struct Adjoints {
+    /// Per element, the adjoints of its outputs, ā_e.
+    outputs: Vec<Vec<f64>>,
+    /// Per node, the adjoint of its state, p_i.
+    states: Vec<Vec<f64>>,
 }
 
 /// A row of some `V_e`: a row of a state sensitivity, or the unit row of a variable.
@@ -285,8 +294,9 @@ impl<P: Ocp> CondensedNlp<P> {
         }
     }
 
-    /// The output adjoints ā_e of every element for σ f + λᵀ g.
-    fn adjoints(&self, sweep: &Sweep, sigma: f64, lambda: &[f64]) -> Vec<Vec<f64>> {
+    /// The output adjoints ā_e of every element for σ f + λᵀ g, and the state adjoints
+    /// p_0 … p_N.
+    fn adjoints(&self, sweep: &Sweep, sigma: f64, lambda: &[f64]) -> Adjoints {
         let l = self.model.layout();
         let nx = l.nx;
         let mut state = vec![vec![0.0; nx]; l.intervals + 1];
@@ -326,7 +336,24 @@ impl<P: Ocp> CondensedNlp<P> {
             add_state(&adjoint, i, &mut state);
             adjoints[i] = adjoint;
         }
-        adjoints
+        Adjoints {
+            outputs: adjoints,
+            states: state,
+        }
+    }
+
+    /// The costates at the NLP point `x` from the multipliers `lambda` (IPOPT's sign
+    /// convention): λ(t_k) = p_k, k = 1 … N, the state adjoints of the Lagrangian f + λᵀg
+    /// along the pass. They are the multipliers multiple shooting gives its continuity rows
+    /// Φ_{k−1} − X_k at the same optimum (the stationarity of the multiple-shooting Lagrangian
+    /// in X_k is the adjoint recursion), so the two transcriptions report the same λ(t).
+    pub fn costates(&self, x: &[f64], lambda: &[f64]) -> EvalResult<Costates> {
+        let states = self.with_sweep(x, |sweep| self.adjoints(sweep, 1.0, lambda).states)?;
+        let times = self.model.node_times(x);
+        Ok(Costates {
+            times: times[1..].to_vec(),
+            values: states[1..].to_vec(),
+        })
     }
 
     /// The full row-major Hessian of σ f + λᵀ g.
@@ -337,7 +364,7 @@ impl<P: Ocp> CondensedNlp<P> {
         lambda: &[f64],
     ) -> EvalResult<Vec<f64>> {
         let n = self.info.n();
-        let adjoints = self.adjoints(sweep, sigma, lambda);
+        let adjoints = self.adjoints(sweep, sigma, lambda).outputs;
         let weighted = self
             .elements
             .par_iter()

@@ -18,8 +18,8 @@
 //!
 //! The last two give [`ModelNlp`](crate::nlp::ModelNlp) small elements, so Jacobians and
 //! Hessians are exact and sparse and cost O(N); [`OcpNlp`] picks the NLP each method needs.
-//! The solution comes back as node [`Trajectory`]s and, from
-//! the multipliers of the dynamics, [`Costates`].
+//! The solution comes back as node [`Trajectory`]s and [`Costates`]: from the multipliers of
+//! the dynamics, or for single shooting the adjoints of its pass ([`OcpNlp::costates`]).
 //!
 //! Controls are piecewise constant or piecewise linear on the grid ([`Controls`]). A free
 //! final time is a parameter ([`Horizon::Parameter`]); the dynamics are then integrated in

@@ -8,6 +8,7 @@ use super::condensed::CondensedNlp;
 use super::error::OcpError;
 use super::model::OcpModel;
 use super::problem::Ocp;
+use super::solution::Costates;
 
 /// An [`OcpModel`] as an NLP: element-wise exact derivatives ([`ModelNlp::exact`]) for
 /// multiple shooting and collocation, condensed ones ([`CondensedNlp`]) for single shooting.
@@ -38,6 +39,18 @@ impl<P: Ocp> OcpNlp<P> {
         match self {
             Self::Elements(nlp) => nlp.model(),
             Self::Condensed(nlp) => nlp.model(),
+        }
+    }
+
+    /// The costates at the NLP point `x` from the multipliers `lambda` (IPOPT's sign
+    /// convention, `stride::solve::Solution::lambda`): those of
+    /// [`OcpModel::costates`] for multiple shooting and collocation, and for single shooting
+    /// the state adjoints of the pass ([`CondensedNlp::costates`]) at t₁ … t_N, the same λ(t)
+    /// multiple shooting gives.
+    pub fn costates(&self, x: &[f64], lambda: &[f64]) -> EvalResult<Costates> {
+        match self {
+            Self::Elements(nlp) => Ok(nlp.model().costates(x, lambda)),
+            Self::Condensed(nlp) => nlp.costates(x, lambda),
         }
     }
 

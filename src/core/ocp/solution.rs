@@ -50,13 +50,14 @@ impl<P: Ocp> OcpModel<P> {
     }
 
     /// The costates from the constraint multipliers `lambda` (IPOPT's sign convention,
-    /// [`Solution::lambda`](crate::solve::Solution::lambda)) at the point `x`.
+    /// `stride::solve::Solution::lambda`) at the point `x`.
     ///
     /// Multiple shooting: the multiplier of interval i's continuity rows is λ(t_{i+1}) (the
     /// adjoint recursion of the discrete problem is that of the costate), so the times are
     /// t₁ … t_N. Radau collocation: λ(t_ij) = −Λ_ij / w_j at every collocation point, the
     /// costate mapping of Garg et al. (Automatica 46, 2010) for defects in the interval's own
-    /// time. Single shooting has no dynamics rows and so no costates here (empty).
+    /// time. Single shooting has no dynamics rows and so no costates here (empty): its
+    /// costates are the state adjoints of the pass, [`OcpNlp::costates`](super::OcpNlp::costates).
     pub fn costates(&self, x: &[f64], lambda: &[f64]) -> Costates {
         let l = self.layout();
         let times = self.node_times(x);
