@@ -6,8 +6,8 @@
 use stride::ad::Scalar;
 use stride::nlp::{Bounds, Model, ModelNlp, Nlp};
 use stride::ocp::{
-    CondensedNlp, Controls, Horizon, Integrator, Measurement, Ocp, OcpError, OcpModel, OcpNlp,
-    Transcription,
+    CondensedNlp, Controls, GaussNewtonNlp, Horizon, Integrator, Measurement, Ocp, OcpError,
+    OcpModel, OcpNlp, Transcription,
 };
 use stride::ode::{Dop853, Options};
 use stride::solve::{Settings, Solution, Status, solve};
@@ -221,6 +221,7 @@ fn pendulum_swing_up_reaches_the_upright_state() {
 /// Lotka–Volterra with unknown (α, β, δ, γ): ẋ = αx − βxy, ẏ = δxy − γy from (10, 5), both
 /// populations measured every 0.5 time units with σ = 0.25. Without `prey_known` the initial
 /// prey count is estimated too (bounds [0, 100]).
+#[derive(Clone)]
 struct PredatorPrey {
     data: Vec<Measurement>,
     prey_known: bool,
@@ -356,6 +357,71 @@ fn lotka_volterra_fit_recovers_the_estimates_within_two_standard_errors() {
         }
         // the weighted misfit of a right model is about half the number of residuals
         assert!((5.0..40.0).contains(&fit.misfit), "misfit {}", fit.misfit);
+    }
+}
+
+#[test]
+fn gauss_newton_reaches_the_exact_hessian_optimum_with_the_fit_information_as_hessian() {
+    let data = noisy_data(0.25, 0x5EED_1234);
+    let guess = stride::ocp::Guess {
+        parameters: Some(vec![0.8, 0.12, 0.06, 1.2]),
+        states: data.iter().map(|m| (m.time, m.values.clone())).collect(),
+        ..Default::default()
+    };
+    let problem = PredatorPrey {
+        data,
+        prey_known: false,
+    };
+    for t in [
+        Transcription::multiple_shooting(20),
+        Transcription::single_shooting(20),
+    ] {
+        let model = OcpModel::new(problem.clone(), t)
+            .unwrap()
+            .with_guess(&guess)
+            .unwrap();
+        let exact_nlp = OcpNlp::new(model.clone()).unwrap();
+        let (exact, exact_report) = solve(&exact_nlp, &quiet()).unwrap();
+        assert_eq!(exact_report.status, Status::Optimal, "{t}");
+        let gn = GaussNewtonNlp::new(model).unwrap();
+        let (s, report) = solve(&gn, &quiet()).unwrap();
+        assert_eq!(report.status, Status::Optimal, "{t}");
+        let relative = (s.objective - exact.objective).abs() / exact.objective;
+        assert!(
+            relative < 1e-9,
+            "{t}: {} against {}",
+            s.objective,
+            exact.objective
+        );
+        let p = gn.model().layout().parameters();
+        for (a, b) in s.x[p.clone()].iter().zip(&exact.x[p.clone()]) {
+            assert!((a - b).abs() < 1e-6 * b.abs(), "{t}: {a} against {b}");
+        }
+        // The Hessian at the optimum is the information matrix JᵀJ of the fit statistics (in
+        // the prey's initial count and p; the predator's is fixed), a separate computation.
+        let fit = stride::ocp::fit(gn.model(), &s.x, 1e-10).unwrap();
+        let information = fit.covariance.clone().try_inverse().unwrap();
+        let pattern = gn.hessian_pattern();
+        let mut h = vec![0.0; pattern.nnz()];
+        gn.hessian(&s.x, 1.0, &s.lambda, &mut h).unwrap();
+        let layout = gn.model().layout();
+        let variables: Vec<usize> = [layout.state(0).start].into_iter().chain(p).collect();
+        if matches!(t.method, stride::ocp::Method::SingleShooting(_)) {
+            for (a, &va) in variables.iter().enumerate() {
+                for (b, &vb) in variables.iter().enumerate().take(a + 1) {
+                    let entry = h[pattern.find(va, vb).unwrap()];
+                    let reference = information[(a, b)];
+                    assert!(
+                        (entry - reference).abs() <= 1e-6 * reference.abs().max(1.0),
+                        "{t}: H({va}, {vb}) = {entry}, JᵀJ {reference}"
+                    );
+                }
+            }
+        }
+        eprintln!(
+            "{t}: Gauss–Newton {} iterations, exact Hessian {} (objective {:.6})",
+            report.iterations, exact_report.iterations, s.objective
+        );
     }
 }
 

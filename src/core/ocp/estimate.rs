@@ -31,22 +31,45 @@ pub struct Fit {
     pub standard_errors: Vec<f64>,
 }
 
-/// The residual map θ ↦ r(θ): the states integrated by DOP853 at `tol` from the initial state
-/// through the measurement times.
-struct Residuals<'a, P: Ocp> {
+/// The residual map θ ↦ r(θ), θ = (the free entries of the state at t₀, p): the states
+/// integrated by DOP853 at `tol` from t₀ through the times of some of the measurements.
+pub(super) struct Residuals<'a, P: Ocp> {
     problem: &'a P,
-    /// The initial state at the solution; the entries `free` are replaced by θ's first ones.
+    t0: f64,
+    /// The state at t₀ at the solution; the entries `free` are replaced by θ's first ones.
     x0: Vec<f64>,
     free: Vec<usize>,
-    /// Measurement indices by increasing time.
+    /// Measurement indices by increasing time, none before t₀.
     order: Vec<usize>,
     tol: f64,
-    len: usize,
+}
+
+impl<'a, P: Ocp> Residuals<'a, P> {
+    /// The residuals of the measurements `order` (by increasing time, none before `t0`).
+    pub(super) fn new(
+        problem: &'a P,
+        t0: f64,
+        x0: Vec<f64>,
+        free: Vec<usize>,
+        order: Vec<usize>,
+        tol: f64,
+    ) -> Self {
+        Self {
+            problem,
+            t0,
+            x0,
+            free,
+            order,
+            tol,
+        }
+    }
 }
 
 impl<P: Ocp> VectorFn for Residuals<'_, P> {
+    /// θ has at most n_x + n_p entries, no more than an interval element's inputs.
+    const MAX_INPUTS: usize = P::MAX_ELEMENT_VARS;
     fn len_out(&self) -> usize {
-        self.len
+        self.order.len() * self.problem.num_outputs()
     }
     fn eval<D: Scalar>(&self, theta: &[D], out: &mut [D]) -> EvalResult<()> {
         let problem = self.problem;
@@ -69,7 +92,7 @@ impl<P: Ocp> VectorFn for Residuals<'_, P> {
         Dop853::new(Options::with_tol(self.tol, self.tol))
             .integrate_to_times(
                 |t, x: &[D], dx: &mut [D]| problem.dynamics(t, &x[..nx], &u, p, dx),
-                D::from(problem.initial_time()),
+                D::from(self.t0),
                 &times,
                 &mut y,
                 |j, t, x| {
@@ -147,14 +170,7 @@ pub fn fit<P: Ocp>(model: &OcpModel<P>, x: &[f64], tol: f64) -> Result<Fit, OcpE
         .collect();
     let mut order: Vec<usize> = (0..measurements.len()).collect();
     order.sort_by(|&a, &c| measurements[a].time.total_cmp(&measurements[c].time));
-    let map = Residuals {
-        problem,
-        x0,
-        free,
-        order,
-        tol,
-        len: measurements.len() * problem.num_outputs(),
-    };
+    let map = Residuals::new(problem, problem.initial_time(), x0, free, order, tol);
     let evaluation = |e: EvalError| OcpError::Problem {
         problem: problem.name(),
         message: e.to_string(),
