@@ -17,6 +17,8 @@ use stride::solve::{Settings, Solution, Status, solve};
 struct DoubleIntegrator;
 
 impl Ocp for DoubleIntegrator {
+    /// Radau degree 3 with linear controls: 4·2 + 2 inputs per interval.
+    const MAX_ELEMENT_VARS: usize = 12;
     fn name(&self) -> String {
         "double integrator".into()
     }
@@ -142,6 +144,8 @@ fn linear_controls_recover_the_closed_form_control_and_costates() {
 struct SwingUp;
 
 impl Ocp for SwingUp {
+    /// Radau degree 3: 4·2 + 1 inputs per interval.
+    const MAX_ELEMENT_VARS: usize = 12;
     fn num_states(&self) -> usize {
         2
     }
@@ -237,6 +241,8 @@ fn lotka_volterra<D: Scalar>(x: &[D], p: &[D], dx: &mut [D]) {
 }
 
 impl Ocp for PredatorPrey {
+    /// Radau degree 4: 5·2 states and 4 parameters per interval.
+    const MAX_ELEMENT_VARS: usize = 16;
     fn num_states(&self) -> usize {
         2
     }
@@ -495,6 +501,8 @@ fn inconsistent_problems_are_named_errors() {
 struct Reach(f64);
 
 impl Ocp for Reach {
+    /// Radau degree 3 with linear controls: 4·2 + 2 inputs per interval.
+    const MAX_ELEMENT_VARS: usize = 12;
     fn num_states(&self) -> usize {
         2
     }
