@@ -10,7 +10,7 @@ use crate::ode::{Dop853, Options};
 
 use super::error::OcpError;
 use super::model::OcpModel;
-use super::problem::{Horizon, Ocp};
+use super::problem::{Horizon, Measurement, Ocp};
 
 /// The statistics of a least-squares fit at the estimates θ̂ = (free initial states, p̂).
 #[derive(Debug, Clone, PartialEq)]
@@ -34,35 +34,16 @@ pub struct Fit {
 /// The residual map θ ↦ r(θ), θ = (the free entries of the state at t₀, p): the states
 /// integrated by DOP853 at `tol` from t₀ through the times of some of the measurements.
 pub(super) struct Residuals<'a, P: Ocp> {
-    problem: &'a P,
-    t0: f64,
+    pub problem: &'a P,
+    /// The problem's measurements, read once by the caller.
+    pub measurements: &'a [Measurement],
+    pub t0: f64,
     /// The state at t₀ at the solution; the entries `free` are replaced by θ's first ones.
-    x0: Vec<f64>,
-    free: Vec<usize>,
-    /// Measurement indices by increasing time, none before t₀.
-    order: Vec<usize>,
-    tol: f64,
-}
-
-impl<'a, P: Ocp> Residuals<'a, P> {
-    /// The residuals of the measurements `order` (by increasing time, none before `t0`).
-    pub(super) fn new(
-        problem: &'a P,
-        t0: f64,
-        x0: Vec<f64>,
-        free: Vec<usize>,
-        order: Vec<usize>,
-        tol: f64,
-    ) -> Self {
-        Self {
-            problem,
-            t0,
-            x0,
-            free,
-            order,
-            tol,
-        }
-    }
+    pub x0: Vec<f64>,
+    pub free: &'a [usize],
+    /// The indices of the measurements fitted, by increasing time, none before t₀.
+    pub order: &'a [usize],
+    pub tol: f64,
 }
 
 impl<P: Ocp> VectorFn for Residuals<'_, P> {
@@ -74,7 +55,7 @@ impl<P: Ocp> VectorFn for Residuals<'_, P> {
     fn eval<D: Scalar>(&self, theta: &[D], out: &mut [D]) -> EvalResult<()> {
         let problem = self.problem;
         let (x0, p) = theta.split_at(self.free.len());
-        let measurements = problem.measurements();
+        let measurements = self.measurements;
         let nx = problem.num_states();
         let ny = problem.num_outputs();
         let times: Vec<D> = self
@@ -170,7 +151,15 @@ pub fn fit<P: Ocp>(model: &OcpModel<P>, x: &[f64], tol: f64) -> Result<Fit, OcpE
         .collect();
     let mut order: Vec<usize> = (0..measurements.len()).collect();
     order.sort_by(|&a, &c| measurements[a].time.total_cmp(&measurements[c].time));
-    let map = Residuals::new(problem, problem.initial_time(), x0, free, order, tol);
+    let map = Residuals {
+        problem,
+        measurements: &measurements,
+        t0: problem.initial_time(),
+        x0,
+        free: &free,
+        order: &order,
+        tol,
+    };
     let evaluation = |e: EvalError| OcpError::Problem {
         problem: problem.name(),
         message: e.to_string(),

@@ -27,6 +27,8 @@ use super::transcription::{Integrator, Method};
 pub struct GaussNewtonNlp<P: Ocp> {
     nlp: OcpNlp<P>,
     segments: Vec<Segment>,
+    /// 0 … n_x − 1: every entry of a segment's start state is in θ.
+    states: Vec<usize>,
     tol: f64,
 }
 
@@ -74,7 +76,13 @@ impl<P: Ocp> GaussNewtonNlp<P> {
         };
         let nlp = OcpNlp::new(model)?;
         let segments = segments(nlp.model(), nlp.hessian_pattern())?;
-        Ok(Self { nlp, segments, tol })
+        let states = (0..nlp.model().problem().num_states()).collect();
+        Ok(Self {
+            nlp,
+            segments,
+            states,
+            tol,
+        })
     }
 
     /// The transcribed problem.
@@ -167,18 +175,19 @@ impl<P: Ocp> Nlp for GaussNewtonNlp<P> {
         values: &mut [f64],
     ) -> EvalResult<()> {
         values.fill(0.0);
-        let problem = self.model().problem();
-        let nx = problem.num_states();
+        let model = self.model();
+        let nx = self.states.len();
         for segment in &self.segments {
             let theta: Vec<f64> = segment.variables.iter().map(|&j| x[j]).collect();
-            let map = Residuals::new(
-                problem,
-                segment.t0,
-                theta[..nx].to_vec(),
-                (0..nx).collect(),
-                segment.order.clone(),
-                self.tol,
-            );
+            let map = Residuals {
+                problem: model.problem(),
+                measurements: &model.grid().measurements,
+                t0: segment.t0,
+                x0: theta[..nx].to_vec(),
+                free: &self.states,
+                order: &segment.order,
+                tol: self.tol,
+            };
             let (_, j) = jacobian(&map, &theta)?;
             let mut position = segment.positions.iter();
             for a in 0..theta.len() {
