@@ -5,8 +5,8 @@
 //! Run with `cargo run --release --example parameter_fit`.
 
 use stride::ad::Scalar;
-use stride::nlp::{Bounds, ModelNlp};
-use stride::ocp::{Guess, Horizon, Measurement, Ocp, OcpModel, Transcription, fit};
+use stride::nlp::Bounds;
+use stride::ocp::{Guess, Horizon, Measurement, Ocp, OcpModel, OcpNlp, Transcription, fit};
 use stride::ode::{Dop853, Options};
 use stride::solve::{Settings, solve};
 
@@ -99,7 +99,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let model = OcpModel::new(PredatorPrey { data }, Transcription::multiple_shooting(20))?
         .with_guess(&guess)?;
-    let nlp = ModelNlp::exact(model)?;
+    let nlp = OcpNlp::new(model)?;
     let (solution, report) = solve(
         &nlp,
         &Settings {

@@ -9,6 +9,7 @@ use crate::models::{
 };
 use crate::nlp::check::{CheckOptions, CheckPoint, CheckReport, SweepRow, check_derivatives};
 use crate::nlp::{Model, ModelNlp};
+use crate::ocp::OcpNlp;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -174,9 +175,9 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
                 Transcription::Single
             };
             let nlp = gait_problem(n)
-                .and_then(|p| GaitProblem::nlp(&p.model(kind)?))
+                .and_then(|p| Ok(OcpNlp::new(p.model(kind)?)?))
                 .map_err(failed)?;
-            check_derivatives(nlp.as_ref(), options)
+            check_derivatives(&nlp, options)
                 .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
         }
         path if path.ends_with(".nl") => {

@@ -6,6 +6,8 @@ use super::profile::GaitProfile;
 use super::start::guess;
 use super::trajectory::NodeTrajectory;
 use crate::ipm::{MuStrategy, Settings, SolveReport, Status, solve_with_output};
+use crate::nlp::Nlp;
+use crate::ocp::OcpNlp;
 use serde::Serialize;
 use std::io::Write;
 
@@ -250,13 +252,14 @@ fn solve_from(
     let model = problem.model(options.transcription)?;
     let start = nodes.pack(&model)?;
     let model = model.with_start(start)?;
-    let nlp = GaitProblem::nlp(&model)?;
-    let (sol, report) = solve_with_output(nlp.as_ref(), &options.settings, out)?;
-    let nodes =
-        NodeTrajectory::from_model(&model, &sol.x).map_err(|source| GaitError::Evaluation {
+    let nlp = OcpNlp::new(model)?;
+    let (sol, report) = solve_with_output(&nlp, &options.settings, out)?;
+    let nodes = NodeTrajectory::from_model(nlp.model(), &sol.x).map_err(|source| {
+        GaitError::Evaluation {
             what: "the solution's trajectory",
             source,
-        })?;
+        }
+    })?;
     let run = Run {
         cost: sol.objective,
         nodes,

@@ -57,7 +57,7 @@ fn quiet() -> Settings {
     }
 }
 
-fn solved<P: Ocp>(model: OcpModel<P>) -> (OcpNlp<P>, Solution) {
+fn solved(model: OcpModel) -> (OcpNlp, Solution) {
     let nlp = OcpNlp::new(model).unwrap();
     let (solution, report) = solve(&nlp, &quiet()).unwrap();
     assert_eq!(report.status, Status::Optimal, "{}", nlp.model().name());

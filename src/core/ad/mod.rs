@@ -7,6 +7,7 @@ mod error;
 pub mod fd;
 mod function;
 mod scalar;
+pub mod scalars;
 pub mod smooth;
 pub mod sparse;
 pub mod sym_dual2;
@@ -18,6 +19,7 @@ pub use drivers::{
 pub use error::{EvalError, EvalResult};
 pub use function::{ScalarFn, VectorFn};
 pub use scalar::Scalar;
+pub use scalars::{ScalarVisitor, visit_scalars};
 pub use smooth::{smooth_abs, smooth_acos, smooth_clamp, smooth_max, smooth_min};
 pub use sparse::{Element, ElementFn, PatternError, SparsityPattern};
 pub use sym_dual2::SymDual2;

@@ -16,6 +16,8 @@ use num_dual::DualNum;
 ///
 /// Dynamically sized duals (`DualDVec64`) are not `Copy` and so are not `Scalar`; stride's
 /// derivative drivers use fixed-width duals in chunks instead (see [`crate::ad::drivers`]).
-pub trait Scalar: DualNum<Primitive = f64> + Copy {}
+/// A scalar owns its data (`'static`), so a problem can be put behind one vtable per scalar
+/// type ([`crate::ocp::ErasedOcp`]).
+pub trait Scalar: DualNum<Primitive = f64> + Copy + 'static {}
 
-impl<T: DualNum<Primitive = f64> + Copy> Scalar for T {}
+impl<T: DualNum<Primitive = f64> + Copy + 'static> Scalar for T {}

@@ -6,8 +6,8 @@
 use super::problem::{GaitError, GaitProblem, Transcription};
 use super::start::guess;
 use crate::ad::Scalar;
-use crate::nlp::{Bounds, Nlp};
-use crate::ocp::{self, Controls, Horizon, Integrator, Method, Ocp, OcpModel, OcpNlp};
+use crate::nlp::Bounds;
+use crate::ocp::{self, Controls, Horizon, Integrator, Method, Ocp, OcpModel};
 
 impl Ocp for GaitProblem {
     /// The largest element is the periodicity condition on the first and last states (4 + 4);
@@ -95,18 +95,10 @@ impl GaitProblem {
 
     /// The step transcribed by `kind` (validated), starting from guess 0 of
     /// [`super::start`].
-    pub fn model(&self, kind: Transcription) -> Result<OcpModel<GaitProblem>, GaitError> {
+    pub fn model(&self, kind: Transcription) -> Result<OcpModel, GaitError> {
         self.validate()?;
         let model = OcpModel::new(self.clone(), self.transcription(kind))?;
         let start = guess(self, 0).pack(&model)?;
         Ok(model.with_start(start)?)
-    }
-
-    /// The NLP of a step model, [`OcpNlp::new`] behind a trait object. The biped's derivative
-    /// code (DOP853 over every dual width, the condensed sensitivities) is compiled where
-    /// `OcpNlp<GaitProblem>` is made into a trait object; made here, that is once, in this
-    /// crate, instead of again in every crate that solves a step.
-    pub fn nlp(model: &OcpModel<GaitProblem>) -> Result<Box<dyn Nlp + Sync>, GaitError> {
-        Ok(Box::new(OcpNlp::new(model.clone())?))
     }
 }

@@ -1,7 +1,7 @@
 //! The node trajectory: the biped's state and leg force at the N + 1 grid nodes, what every
 //! transcription, start guess and plot exchanges.
 
-use super::problem::{GaitError, GaitProblem};
+use super::problem::GaitError;
 use crate::ad::EvalResult;
 use crate::ocp::OcpModel;
 
@@ -28,7 +28,7 @@ impl NodeTrajectory<f64> {
 
     /// The variable vector of `model` (multiple shooting: every node; single shooting: the
     /// first node's state) with these states and forces.
-    pub fn pack(&self, model: &OcpModel<GaitProblem>) -> Result<Vec<f64>, GaitError> {
+    pub fn pack(&self, model: &OcpModel) -> Result<Vec<f64>, GaitError> {
         let l = model.layout();
         let nodes = l.intervals + 1;
         let lengths = [&self.x, &self.y, &self.vx, &self.vy, &self.force].map(Vec::len);
@@ -51,7 +51,7 @@ impl NodeTrajectory<f64> {
 
     /// The node trajectory of `model` at its variable vector `x` (single shooting integrates
     /// the states).
-    pub fn from_model(model: &OcpModel<GaitProblem>, x: &[f64]) -> EvalResult<Self> {
+    pub fn from_model(model: &OcpModel, x: &[f64]) -> EvalResult<Self> {
         let t = model.trajectory(x)?;
         let column = |r: usize| t.states.iter().map(|s| s[r]).collect();
         Ok(Self {

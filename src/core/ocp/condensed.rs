@@ -31,6 +31,7 @@ use crate::ad::sym_dual2::packed_index;
 use crate::ad::{EvalResult, Scalar, SparsityPattern, VectorFn};
 use crate::nlp::{Model, Nlp, ProblemInfo};
 
+use super::erased::ErasedOcp;
 use super::error::OcpError;
 use super::model::OcpModel;
 use super::problem::Ocp;
@@ -64,8 +65,8 @@ use super::solution::Costates;
 /// let (solution, _) = stride::solve::solve(&nlp, &Default::default()).unwrap();
 /// assert!((solution.objective - 1.0).abs() < 1e-6);
 /// ```
-pub struct CondensedNlp<P: Ocp> {
-    model: OcpModel<P>,
+pub struct CondensedNlp {
+    model: OcpModel,
     info: ProblemInfo,
     /// The elements of the pass and their inputs.
     elements: Vec<(Element, Vec<Input>)>,
@@ -167,10 +168,10 @@ impl<P: Ocp> VectorFn for ElementFn<'_, P> {
     }
 }
 
-impl<P: Ocp> CondensedNlp<P> {
+impl CondensedNlp {
     /// The condensed NLP of a single-shooting `model`; other transcriptions have element
     /// structure and go through [`ModelNlp`](crate::nlp::ModelNlp).
-    pub fn new(model: OcpModel<P>) -> Result<Self, OcpError> {
+    pub fn new(model: OcpModel) -> Result<Self, OcpError> {
         let name = model.problem().name();
         if model.layout().node_states {
             return Err(OcpError::Transcription(
@@ -203,11 +204,11 @@ impl<P: Ocp> CondensedNlp<P> {
     }
 
     /// The transcribed problem.
-    pub fn model(&self) -> &OcpModel<P> {
+    pub fn model(&self) -> &OcpModel {
         &self.model
     }
 
-    fn function(&self, element: Element) -> ElementFn<'_, P> {
+    fn function(&self, element: Element) -> ElementFn<'_, ErasedOcp> {
         ElementFn {
             pass: self.model.pass(),
             element,
@@ -419,7 +420,7 @@ impl<P: Ocp> CondensedNlp<P> {
     }
 }
 
-impl<P: Ocp> Nlp for CondensedNlp<P> {
+impl Nlp for CondensedNlp {
     fn info(&self) -> &ProblemInfo {
         &self.info
     }

@@ -103,7 +103,7 @@ fn invalid<P: Ocp>(problem: &P, message: &str) -> OcpError {
 /// The problem must be an estimation problem: measurements, a fixed horizon and no controls,
 /// so the residuals depend on the initial state and the parameters alone. The initial states
 /// with equal bounds are known; the others are estimated with the parameters.
-pub fn fit<P: Ocp>(model: &OcpModel<P>, x: &[f64], tol: f64) -> Result<Fit, OcpError> {
+pub fn fit(model: &OcpModel, x: &[f64], tol: f64) -> Result<Fit, OcpError> {
     let problem = model.problem();
     let measurements = problem.measurements();
     if measurements.is_empty() {

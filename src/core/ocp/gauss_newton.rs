@@ -24,8 +24,8 @@ use super::transcription::{Integrator, Method};
 /// Single or multiple shooting of a problem with measurements, a fixed horizon and no controls.
 /// The residual Jacobians are taken through DOP853 at the transcription's tolerance (10⁻¹⁰
 /// for RK4 transcriptions).
-pub struct GaussNewtonNlp<P: Ocp> {
-    nlp: OcpNlp<P>,
+pub struct GaussNewtonNlp {
+    nlp: OcpNlp,
     segments: Vec<Segment>,
     /// 0 … n_x − 1: every entry of a segment's start state is in θ.
     states: Vec<usize>,
@@ -44,16 +44,16 @@ struct Segment {
     positions: Vec<usize>,
 }
 
-fn unsupported<P: Ocp>(model: &OcpModel<P>, what: &str) -> OcpError {
+fn unsupported(model: &OcpModel, what: &str) -> OcpError {
     OcpError::Transcription(
         model.problem().name(),
         format!("the Gauss–Newton Hessian needs {what}"),
     )
 }
 
-impl<P: Ocp> GaussNewtonNlp<P> {
+impl GaussNewtonNlp {
     /// The NLP of `model` with the Gauss–Newton Hessian; errors name what the problem lacks.
-    pub fn new(model: OcpModel<P>) -> Result<Self, OcpError> {
+    pub fn new(model: OcpModel) -> Result<Self, OcpError> {
         let problem = model.problem();
         if problem.measurements().is_empty() {
             return Err(unsupported(&model, "measurements"));
@@ -86,17 +86,14 @@ impl<P: Ocp> GaussNewtonNlp<P> {
     }
 
     /// The transcribed problem.
-    pub fn model(&self) -> &OcpModel<P> {
+    pub fn model(&self) -> &OcpModel {
         self.nlp.model()
     }
 }
 
 /// The segments of `model`: the whole horizon for single shooting, else every interval with
 /// measurements.
-fn segments<P: Ocp>(
-    model: &OcpModel<P>,
-    pattern: &SparsityPattern,
-) -> Result<Vec<Segment>, OcpError> {
+fn segments(model: &OcpModel, pattern: &SparsityPattern) -> Result<Vec<Segment>, OcpError> {
     let layout = model.layout();
     let grid = model.grid();
     let times = model.node_times(&model.start());
@@ -144,7 +141,7 @@ fn segments<P: Ocp>(
     Ok(segments)
 }
 
-impl<P: Ocp> Nlp for GaussNewtonNlp<P> {
+impl Nlp for GaussNewtonNlp {
     fn info(&self) -> &ProblemInfo {
         self.nlp.info()
     }

@@ -25,11 +25,19 @@
 //! final time is a parameter ([`Horizon::Parameter`]); the dynamics are then integrated in
 //! each interval's own time σ ∈ [0, 1] with t = t_i + σ·T/N, so T is differentiated like any
 //! other variable.
+//!
+//! [`OcpModel::new`] erases the problem ([`ErasedOcp`]): the transcriptions, integrators and
+//! derivative drivers are compiled once, in stride, and the user's crate compiles only the
+//! problem's own functions at the dual types they are called with — a second or so of build
+//! time for a small problem. Take derivatives through [`OcpNlp`] (or [`GaussNewtonNlp`]);
+//! `ModelNlp::exact(model)` works too but compiles the element drivers again in the crate
+//! that writes it.
 
 mod bounds;
 mod check;
 pub mod condensed;
 mod elements;
+pub mod erased;
 pub mod error;
 pub mod estimate;
 pub mod gauss_newton;
@@ -44,6 +52,7 @@ pub mod solution;
 pub mod transcription;
 
 pub use condensed::CondensedNlp;
+pub use erased::ErasedOcp;
 pub use error::OcpError;
 pub use estimate::{Fit, fit};
 pub use gauss_newton::GaussNewtonNlp;

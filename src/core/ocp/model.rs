@@ -10,6 +10,7 @@ use crate::ad::{EvalResult, Scalar};
 use crate::nlp::{Block, Bounds, Model, Structure};
 
 use super::elements::{self, Grid};
+use super::erased::ErasedOcp;
 use super::error::OcpError;
 use super::guess::Guess;
 use super::layout::Layout;
@@ -22,8 +23,8 @@ use super::transcription::{Method, Transcription};
 ///
 /// ```
 /// use stride::ad::Scalar;
-/// use stride::nlp::{Bounds, ModelNlp};
-/// use stride::ocp::{Horizon, Ocp, OcpModel, Transcription};
+/// use stride::nlp::Bounds;
+/// use stride::ocp::{Horizon, Ocp, OcpModel, OcpNlp, Transcription};
 ///
 /// /// Minimum energy: ẍ = u from rest at 0 to rest at 1 in unit time (optimum ∫u² = 12).
 /// struct DoubleIntegrator;
@@ -43,12 +44,12 @@ use super::transcription::{Method, Transcription};
 /// }
 ///
 /// let model = OcpModel::new(DoubleIntegrator, Transcription::collocation(40, 3)).unwrap();
-/// let nlp = ModelNlp::exact(model).unwrap();
+/// let nlp = OcpNlp::new(model).unwrap();
 /// let (solution, _) = stride::solve::solve(&nlp, &Default::default()).unwrap();
 /// assert!((solution.objective - 12.0).abs() < 0.01);
 /// ```
-pub struct OcpModel<P: Ocp> {
-    problem: P,
+pub struct OcpModel {
+    problem: ErasedOcp,
     transcription: Transcription,
     layout: Layout,
     grid: Grid,
@@ -72,7 +73,7 @@ enum BlockKind {
 }
 
 /// A copy with its own (empty) cache of interval values.
-impl<P: Ocp + Clone> Clone for OcpModel<P> {
+impl Clone for OcpModel {
     fn clone(&self) -> Self {
         Self {
             problem: self.problem.clone(),
@@ -86,11 +87,21 @@ impl<P: Ocp + Clone> Clone for OcpModel<P> {
     }
 }
 
-impl<P: Ocp> OcpModel<P> {
+impl OcpModel {
     /// Transcribes `problem`; the start point is [`Guess::default`] (see
     /// [`OcpModel::with_guess`]). Errors name the dimension, bound, measurement or option
     /// that is inconsistent.
-    pub fn new(problem: P, transcription: Transcription) -> Result<Self, OcpError> {
+    ///
+    /// The problem is erased ([`ErasedOcp`]): its functions are compiled for the scalar types
+    /// its transcriptions need, and everything else was compiled once, in stride.
+    pub fn new<P: Ocp + Send + 'static>(
+        problem: P,
+        transcription: Transcription,
+    ) -> Result<Self, OcpError> {
+        Self::transcribe(ErasedOcp::new(problem), transcription)
+    }
+
+    fn transcribe(problem: ErasedOcp, transcription: Transcription) -> Result<Self, OcpError> {
         let name = problem.name();
         transcription
             .validate()
@@ -155,8 +166,8 @@ impl<P: Ocp> OcpModel<P> {
         Ok(self)
     }
 
-    /// The problem.
-    pub fn problem(&self) -> &P {
+    /// The problem (erased; [`ErasedOcp::downcast_ref`] gives the original type back).
+    pub fn problem(&self) -> &ErasedOcp {
         &self.problem
     }
 
@@ -356,7 +367,7 @@ impl<P: Ocp> OcpModel<P> {
     }
 
     /// The pass of single shooting (the only method that has one).
-    pub(super) fn pass(&self) -> Pass<'_, P> {
+    pub(super) fn pass(&self) -> Pass<'_, ErasedOcp> {
         let Method::SingleShooting(integrator) = self.transcription.method else {
             unreachable!("only single shooting integrates along the whole grid")
         };
@@ -389,13 +400,13 @@ impl<P: Ocp> OcpModel<P> {
                 .max()
         }
         .unwrap_or(0);
-        if largest > P::MAX_ELEMENT_VARS {
+        let max = self.problem.max_element_vars();
+        if largest > max {
             return Err(OcpError::Transcription(
                 self.problem.name(),
                 format!(
                     "its largest element has {largest} variables, more than the problem's \
-                     MAX_ELEMENT_VARS = {}",
-                    P::MAX_ELEMENT_VARS
+                     MAX_ELEMENT_VARS = {max}"
                 ),
             ));
         }
@@ -403,8 +414,8 @@ impl<P: Ocp> OcpModel<P> {
     }
 }
 
-impl<P: Ocp> Model for OcpModel<P> {
-    const MAX_ELEMENT_VARS: usize = P::MAX_ELEMENT_VARS;
+impl Model for OcpModel {
+    const MAX_ELEMENT_VARS: usize = usize::MAX;
     fn name(&self) -> String {
         format!("{} ({})", self.problem.name(), self.transcription)
     }

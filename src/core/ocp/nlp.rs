@@ -12,16 +12,16 @@ use super::solution::Costates;
 
 /// An [`OcpModel`] as an NLP: element-wise exact derivatives ([`ModelNlp::exact`]) for
 /// multiple shooting and collocation, condensed ones ([`CondensedNlp`]) for single shooting.
-pub enum OcpNlp<P: Ocp> {
+pub enum OcpNlp {
     /// Multiple shooting or collocation.
-    Elements(Box<ModelNlp<OcpModel<P>>>),
+    Elements(Box<ModelNlp<OcpModel>>),
     /// Single shooting.
-    Condensed(Box<CondensedNlp<P>>),
+    Condensed(Box<CondensedNlp>),
 }
 
-impl<P: Ocp> OcpNlp<P> {
+impl OcpNlp {
     /// The NLP of `model`; errors name the bound, start or name list that is inconsistent.
-    pub fn new(model: OcpModel<P>) -> Result<Self, OcpError> {
+    pub fn new(model: OcpModel) -> Result<Self, OcpError> {
         if !model.layout().node_states {
             return Ok(Self::Condensed(Box::new(CondensedNlp::new(model)?)));
         }
@@ -35,7 +35,7 @@ impl<P: Ocp> OcpNlp<P> {
     }
 
     /// The transcribed problem.
-    pub fn model(&self) -> &OcpModel<P> {
+    pub fn model(&self) -> &OcpModel {
         match self {
             Self::Elements(nlp) => nlp.model(),
             Self::Condensed(nlp) => nlp.model(),
@@ -62,7 +62,7 @@ impl<P: Ocp> OcpNlp<P> {
     }
 }
 
-impl<P: Ocp> Nlp for OcpNlp<P> {
+impl Nlp for OcpNlp {
     fn info(&self) -> &ProblemInfo {
         self.inner().info()
     }

@@ -40,12 +40,12 @@ pub struct Measurement {
 /// Turn a problem into an NLP with [`Transcription`](super::Transcription) and
 /// [`OcpModel`](super::OcpModel).
 pub trait Ocp: Sync {
-    /// An upper bound on the variables of the transcription's largest element, the dual-number
-    /// widths compiled for this problem: an interval has n_x + n_u + n_p inputs (2n_u for
+    /// An upper bound on the variables of the transcription's largest element, which decides
+    /// the dual-number types this problem's functions are compiled for
+    /// ([`ErasedOcp`](super::ErasedOcp)): an interval has n_x + n_u + n_p inputs (2n_u for
     /// linear controls), a collocation interval (K + 1)·n_x plus those controls and n_p, the
-    /// boundary 2n_x + n_p. The default compiles every width; a small bound cuts the build
-    /// time of a problem, and a transcription whose elements exceed it is refused with an
-    /// error.
+    /// boundary 2n_x + n_p. The default compiles every type; a transcription whose elements
+    /// exceed the bound is refused with an error.
     const MAX_ELEMENT_VARS: usize = usize::MAX;
     /// A short name for logs.
     fn name(&self) -> String {

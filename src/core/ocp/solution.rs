@@ -4,7 +4,6 @@
 use crate::ad::EvalResult;
 
 use super::model::OcpModel;
-use super::problem::Ocp;
 
 /// Values on the grid's nodes.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,7 +29,7 @@ pub struct Costates {
     pub values: Vec<Vec<f64>>,
 }
 
-impl<P: Ocp> OcpModel<P> {
+impl OcpModel {
     /// The node trajectory at the NLP point `x` (single shooting integrates the states).
     pub fn trajectory(&self, x: &[f64]) -> EvalResult<Trajectory> {
         let l = self.layout();
@@ -94,7 +93,7 @@ impl<P: Ocp> OcpModel<P> {
     }
 }
 
-impl<P: Ocp> OcpModel<P> {
+impl OcpModel {
     /// The trajectory at `per_interval` equal steps inside every interval (both ends
     /// included, N·per_interval + 1 samples) at the NLP point `x`: shooting intervals are
     /// integrated again from their node states; collocation states come from each interval's

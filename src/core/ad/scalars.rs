@@ -1,0 +1,146 @@
+//! The closed set of scalar types the runtime-size drivers evaluate a function with, so a
+//! function can be compiled for exactly those types ahead of time and called through one
+//! vtable per type ([`crate::ocp::ErasedOcp`]).
+
+use super::Scalar;
+use super::sym_dual2::{SymDual2Width, Width};
+use num_dual::{DualSVec64, HyperDualSVec64};
+
+/// Something done once per scalar type, for a function of at most `MAX_INPUTS` inputs.
+pub trait ScalarVisitor {
+    /// The most inputs the function is called with, as [`VectorFn::MAX_INPUTS`](super::VectorFn::MAX_INPUTS).
+    const MAX_INPUTS: usize;
+    /// Called once for each type.
+    fn visit<D: Scalar>(&mut self);
+}
+
+/// Visits `f64` and every dual type that [`jacobian_into`](super::drivers::jacobian_into),
+/// [`weighted_hessian_into`](super::drivers::weighted_hessian_into) and
+/// [`jacobian_and_hessians_into`](super::drivers::jacobian_and_hessians_into) use for a function
+/// of at most `V::MAX_INPUTS` inputs: the first-order widths 1, 2, 4, 8, 12, 16, 32, the
+/// one-pass second-order widths 1 … 6 and the 4×4 and 16×16 hyper-dual blocks. The guards are
+/// the drivers' own, so a type not needed is not compiled for the visitor either; the test below
+/// records what the drivers use and checks it against this list.
+pub fn visit_scalars<V: ScalarVisitor>(v: &mut V) {
+    v.visit::<f64>();
+    v.visit::<DualSVec64<1>>();
+    v.visit::<DualSVec64<2>>();
+    if const { V::MAX_INPUTS > 2 } {
+        v.visit::<DualSVec64<4>>();
+    }
+    if const { V::MAX_INPUTS > 4 } {
+        v.visit::<DualSVec64<8>>();
+    }
+    if const { V::MAX_INPUTS > 8 } {
+        v.visit::<DualSVec64<12>>();
+    }
+    if const { V::MAX_INPUTS > 12 } {
+        v.visit::<DualSVec64<16>>();
+    }
+    if const { V::MAX_INPUTS > 16 } {
+        v.visit::<DualSVec64<32>>();
+    }
+    v.visit::<<Width<1> as SymDual2Width>::Dual>();
+    v.visit::<<Width<2> as SymDual2Width>::Dual>();
+    if const { V::MAX_INPUTS > 2 } {
+        v.visit::<<Width<3> as SymDual2Width>::Dual>();
+    }
+    if const { V::MAX_INPUTS > 3 } {
+        v.visit::<<Width<4> as SymDual2Width>::Dual>();
+    }
+    if const { V::MAX_INPUTS > 4 } {
+        v.visit::<<Width<5> as SymDual2Width>::Dual>();
+    }
+    if const { V::MAX_INPUTS > 5 } {
+        v.visit::<<Width<6> as SymDual2Width>::Dual>();
+    }
+    if const { V::MAX_INPUTS > 6 } {
+        v.visit::<HyperDualSVec64<4, 4>>();
+    }
+    if const { V::MAX_INPUTS > 16 } {
+        v.visit::<HyperDualSVec64<16, 16>>();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ad::drivers::{jacobian_and_hessians_into, jacobian_into, weighted_hessian_into};
+    use crate::ad::{EvalResult, VectorFn};
+    use std::any::TypeId;
+    use std::collections::BTreeSet;
+    use std::sync::Mutex;
+
+    /// The type ids `visit_scalars` lists for at most `M` inputs.
+    struct Listed<const M: usize>(BTreeSet<TypeId>);
+
+    impl<const M: usize> ScalarVisitor for Listed<M> {
+        const MAX_INPUTS: usize = M;
+        fn visit<D: Scalar>(&mut self) {
+            self.0.insert(TypeId::of::<D>());
+        }
+    }
+
+    /// A function of at most `M` inputs recording the scalar type of every evaluation.
+    struct Recording<const M: usize>(Mutex<BTreeSet<TypeId>>);
+
+    impl<const M: usize> VectorFn for Recording<M> {
+        const MAX_INPUTS: usize = M;
+        fn len_out(&self) -> usize {
+            2
+        }
+        fn eval<D: Scalar>(&self, x: &[D], out: &mut [D]) -> EvalResult<()> {
+            self.0.lock().unwrap().insert(TypeId::of::<D>());
+            out[0] = x.iter().fold(D::from(1.0), |a, &b| a * b);
+            out[1] = x.iter().fold(D::from(0.0), |a, &b| a + b.sin());
+            Ok(())
+        }
+    }
+
+    fn drivers_use_only_listed_types<const M: usize>() {
+        let f = Recording::<M>(Mutex::new(BTreeSet::new()));
+        for n in 1..=M.min(40) {
+            let x: Vec<f64> = (0..n).map(|i| 0.1 * (i + 1) as f64).collect();
+            let (mut values, mut jac) = (vec![0.0; 2], vec![0.0; 2 * n]);
+            jacobian_into(&f, &x, &mut values, &mut jac).unwrap();
+            let (mut grad, mut hess) = (vec![0.0; n], vec![0.0; n * n]);
+            weighted_hessian_into(&f, &x, &[1.0, 2.0], &mut grad, &mut hess).unwrap();
+            if n <= 6 {
+                let mut hessians = vec![0.0; n * (n + 1)];
+                jacobian_and_hessians_into(&f, &x, &mut values, &mut jac, &mut hessians).unwrap();
+            }
+        }
+        f.eval(&[1.0], &mut [0.0, 0.0]).unwrap();
+        let mut listed = Listed::<M>(BTreeSet::new());
+        visit_scalars(&mut listed);
+        let used = f.0.into_inner().unwrap();
+        assert!(
+            used.is_subset(&listed.0),
+            "M = {M}: the drivers used {} types, {} of them not listed",
+            used.len(),
+            used.difference(&listed.0).count()
+        );
+        if M >= 40 {
+            assert_eq!(used, listed.0, "every listed type is used for some n ≤ 40");
+        }
+    }
+
+    #[test]
+    fn the_drivers_evaluate_only_the_listed_scalar_types() {
+        drivers_use_only_listed_types::<1>();
+        drivers_use_only_listed_types::<2>();
+        drivers_use_only_listed_types::<3>();
+        drivers_use_only_listed_types::<4>();
+        drivers_use_only_listed_types::<5>();
+        drivers_use_only_listed_types::<6>();
+        drivers_use_only_listed_types::<7>();
+        drivers_use_only_listed_types::<8>();
+        drivers_use_only_listed_types::<9>();
+        drivers_use_only_listed_types::<12>();
+        drivers_use_only_listed_types::<13>();
+        drivers_use_only_listed_types::<16>();
+        drivers_use_only_listed_types::<17>();
+        drivers_use_only_listed_types::<40>();
+        drivers_use_only_listed_types::<{ usize::MAX }>();
+    }
+}
