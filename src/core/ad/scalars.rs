@@ -12,14 +12,17 @@ pub trait ScalarVisitor {
     const MAX_INPUTS: usize;
     /// Called once for each type.
     fn visit<D: Scalar>(&mut self);
+    /// Called in place of `visit` for a type of the full list that a function of
+    /// `MAX_INPUTS` inputs does not need, so a visitor can keep every type's position.
+    fn skip(&mut self) {}
 }
 
 /// Visits `f64` and every dual type that [`jacobian_into`](super::drivers::jacobian_into),
 /// [`weighted_hessian_into`](super::drivers::weighted_hessian_into) and
 /// [`jacobian_and_hessians_into`](super::drivers::jacobian_and_hessians_into) use for a function
 /// of at most `V::MAX_INPUTS` inputs: the first-order widths 1, 2, 4, 8, 12, 16, 32, the
-/// one-pass second-order widths 1 … 6 and the 4×4 and 16×16 hyper-dual blocks. The guards are
-/// the drivers' own, so a type not needed is not compiled for the visitor either; the test below
+/// one-pass second-order widths 1 … 6 and the 4×4 and 16×16 hyper-dual blocks, always in this
+/// order (a type not needed is skipped in its place). The guards are the drivers' own, so a type not needed is not compiled for the visitor either; the test below
 /// records what the drivers use and checks it against this list.
 pub fn visit_scalars<V: ScalarVisitor>(v: &mut V) {
     v.visit::<f64>();
@@ -27,38 +30,60 @@ pub fn visit_scalars<V: ScalarVisitor>(v: &mut V) {
     v.visit::<DualSVec64<2>>();
     if const { V::MAX_INPUTS > 2 } {
         v.visit::<DualSVec64<4>>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 4 } {
         v.visit::<DualSVec64<8>>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 8 } {
         v.visit::<DualSVec64<12>>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 12 } {
         v.visit::<DualSVec64<16>>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 16 } {
         v.visit::<DualSVec64<32>>();
+    } else {
+        v.skip();
     }
     v.visit::<<Width<1> as SymDual2Width>::Dual>();
     v.visit::<<Width<2> as SymDual2Width>::Dual>();
     if const { V::MAX_INPUTS > 2 } {
         v.visit::<<Width<3> as SymDual2Width>::Dual>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 3 } {
         v.visit::<<Width<4> as SymDual2Width>::Dual>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 4 } {
         v.visit::<<Width<5> as SymDual2Width>::Dual>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 5 } {
         v.visit::<<Width<6> as SymDual2Width>::Dual>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 6 } {
         v.visit::<HyperDualSVec64<4, 4>>();
+    } else {
+        v.skip();
     }
     if const { V::MAX_INPUTS > 16 } {
         v.visit::<HyperDualSVec64<16, 16>>();
+    } else {
+        v.skip();
     }
 }
 

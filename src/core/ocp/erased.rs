@@ -8,6 +8,7 @@
 //! constant data (dimensions, bounds, names, measurements) is read once.
 
 use std::any::{Any, TypeId};
+use std::marker::PhantomData;
 use std::sync::Arc;
 
 use crate::ad::{Scalar, ScalarVisitor, visit_scalars};
@@ -46,9 +47,9 @@ impl<P: Ocp + Send, D: Scalar> Functions<D> for P {
     }
 }
 
-/// A vtable for each scalar type, keyed by its type id; each entry holds an
-/// `Arc<dyn Functions<D>>` for its own D.
-type Table = Vec<(TypeId, Box<dyn Any + Send + Sync>)>;
+/// A vtable for each scalar type of [`visit_scalars`], at its position in that list; the entry
+/// of type D holds an `Arc<dyn Functions<D>>`, and a type the problem does not need is `None`.
+type Table = Vec<Option<Box<dyn Any + Send + Sync>>>;
 
 /// Fills the table for problem `P` with the types of [`visit_scalars`] up to `P`'s
 /// [`Ocp::MAX_ELEMENT_VARS`].
@@ -61,8 +62,39 @@ impl<P: Ocp + Send + 'static> ScalarVisitor for TableBuilder<P> {
     const MAX_INPUTS: usize = P::MAX_ELEMENT_VARS;
     fn visit<D: Scalar>(&mut self) {
         let functions: Arc<dyn Functions<D>> = self.problem.clone();
-        self.table.push((TypeId::of::<D>(), Box::new(functions)));
+        self.table.push(Some(Box::new(functions)));
     }
+    fn skip(&mut self) {
+        self.table.push(None);
+    }
+}
+
+/// The position of `D` in the full list of [`visit_scalars`]. Every comparison is between
+/// constants once `D` is known, so the search compiles to its answer.
+struct Position<D> {
+    next: usize,
+    found: Option<usize>,
+    scalar: PhantomData<D>,
+}
+
+impl<D: Scalar> ScalarVisitor for Position<D> {
+    const MAX_INPUTS: usize = usize::MAX;
+    fn visit<T: Scalar>(&mut self) {
+        if TypeId::of::<T>() == TypeId::of::<D>() {
+            self.found = Some(self.next);
+        }
+        self.next += 1;
+    }
+}
+
+fn position<D: Scalar>() -> Option<usize> {
+    let mut search = Position::<D> {
+        next: 0,
+        found: None,
+        scalar: PhantomData,
+    };
+    visit_scalars(&mut search);
+    search.found
 }
 
 /// An [`Ocp`] with its functions compiled for the scalar types stride's drivers use and its
@@ -166,9 +198,8 @@ impl ErasedOcp {
     /// which [`OcpModel::new`](super::OcpModel::new) and the estimators check; a miss is a
     /// bug in stride, not in the problem.
     fn functions<D: Scalar>(&self) -> &dyn Functions<D> {
-        let id = TypeId::of::<D>();
-        let entry = self.functions.iter().find(|(t, _)| *t == id);
-        match entry.and_then(|(_, f)| f.downcast_ref::<Arc<dyn Functions<D>>>()) {
+        let entry = position::<D>().and_then(|k| self.functions[k].as_ref());
+        match entry.and_then(|f| f.downcast_ref::<Arc<dyn Functions<D>>>()) {
             Some(functions) => functions.as_ref(),
             None => panic!(
                 "stride bug: problem '{}' (MAX_ELEMENT_VARS = {}) was evaluated with the scalar \

@@ -150,6 +150,12 @@ fn lincomb<D: Scalar, const M: usize>(out: &mut [D], a: &[f64; M], ks: [&[D]; M]
     }
 }
 
+/// The right-hand side and the step observer as the stepping code takes them: behind a
+/// pointer, so the step loop (DOP853's thirteen stages inlined twice, for `f64` and dual step
+/// lengths) is compiled once per scalar type rather than once per caller's closure.
+type Rhs<'a, D> = dyn FnMut(D, &[D], &mut [D]) + 'a;
+type OnAccept<'a, D> = dyn FnMut(&AcceptedStep<'_, D>) + 'a;
+
 impl<D: Scalar> Dop853<D> {
     /// A workspace with the given options (validated at each integration).
     pub fn new(options: Options) -> Self {
@@ -203,12 +209,7 @@ impl<D: Scalar> Dop853<D> {
     }
 
     /// First evaluation and the initial step (`f0` in `k[0]`).
-    fn start<F: FnMut(D, &[D], &mut [D])>(
-        &mut self,
-        rhs: &mut F,
-        t0: D,
-        t_final: D,
-    ) -> Result<Ctrl, OdeError> {
+    fn start(&mut self, rhs: &mut Rhs<'_, D>, t0: D, t_final: D) -> Result<Ctrl, OdeError> {
         let o = self.options;
         let span = t_final.re() - t0.re();
         let posneg = if span >= 0.0 { 1.0 } else { -1.0 };
@@ -256,9 +257,8 @@ impl<D: Scalar> Dop853<D> {
 
     /// Stages 2–12, the 8th-order solution in `y1` and Hairer's error estimate (real parts).
     #[inline(always)]
-    fn attempt<F, H>(&mut self, rhs: &mut F, t: D, h: H, h_re: f64) -> Result<f64, OdeError>
+    fn attempt<H>(&mut self, rhs: &mut Rhs<'_, D>, t: D, h: H, h_re: f64) -> Result<f64, OdeError>
     where
-        F: FnMut(D, &[D], &mut [D]),
         H: Copy + Mul<f64, Output = H>,
         D: Add<H, Output = D> + Mul<H, Output = D>,
     {
@@ -322,9 +322,8 @@ impl<D: Scalar> Dop853<D> {
     }
 
     /// Stages 14–16 and the dense-output coefficients of the accepted step (before the swap).
-    fn prepare_dense<F, H>(&mut self, rhs: &mut F, t: D, h: H, h_d: D)
+    fn prepare_dense<H>(&mut self, rhs: &mut Rhs<'_, D>, t: D, h: H, h_d: D)
     where
-        F: FnMut(D, &[D], &mut [D]),
         H: Copy + Mul<f64, Output = H>,
         D: Add<H, Output = D> + Mul<H, Output = D>,
     {
@@ -368,18 +367,14 @@ impl<D: Scalar> Dop853<D> {
 
     /// Step from `*t` to `t_end` (Hairer's main loop, `DP86CO`), calling `on_accept` after
     /// every accepted step.
-    fn segment<F, O>(
+    fn segment(
         &mut self,
-        rhs: &mut F,
+        rhs: &mut Rhs<'_, D>,
         c: &mut Ctrl,
         t: &mut D,
         end: SegmentEnd<D>,
-        on_accept: &mut O,
-    ) -> Result<(), OdeError>
-    where
-        F: FnMut(D, &[D], &mut [D]),
-        O: FnMut(&AcceptedStep<'_, D>),
-    {
+        on_accept: &mut OnAccept<'_, D>,
+    ) -> Result<(), OdeError> {
         let o = self.options;
         let (facc1, facc2) = (1.0 / o.fac1, 1.0 / o.fac2);
         let expo1 = 0.125 - o.beta * 0.2;
@@ -530,18 +525,14 @@ impl<D: Scalar> Dop853<D> {
         self.integrate_to_end(&mut rhs, t0, SegmentEnd::Dual(t1), y, &mut observer)
     }
 
-    fn integrate_to_end<F, O>(
+    fn integrate_to_end(
         &mut self,
-        rhs: &mut F,
+        rhs: &mut Rhs<'_, D>,
         t0: D,
         end: SegmentEnd<D>,
         y: &mut [D],
-        observer: &mut O,
-    ) -> Result<Stats, OdeError>
-    where
-        F: FnMut(D, &[D], &mut [D]),
-        O: FnMut(&AcceptedStep<'_, D>),
-    {
+        observer: &mut OnAccept<'_, D>,
+    ) -> Result<Stats, OdeError> {
         self.load(y)?;
         let t1 = end.time();
         if t1.re() == t0.re() {

@@ -17,7 +17,7 @@ use crate::ad::Scalar;
 /// evaluation of `rhs` made here is **not** counted by this function. Only real parts enter
 /// the heuristic; the returned step is a plain `f64`.
 #[allow(clippy::too_many_arguments)]
-pub fn initial_step<D: Scalar, F: FnMut(D, &[D], &mut [D])>(
+pub fn initial_step<D: Scalar, F: FnMut(D, &[D], &mut [D]) + ?Sized>(
     rhs: &mut F,
     t0: D,
     y0: &[D],
