@@ -16,6 +16,7 @@ pub mod paper;
 #[cfg(feature = "app")]
 pub mod plot;
 pub mod solve;
+pub mod sqp;
 #[cfg(feature = "app")]
 pub mod sweep;
 

@@ -4,7 +4,7 @@
 //! ([`Session`]), and the [`Solution`] and [`SolveReport`] built from what the algorithm
 //! returns ([`Outcome`]), with IPOPT's final summary.
 //!
-//! An algorithm is chosen by name with the `algorithm` option (`ipm` today), from the Rust API,
+//! An algorithm is chosen by name with the `algorithm` option (`ipm` or `sqp`), from the Rust API,
 //! `--option algorithm=...` or `stride_options="algorithm=..."`.
 //!
 //! ```
@@ -129,6 +129,7 @@ pub trait Algorithm: Sync {
 pub fn algorithm(kind: AlgorithmKind) -> &'static dyn Algorithm {
     match kind {
         AlgorithmKind::Ipm => &crate::ipm::Ipm,
+        AlgorithmKind::Sqp => &crate::sqp::Sqp,
     }
 }
 

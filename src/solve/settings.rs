@@ -110,7 +110,8 @@ macro_rules! settings {
 }
 
 settings! {
-    /// The algorithm: `ipm` (the interior-point method, the default); see [`AlgorithmKind`].
+    /// The algorithm: `ipm` (the interior-point method, the default) or `sqp`; see
+    /// [`AlgorithmKind`].
     algorithm: AlgorithmKind = AlgorithmKind::Ipm, [..];
     /// Desired convergence tolerance (scaled optimality error).
     tol: f64 = 1e-8, [0.0, f64::INFINITY];
@@ -364,6 +365,8 @@ choice! {
     AlgorithmKind {
         /// The filter line-search interior-point method ([`crate::ipm`]).
         Ipm = "ipm",
+        /// Sequential quadratic programming on clarabel QPs ([`crate::sqp`]).
+        Sqp = "sqp",
     }
 }
 

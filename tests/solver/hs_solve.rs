@@ -189,3 +189,13 @@ fn compare_with_default(option: &str, value: &str) -> usize {
     );
     solved
 }
+
+/// The SQP method (`algorithm=sqp`: exact Hessians made positive definite, clarabel QPs, an
+/// ℓ1 merit line search) on the same set, to the same f* tolerance. Without the elastic mode
+/// it stops on an inconsistent linearisation (hs015, hs061, hs063); the floor is what it
+/// solves today, 69 of 82 (issue 22 asks for 90 %).
+#[test]
+fn sequential_quadratic_programming_solves_the_hs_set() {
+    let solved = compare_with_default("algorithm", "sqp");
+    assert!(solved >= 69, "SQP solved only {solved} problems");
+}

@@ -1,0 +1,625 @@
+//! The quadratic subproblem of an SQP step, solved by clarabel:
+//!
+//! minimise ½ dᵀB d + gᵀd  subject to  c_L ≤ c + J d ≤ c_U  and  x_L ≤ x + d ≤ x_U,
+//!
+//! with B positive semidefinite (the caller convexifies it). Clarabel's form is
+//! min ½ dᵀP d + qᵀd subject to A d + s = b, s ∈ K: an equality row goes to the zero cone,
+//! each finite side of a range or a bound to the non-negative cone, as a row of A (upper
+//! side) or its negative (lower side). The multipliers come back in IPOPT's convention,
+//! g + B d + Jᵀλ − z_L + z_U = 0 with z_L, z_U ≥ 0.
+//!
+//! Clarabel has no warm start: it is an interior-point method and every QP starts cold.
+//! What is reused is the set-up: the structure of P and A is fixed by the NLP's patterns and
+//! bounds, so one clarabel solver is built on the first QP and takes every later one through
+//! its data-update calls, which keep its symbolic factorisation. All clarabel calls of the
+//! crate live in this file.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+
+use crate::nlp::Bounds;
+
+/// The structure of the QPs of one NLP: its Hessian and Jacobian patterns and its bounds.
+pub struct QpShape<'a> {
+    /// Number of variables n.
+    pub n: usize,
+    /// Rows and columns of the Hessian's lower triangle (row ≥ column).
+    pub hessian: (&'a [usize], &'a [usize]),
+    /// Rows and columns of the constraint Jacobian's entries.
+    pub jacobian: (&'a [usize], &'a [usize]),
+    /// Bounds c_L, c_U of the constraints.
+    pub constraint_bounds: &'a Bounds,
+    /// Bounds x_L, x_U of the variables.
+    pub variable_bounds: &'a Bounds,
+}
+
+/// The values of one QP, at the point x.
+pub struct QpData<'a> {
+    /// The Hessian on the shape's pattern.
+    pub hessian: &'a [f64],
+    /// Values added to its diagonal (length n): B = hessian + diag(diagonal) must be
+    /// positive semidefinite.
+    pub diagonal: &'a [f64],
+    /// The gradient g.
+    pub gradient: &'a [f64],
+    /// The Jacobian J on the shape's pattern.
+    pub jacobian: &'a [f64],
+    /// The constraint values c(x).
+    pub constraints: &'a [f64],
+    /// The point x.
+    pub x: &'a [f64],
+}
+
+/// A solved QP: the step and its multipliers (IPOPT's signs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct QpSolution {
+    /// The step d.
+    pub step: Vec<f64>,
+    /// Multipliers λ of the linearised constraints.
+    pub lambda: Vec<f64>,
+    /// Multipliers of the lower bounds (≥ 0).
+    pub z_lower: Vec<f64>,
+    /// Multipliers of the upper bounds (≥ 0).
+    pub z_upper: Vec<f64>,
+    /// The QP's objective ½ dᵀB d + gᵀd.
+    pub objective: f64,
+    /// Clarabel's iterations.
+    pub iterations: u32,
+}
+
+/// Why a QP has no solution to take.
+#[derive(Debug, Clone, PartialEq)]
+pub enum QpFailure {
+    /// The linearised constraints and bounds are inconsistent (clarabel found a certificate).
+    Infeasible,
+    /// The QP is unbounded below (B not positive definite on the feasible directions).
+    Unbounded,
+    /// Clarabel stopped without a solution: its status, in its words.
+    Stopped(String),
+    /// The data do not fit the shape (lengths), or clarabel refused them.
+    Data(String),
+}
+
+impl std::fmt::Display for QpFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Infeasible => write!(f, "the QP subproblem is infeasible"),
+            Self::Unbounded => write!(f, "the QP subproblem is unbounded"),
+            Self::Stopped(status) => write!(f, "the QP solver stopped: {status}"),
+            Self::Data(message) => write!(f, "the QP subproblem's data: {message}"),
+        }
+    }
+}
+
+/// Where each non-zero of a clarabel matrix gets its value: from entry `source` of a value
+/// slice times `sign` (entries at the same position add up), a constant, or entry j of the
+/// diagonal's additions.
+struct Scatter {
+    from_values: Vec<(usize, usize, f64)>,
+    constants: Vec<(usize, f64)>,
+    diagonal: Vec<(usize, usize)>,
+}
+
+impl Scatter {
+    fn apply(&self, values: &[f64], diagonal: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        for &(slot, value) in &self.constants {
+            out[slot] += value;
+        }
+        for &(slot, j) in &self.diagonal {
+            out[slot] += diagonal[j];
+        }
+        for &(slot, source, sign) in &self.from_values {
+            out[slot] += sign * values[source];
+        }
+    }
+}
+
+/// A non-zero of a matrix being built: position and where its value comes from.
+struct Entry {
+    row: usize,
+    col: usize,
+    value: Value,
+}
+
+enum Value {
+    Source(usize, f64),
+    Constant(f64),
+    Diagonal(usize),
+}
+
+/// The compressed-column matrix of `entries` (duplicates merged) and its scatter map.
+fn compress(m: usize, n: usize, mut entries: Vec<Entry>) -> (CscMatrix<f64>, Scatter) {
+    entries.sort_by_key(|e| (e.col, e.row));
+    let mut colptr = vec![0; n + 1];
+    let mut rowval = Vec::new();
+    let mut scatter = Scatter {
+        from_values: Vec::new(),
+        constants: Vec::new(),
+        diagonal: Vec::new(),
+    };
+    let mut last = None;
+    for e in &entries {
+        if last != Some((e.row, e.col)) {
+            rowval.push(e.row);
+            colptr[e.col + 1] += 1;
+            last = Some((e.row, e.col));
+        }
+        let slot = rowval.len() - 1;
+        match e.value {
+            Value::Source(source, sign) => scatter.from_values.push((slot, source, sign)),
+            Value::Constant(c) => scatter.constants.push((slot, c)),
+            Value::Diagonal(j) => scatter.diagonal.push((slot, j)),
+        }
+    }
+    for j in 0..n {
+        colptr[j + 1] += colptr[j];
+    }
+    let nzval = vec![0.0; rowval.len()];
+    (CscMatrix::new(m, n, colptr, rowval, nzval), scatter)
+}
+
+/// What a row of A stands for, to fill b and to read the multipliers back.
+#[derive(Debug, Clone, Copy)]
+enum Side {
+    /// Constraint i, equality: J_i d = c_L − c_i.
+    Equal(usize),
+    /// Constraint i, upper side: J_i d ≤ c_U − c_i.
+    Upper(usize),
+    /// Constraint i, lower side: −J_i d ≤ c_i − c_L.
+    Lower(usize),
+    /// Variable j, upper bound: d_j ≤ x_U − x_j.
+    VarUpper(usize),
+    /// Variable j, lower bound: −d_j ≤ x_j − x_L.
+    VarLower(usize),
+}
+
+/// The QPs of one NLP, built once and re-solved with new values.
+pub struct QpSubproblem {
+    n: usize,
+    m: usize,
+    hessian_nnz: usize,
+    jacobian_nnz: usize,
+    sides: Vec<Side>,
+    equalities: usize,
+    constraint_bounds: Bounds,
+    variable_bounds: Bounds,
+    p: CscMatrix<f64>,
+    p_scatter: Scatter,
+    a: CscMatrix<f64>,
+    a_scatter: Scatter,
+    solver: Option<DefaultSolver<f64>>,
+    settings: DefaultSettings<f64>,
+}
+
+impl QpSubproblem {
+    /// The QP structure of `shape`; `tolerance` is clarabel's gap and feasibility tolerance.
+    pub fn new(shape: &QpShape<'_>, tolerance: f64) -> Result<Self, QpFailure> {
+        let n = shape.n;
+        let m = shape.constraint_bounds.lower.len();
+        check_shape(shape, m)?;
+        let sides = sides(shape.constraint_bounds, shape.variable_bounds);
+        let equalities = sides.iter().filter(|s| matches!(s, Side::Equal(_))).count();
+        let (p, p_scatter) = hessian_matrix(shape);
+        let (a, a_scatter) = constraint_matrix(shape, &sides);
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .input_sparse_dropzeros(false)
+            .tol_gap_abs(tolerance)
+            .tol_gap_rel(tolerance)
+            .tol_feas(tolerance)
+            .max_iter(200)
+            .build()
+            .map_err(|e| QpFailure::Data(format!("clarabel settings: {e}")))?;
+        Ok(Self {
+            n,
+            m,
+            hessian_nnz: shape.hessian.0.len(),
+            jacobian_nnz: shape.jacobian.0.len(),
+            sides,
+            equalities,
+            constraint_bounds: shape.constraint_bounds.clone(),
+            variable_bounds: shape.variable_bounds.clone(),
+            p,
+            p_scatter,
+            a,
+            a_scatter,
+            solver: None,
+            settings,
+        })
+    }
+
+    /// Solves the QP of `data`.
+    pub fn solve(&mut self, data: &QpData<'_>) -> Result<QpSolution, QpFailure> {
+        self.check_data(data)?;
+        self.p_scatter
+            .apply(data.hessian, data.diagonal, &mut self.p.nzval);
+        self.a_scatter.apply(data.jacobian, &[], &mut self.a.nzval);
+        let b = self.right_hand_side(data);
+        let solver = match self.solver.as_mut() {
+            Some(solver) => {
+                solver
+                    .update_data(&self.p.nzval, &data.gradient.to_vec(), &self.a.nzval, &b)
+                    .map_err(|e| QpFailure::Data(format!("clarabel data update: {e}")))?;
+                solver
+            }
+            None => {
+                let cones = [
+                    SupportedConeT::ZeroConeT(self.equalities),
+                    SupportedConeT::NonnegativeConeT(self.sides.len() - self.equalities),
+                ];
+                let solver = DefaultSolver::new(
+                    &self.p,
+                    data.gradient,
+                    &self.a,
+                    &b,
+                    &cones,
+                    self.settings.clone(),
+                )
+                .map_err(|e| QpFailure::Data(format!("clarabel set-up: {e}")))?;
+                self.solver.insert(solver)
+            }
+        };
+        solver.solve();
+        let solution = &solver.solution;
+        let (step, z) = (solution.x.clone(), solution.z.clone());
+        let (objective, iterations) = (solution.obj_val, solution.iterations);
+        match solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                return Err(QpFailure::Infeasible);
+            }
+            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+                return Err(QpFailure::Unbounded);
+            }
+            status => return Err(QpFailure::Stopped(format!("{status:?}"))),
+        }
+        Ok(self.multipliers(step, &z, objective, iterations))
+    }
+
+    fn check_data(&self, data: &QpData<'_>) -> Result<(), QpFailure> {
+        let lengths = [
+            ("Hessian", data.hessian.len(), self.hessian_nnz),
+            ("diagonal", data.diagonal.len(), self.n),
+            ("Jacobian", data.jacobian.len(), self.jacobian_nnz),
+            ("gradient", data.gradient.len(), self.n),
+            ("point", data.x.len(), self.n),
+            ("constraint values", data.constraints.len(), self.m),
+        ];
+        for (what, got, want) in lengths {
+            if got != want {
+                return Err(QpFailure::Data(format!(
+                    "the {what} has {got} entries, the QP {want}"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn right_hand_side(&self, data: &QpData<'_>) -> Vec<f64> {
+        let (c, x) = (data.constraints, data.x);
+        let (cb, xb) = (&self.constraint_bounds, &self.variable_bounds);
+        self.sides
+            .iter()
+            .map(|&side| match side {
+                Side::Equal(i) => cb.lower[i] - c[i],
+                Side::Upper(i) => cb.upper[i] - c[i],
+                Side::Lower(i) => c[i] - cb.lower[i],
+                Side::VarUpper(j) => xb.upper[j] - x[j],
+                Side::VarLower(j) => x[j] - xb.lower[j],
+            })
+            .collect()
+    }
+
+    /// Clarabel's duals z (Px + q + Aᵀz = 0) as λ, z_L, z_U.
+    fn multipliers(
+        &self,
+        step: Vec<f64>,
+        z: &[f64],
+        objective: f64,
+        iterations: u32,
+    ) -> QpSolution {
+        let mut lambda = vec![0.0; self.m];
+        let mut z_lower = vec![0.0; self.n];
+        let mut z_upper = vec![0.0; self.n];
+        for (side, &zk) in self.sides.iter().zip(z) {
+            match *side {
+                Side::Equal(i) | Side::Upper(i) => lambda[i] += zk,
+                Side::Lower(i) => lambda[i] -= zk,
+                Side::VarUpper(j) => z_upper[j] += zk,
+                Side::VarLower(j) => z_lower[j] += zk,
+            }
+        }
+        QpSolution {
+            step,
+            lambda,
+            z_lower,
+            z_upper,
+            objective,
+            iterations,
+        }
+    }
+}
+
+fn check_shape(shape: &QpShape<'_>, m: usize) -> Result<(), QpFailure> {
+    let (cb, xb) = (shape.constraint_bounds, shape.variable_bounds);
+    if cb.upper.len() != m || xb.lower.len() != shape.n || xb.upper.len() != shape.n {
+        return Err(QpFailure::Data(format!(
+            "bounds of lengths {}/{} (constraints) and {}/{} (variables) for m = {m}, n = {}",
+            cb.lower.len(),
+            cb.upper.len(),
+            xb.lower.len(),
+            xb.upper.len(),
+            shape.n
+        )));
+    }
+    let (hr, hc) = shape.hessian;
+    let (jr, jc) = shape.jacobian;
+    let hessian_ok =
+        hr.len() == hc.len() && hr.iter().zip(hc).all(|(&r, &c)| c <= r && r < shape.n);
+    let jacobian_ok =
+        jr.len() == jc.len() && jr.iter().zip(jc).all(|(&r, &c)| r < m && c < shape.n);
+    if !hessian_ok || !jacobian_ok {
+        return Err(QpFailure::Data(
+            "a Hessian entry outside the lower triangle or a Jacobian entry outside m × n".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The rows of A: the equalities first (the zero cone), then every finite inequality side
+/// and bound (the non-negative cone).
+fn sides(constraints: &Bounds, variables: &Bounds) -> Vec<Side> {
+    let mut equal = Vec::new();
+    let mut rest = Vec::new();
+    for (i, (&lo, &up)) in constraints.lower.iter().zip(&constraints.upper).enumerate() {
+        if lo == up {
+            equal.push(Side::Equal(i));
+            continue;
+        }
+        if up.is_finite() {
+            rest.push(Side::Upper(i));
+        }
+        if lo.is_finite() {
+            rest.push(Side::Lower(i));
+        }
+    }
+    for (j, (&lo, &up)) in variables.lower.iter().zip(&variables.upper).enumerate() {
+        if up.is_finite() {
+            rest.push(Side::VarUpper(j));
+        }
+        if lo.is_finite() {
+            rest.push(Side::VarLower(j));
+        }
+    }
+    equal.extend(rest);
+    equal
+}
+
+/// P: the upper triangle of B (the transpose of its lower-triangle pattern), with the whole
+/// diagonal present so a convexifying diagonal keeps the structure.
+fn hessian_matrix(shape: &QpShape<'_>) -> (CscMatrix<f64>, Scatter) {
+    let (rows, cols) = shape.hessian;
+    let mut entries: Vec<Entry> = rows
+        .iter()
+        .zip(cols)
+        .enumerate()
+        .map(|(k, (&r, &c))| Entry {
+            row: c,
+            col: r,
+            value: Value::Source(k, 1.0),
+        })
+        .collect();
+    entries.extend((0..shape.n).map(|j| Entry {
+        row: j,
+        col: j,
+        value: Value::Diagonal(j),
+    }));
+    compress(shape.n, shape.n, entries)
+}
+
+/// A: the Jacobian's rows on every side they appear (negated on lower sides), and ±1 for the
+/// bounds.
+fn constraint_matrix(shape: &QpShape<'_>, sides: &[Side]) -> (CscMatrix<f64>, Scatter) {
+    let m = shape.constraint_bounds.lower.len();
+    let mut rows_of: Vec<Vec<(usize, f64)>> = vec![Vec::new(); m];
+    let mut entries = Vec::new();
+    for (row, side) in sides.iter().enumerate() {
+        match *side {
+            Side::Equal(i) | Side::Upper(i) => rows_of[i].push((row, 1.0)),
+            Side::Lower(i) => rows_of[i].push((row, -1.0)),
+            Side::VarUpper(j) => entries.push(Entry {
+                row,
+                col: j,
+                value: Value::Constant(1.0),
+            }),
+            Side::VarLower(j) => entries.push(Entry {
+                row,
+                col: j,
+                value: Value::Constant(-1.0),
+            }),
+        }
+    }
+    let (jr, jc) = shape.jacobian;
+    for (k, (&i, &j)) in jr.iter().zip(jc).enumerate() {
+        for &(row, sign) in &rows_of[i] {
+            entries.push(Entry {
+                row,
+                col: j,
+                value: Value::Source(k, sign),
+            });
+        }
+    }
+    compress(sides.len(), shape.n, entries)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A QP with the identity as Hessian on n variables.
+    fn identity(n: usize) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+        ((0..n).collect(), (0..n).collect(), vec![1.0; n])
+    }
+
+    fn solve(
+        shape: &QpShape<'_>,
+        hessian: &[f64],
+        gradient: &[f64],
+        jacobian: &[f64],
+        constraints: &[f64],
+        x: &[f64],
+    ) -> Result<QpSolution, QpFailure> {
+        let mut qp = QpSubproblem::new(shape, 1e-10)?;
+        qp.solve(&QpData {
+            hessian,
+            diagonal: &vec![0.0; shape.n],
+            gradient,
+            jacobian,
+            constraints,
+            x,
+        })
+    }
+
+    #[test]
+    fn an_equality_qp_gives_the_closed_form_step_and_multiplier() {
+        // min ½‖d‖² s.t. d₀ + d₁ = 1: d = (½, ½), and d + λ(1, 1) = 0 gives λ = −½.
+        let (hr, hc, h) = identity(2);
+        let c_bounds = Bounds::equal(1, 1.0);
+        let x_bounds = Bounds::free(2);
+        let shape = QpShape {
+            n: 2,
+            hessian: (&hr, &hc),
+            jacobian: (&[0, 0], &[0, 1]),
+            constraint_bounds: &c_bounds,
+            variable_bounds: &x_bounds,
+        };
+        let s = solve(&shape, &h, &[0.0, 0.0], &[1.0, 1.0], &[0.0], &[0.0, 0.0]).unwrap();
+        for (got, want) in s.step.iter().zip([0.5, 0.5]) {
+            assert!((got - want).abs() < 1e-8, "{:?}", s.step);
+        }
+        assert!((s.lambda[0] + 0.5).abs() < 1e-8, "{:?}", s.lambda);
+        assert!((s.objective - 0.25).abs() < 1e-8);
+    }
+
+    #[test]
+    fn active_bounds_and_ranges_have_multipliers_of_ipopts_signs() {
+        // min ½d₀² − 2d₀ + ½d₁² + 3d₁ at x = (0, 0), x₀ ≤ 1, and 0 ≤ x₁ + c with c = 0.5:
+        // d₀ = 1 with z_U = 1 (−2 + 1 + z_U = 0); d₁ = −0.5 on the constraint's lower side,
+        // −0.5 + 3 + λ = 0 gives λ = −2.5 (a lower side pushes with λ < 0).
+        let (hr, hc, h) = identity(2);
+        let c_bounds = Bounds {
+            lower: vec![0.0],
+            upper: vec![10.0],
+        };
+        let x_bounds = Bounds {
+            lower: vec![f64::NEG_INFINITY, f64::NEG_INFINITY],
+            upper: vec![1.0, f64::INFINITY],
+        };
+        let shape = QpShape {
+            n: 2,
+            hessian: (&hr, &hc),
+            jacobian: (&[0], &[1]),
+            constraint_bounds: &c_bounds,
+            variable_bounds: &x_bounds,
+        };
+        let s = solve(&shape, &h, &[-2.0, 3.0], &[1.0], &[0.5], &[0.0, 0.0]).unwrap();
+        assert!(
+            (s.step[0] - 1.0).abs() < 1e-7 && (s.step[1] + 0.5).abs() < 1e-7,
+            "{:?}",
+            s.step
+        );
+        assert!((s.z_upper[0] - 1.0).abs() < 1e-6, "{:?}", s.z_upper);
+        assert!((s.lambda[0] + 2.5).abs() < 1e-6, "{:?}", s.lambda);
+        assert!(s.z_lower.iter().all(|z| z.abs() < 1e-6));
+    }
+
+    #[test]
+    fn inconsistent_linearisations_and_unbounded_qps_are_failures_not_steps() {
+        // d₀ = 5 against 0 ≤ x₀ + d₀ ≤ 1 at x₀ = 0.
+        let (hr, hc, h) = identity(1);
+        let c_bounds = Bounds::equal(1, 5.0);
+        let x_bounds = Bounds::uniform(1, 0.0, 1.0);
+        let shape = QpShape {
+            n: 1,
+            hessian: (&hr, &hc),
+            jacobian: (&[0], &[0]),
+            constraint_bounds: &c_bounds,
+            variable_bounds: &x_bounds,
+        };
+        let r = solve(&shape, &h, &[0.0], &[1.0], &[0.0], &[0.0]);
+        assert_eq!(r, Err(QpFailure::Infeasible));
+        // B = 0, g = −1, no constraints or bounds: unbounded below.
+        let none = Bounds::free(0);
+        let free = Bounds::free(1);
+        let shape = QpShape {
+            n: 1,
+            hessian: (&[0], &[0]),
+            jacobian: (&[], &[]),
+            constraint_bounds: &none,
+            variable_bounds: &free,
+        };
+        let r = solve(&shape, &[0.0], &[-1.0], &[], &[], &[0.0]);
+        assert_eq!(r, Err(QpFailure::Unbounded));
+    }
+
+    #[test]
+    fn a_reused_solver_gives_what_a_new_one_gives() {
+        let (hr, hc, _) = identity(2);
+        let c_bounds = Bounds {
+            lower: vec![f64::NEG_INFINITY],
+            upper: vec![1.0],
+        };
+        let x_bounds = Bounds::uniform(2, -1.0, 2.0);
+        let shape = QpShape {
+            n: 2,
+            hessian: (&hr, &hc),
+            jacobian: (&[0, 0], &[0, 1]),
+            constraint_bounds: &c_bounds,
+            variable_bounds: &x_bounds,
+        };
+        let first = ([2.0, 1.0], [-3.0, -1.0], [1.0, 2.0], [0.2], [0.1, -0.3]);
+        let second = ([1.0, 4.0], [-1.0, -5.0], [2.0, -1.0], [0.7], [0.5, 0.4]);
+        let mut qp = QpSubproblem::new(&shape, 1e-10).unwrap();
+        for (h, g, j, c, x) in [&first, &second] {
+            let reused = qp
+                .solve(&QpData {
+                    hessian: h,
+                    diagonal: &[0.0, 0.0],
+                    gradient: g,
+                    jacobian: j,
+                    constraints: c,
+                    x,
+                })
+                .unwrap();
+            let fresh = solve(&shape, h, g, j, c, x).unwrap();
+            for (a, b) in reused.step.iter().zip(&fresh.step) {
+                assert!(
+                    (a - b).abs() < 1e-8,
+                    "{:?} vs {:?}",
+                    reused.step,
+                    fresh.step
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn data_of_the_wrong_length_is_an_error() {
+        let (hr, hc, h) = identity(1);
+        let none = Bounds::free(0);
+        let free = Bounds::free(1);
+        let shape = QpShape {
+            n: 1,
+            hessian: (&hr, &hc),
+            jacobian: (&[], &[]),
+            constraint_bounds: &none,
+            variable_bounds: &free,
+        };
+        let r = solve(&shape, &h, &[1.0, 2.0], &[], &[], &[0.0]);
+        assert!(matches!(r, Err(QpFailure::Data(m)) if m.contains("gradient")));
+    }
+}
