@@ -171,8 +171,10 @@ fn bad_settings_are_rejected_with_the_option_named() {
     let e = s.set("algorithm", "snopt").unwrap_err().to_string();
     assert_eq!(
         e,
-        "invalid value 'snopt' for option 'algorithm': must be one of: ipm"
+        "invalid value 'snopt' for option 'algorithm': must be one of: ipm, sqp"
     );
+    s.set("algorithm", "sqp").unwrap();
+    assert_eq!(stride::solve::algorithm(s.algorithm).name(), "sqp");
     s.set("algorithm", "ipm").unwrap();
     assert_eq!(stride::solve::algorithm(s.algorithm).name(), "ipm");
     let dir = std::env::temp_dir().join(format!("stride-opt-{}", std::process::id()));

@@ -170,14 +170,14 @@ impl<P: Ocp> VectorFn for ElementFn<'_, P> {
 
 impl CondensedNlp {
     /// The condensed NLP of a single-shooting `model`; other transcriptions have element
-    /// structure and go through [`ModelNlp`](crate::nlp::ModelNlp).
+    /// structure and go through [`OcpNlp`](super::OcpNlp).
     pub fn new(model: OcpModel) -> Result<Self, OcpError> {
         let name = model.problem().name();
         if model.layout().node_states {
             return Err(OcpError::Transcription(
                 name,
                 format!(
-                    "CondensedNlp takes single shooting, not {}; use ModelNlp::exact",
+                    "CondensedNlp takes single shooting, not {}; use OcpNlp::new",
                     model.transcription()
                 ),
             ));

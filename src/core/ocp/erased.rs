@@ -295,3 +295,43 @@ impl Ocp for ErasedOcp {
         self.data.parameter_names.clone()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::DualSVec64;
+
+    /// ẋ = p·x with a declared bound of four element variables.
+    struct Growth {
+        rate: f64,
+    }
+
+    impl Ocp for Growth {
+        const MAX_ELEMENT_VARS: usize = 4;
+        fn num_states(&self) -> usize {
+            1
+        }
+        fn horizon(&self) -> Horizon {
+            Horizon::Fixed(1.0)
+        }
+        fn dynamics<D: Scalar>(&self, _t: D, x: &[D], _u: &[D], _p: &[D], dx: &mut [D]) {
+            dx[0] = x[0] * self.rate;
+        }
+    }
+
+    #[test]
+    fn an_erased_problem_evaluates_as_the_original_and_gives_it_back() {
+        let erased = ErasedOcp::new(Growth { rate: 3.0 });
+        let x = [DualSVec64::<2>::from_re(2.0).derivative(0)];
+        let mut dx = [DualSVec64::<2>::from_re(0.0)];
+        Ocp::dynamics(&erased, DualSVec64::from_re(0.0), &x, &[], &[], &mut dx);
+        assert_eq!(dx[0].re, 6.0);
+        assert_eq!(dx[0].eps.unwrap_generic(nalgebra::U2, nalgebra::U1)[0], 3.0);
+        assert_eq!(erased.downcast_ref::<Growth>().map(|g| g.rate), Some(3.0));
+        assert!(erased.downcast_ref::<f64>().is_none());
+        // Erasing again keeps the table and the declared bound, not usize::MAX.
+        let again = ErasedOcp::new(erased.clone());
+        assert_eq!(again.max_element_vars(), 4);
+        assert!(again.downcast_ref::<Growth>().is_some());
+    }
+}
