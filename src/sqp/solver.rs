@@ -49,16 +49,42 @@ struct Duals {
     z_upper: Vec<f64>,
 }
 
-fn evaluate(nlp: &dyn Nlp, x: Vec<f64>) -> EvalResult<Point> {
-    let info = nlp.info();
-    let f = nlp.objective(&x)?;
-    let mut grad = vec![0.0; info.n()];
+/// f(x), with c(x) into `c`.
+fn values(nlp: &dyn Nlp, x: &[f64], c: &mut [f64]) -> EvalResult<f64> {
+    let f = nlp.objective(x)?;
+    nlp.constraints(x, c)?;
+    Ok(f)
+}
+
+/// The point x with its values f, c (from [`values`]) and its derivatives.
+fn with_derivatives(nlp: &dyn Nlp, x: Vec<f64>, f: f64, c: Vec<f64>) -> EvalResult<Point> {
+    let mut grad = vec![0.0; x.len()];
     nlp.gradient(&x, &mut grad)?;
-    let mut c = vec![0.0; info.m()];
-    nlp.constraints(&x, &mut c)?;
     let mut jac = vec![0.0; nlp.jacobian_pattern().nnz()];
     nlp.jacobian(&x, &mut jac)?;
     Ok(Point { x, f, grad, c, jac })
+}
+
+fn evaluate(nlp: &dyn Nlp, x: Vec<f64>) -> EvalResult<Point> {
+    let mut c = vec![0.0; nlp.info().m()];
+    let f = values(nlp, &x, &mut c)?;
+    with_derivatives(nlp, x, f, c)
+}
+
+/// J d, J on the NLP's Jacobian pattern.
+fn jacobian_times(nlp: &dyn Nlp, jac: &[f64], d: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; nlp.info().m()];
+    for ((r, c), v) in nlp.jacobian_pattern().entries().zip(jac) {
+        out[r] += v * d[c];
+    }
+    out
+}
+
+/// out += Jᵀ y.
+fn add_jacobian_transpose_times(nlp: &dyn Nlp, jac: &[f64], y: &[f64], out: &mut [f64]) {
+    for ((r, c), v) in nlp.jacobian_pattern().entries().zip(jac) {
+        out[c] += v * y[r];
+    }
 }
 
 /// ‖v(c)‖₁ and ‖v(c)‖∞, v the violation of c_L ≤ c ≤ c_U.
@@ -79,10 +105,7 @@ fn errors(nlp: &dyn Nlp, p: &Point, d: &Duals, s: &Settings) -> Errors {
     let info = nlp.info();
     let (xl, xu) = (&info.variable_bounds.lower, &info.variable_bounds.upper);
     let mut dual = p.grad.clone();
-    let pattern = nlp.jacobian_pattern();
-    for ((&r, &c), &v) in pattern.rows().iter().zip(pattern.cols()).zip(&p.jac) {
-        dual[c] += v * d.lambda[r];
-    }
+    add_jacobian_transpose_times(nlp, &p.jac, &d.lambda, &mut dual);
     for (j, r) in dual.iter_mut().enumerate() {
         *r += d.z_upper[j] - d.z_lower[j];
     }
@@ -234,11 +257,7 @@ fn recover_multipliers(
         return;
     }
     let xb = &nlp.info().variable_bounds;
-    let pattern = nlp.jacobian_pattern();
-    let mut jd = vec![0.0; solution.lambda.len()];
-    for ((&r, &c), &v) in pattern.rows().iter().zip(pattern.cols()).zip(jac) {
-        jd[r] += v * solution.step[c];
-    }
+    let jd = jacobian_times(nlp, jac, &solution.step);
     for ((l, jd), &a) in solution.lambda.iter_mut().zip(&jd).zip(&active.rows) {
         if a {
             *l += rho * jd;
@@ -299,7 +318,15 @@ struct Step {
 }
 
 /// Backtracks along `d` from `p` on φ_ν; `None` when the step falls below [`MIN_STEP`].
-fn line_search(nlp: &dyn Nlp, p: &Point, d: &[f64], penalty: f64) -> Option<(Vec<f64>, Step)> {
+/// A point the line search accepted: x, f(x), c(x) and the step that led there.
+struct Accepted {
+    x: Vec<f64>,
+    f: f64,
+    c: Vec<f64>,
+    step: Step,
+}
+
+fn line_search(nlp: &dyn Nlp, p: &Point, d: &[f64], penalty: f64) -> Option<Accepted> {
     let bounds = &nlp.info().constraint_bounds;
     let (v1, _) = violation(&p.c, bounds);
     let merit = p.f + penalty * v1;
@@ -309,23 +336,18 @@ fn line_search(nlp: &dyn Nlp, p: &Point, d: &[f64], penalty: f64) -> Option<(Vec
     let mut trials = 0;
     while alpha >= MIN_STEP {
         let x: Vec<f64> = p.x.iter().zip(d).map(|(x, d)| x + alpha * d).collect();
-        let trial = nlp
-            .objective(&x)
-            .and_then(|f| nlp.constraints(&x, &mut c).map(|()| f));
-        if let Ok(f) = trial {
+        if let Ok(f) = values(nlp, &x, &mut c) {
             let (v1, _) = violation(&c, bounds);
             if (f + penalty * v1).is_finite()
                 && f + penalty * v1 <= merit + ARMIJO * alpha * slope.min(0.0)
             {
                 let norm = alpha * max_abs(d);
-                return Some((
-                    x,
-                    Step {
-                        alpha,
-                        trials,
-                        norm,
-                    },
-                ));
+                let step = Step {
+                    alpha,
+                    trials,
+                    norm,
+                };
+                return Some(Accepted { x, f, c, step });
             }
         }
         alpha *= 0.5;
@@ -400,8 +422,10 @@ pub(super) fn run(
     let mut active = ActiveSet::initial(&point, &info.constraint_bounds, &info.variable_bounds);
     let (mut step, mut delta, mut qp_iterations) = (None::<Step>, 0.0, 0u32);
     let mut iteration = 0;
+    let mut last_errors;
     let status = loop {
         let e = errors(nlp, &point, &duals, s);
+        last_errors = e;
         let record = IterationRecord {
             phase: PhaseKind::Regular,
             iter: iteration,
@@ -484,10 +508,14 @@ pub(super) fn run(
         if penalty < largest {
             penalty = PENALTY_MARGIN * largest;
         }
-        let Some((x, accepted)) = line_search(nlp, &point, &solution.step, penalty) else {
+        let Some(accepted) = line_search(nlp, &point, &solution.step, penalty) else {
             break Status::TinyStep;
         };
-        let a = accepted.alpha;
+        let a = accepted.step.alpha;
+        point = match with_derivatives(nlp, accepted.x, accepted.f, accepted.c) {
+            Ok(point) => point,
+            Err(_) => break Status::EvaluationError,
+        };
         let blend = |old: &mut [f64], new: &[f64]| {
             for (o, n) in old.iter_mut().zip(new) {
                 *o += a * (n - *o);
@@ -496,14 +524,11 @@ pub(super) fn run(
         blend(&mut duals.lambda, &solution.lambda);
         blend(&mut duals.z_lower, &solution.z_lower);
         blend(&mut duals.z_upper, &solution.z_upper);
-        point = match evaluate(nlp, x) {
-            Ok(point) => point,
-            Err(_) => break Status::EvaluationError,
-        };
-        step = Some(accepted);
+        step = Some(accepted.step);
         iteration += 1;
     };
-    let errors = errors(nlp, &point, &duals, s);
+    // Every exit leaves `point` and `duals` as they were when `last_errors` was measured.
+    let errors = last_errors;
     Ok(Outcome {
         solution: Solution {
             status,
