@@ -1,4 +1,8 @@
-//! The filter of (θ, φ) pairs (Wächter & Biegler 2006, Sec. 2.3).
+//! The filter of (θ, φ) pairs and the acceptance rule of the filter line search (Wächter &
+//! Biegler 2006, Sec. 2.3, eqs. (18)–(23)), on numbers only: the interior-point method applies
+//! it to the barrier problem (φ = φ_μ), the SQP method to the NLP itself (φ = f).
+
+use crate::solve::Settings;
 
 /// A set of forbidden corners: a trial point is acceptable if it improves θ or φ against
 /// every entry.
@@ -22,5 +26,83 @@ impl Filter {
     pub fn add(&mut self, theta: f64, phi: f64) {
         self.entries.retain(|&(t, p)| t < theta || p < phi);
         self.entries.push((theta, phi));
+    }
+}
+
+/// The current point's filter quantities: its infeasibility θ, its objective φ and the
+/// directional derivative ∇φᵀd of the search direction.
+pub(crate) struct Reference {
+    pub theta: f64,
+    pub phi: f64,
+    pub slope: f64,
+}
+
+/// The filter with the infeasibility bounds θ_max and θ_min of its acceptance rule.
+#[derive(Debug, Clone)]
+pub(crate) struct FilterRule {
+    pub filter: Filter,
+    theta_max: f64,
+    theta_min: f64,
+}
+
+impl FilterRule {
+    /// An empty filter with θ_max, θ_min from the infeasibility θ₀ of the start point.
+    pub fn new(theta0: f64, s: &Settings) -> Self {
+        Self {
+            filter: Filter::default(),
+            theta_max: s.theta_max_fact * theta0.max(1.0),
+            theta_min: s.theta_min_fact * theta0.max(1.0),
+        }
+    }
+
+    /// α_min of eq. (23): below it the line search gives up.
+    pub fn alpha_min(&self, r: &Reference, s: &Settings) -> f64 {
+        let bound = if r.slope < 0.0 {
+            let base = s.gamma_theta.min(-s.gamma_phi * r.theta / r.slope);
+            if r.theta <= self.theta_min {
+                base.min(s.delta * r.theta.powf(s.s_theta) / (-r.slope).powf(s.s_phi))
+            } else {
+                base
+            }
+        } else {
+            s.gamma_theta
+        };
+        s.alpha_min_frac * bound
+    }
+
+    /// Is a trial with (θ, φ) at step α acceptable (eqs. (18)–(21))? Returns whether it is
+    /// an f-type step.
+    pub fn acceptable(
+        &self,
+        r: &Reference,
+        theta: f64,
+        phi: f64,
+        alpha: f64,
+        s: &Settings,
+    ) -> Option<bool> {
+        if theta.is_nan() || theta > self.theta_max || !phi.is_finite() {
+            return None;
+        }
+        if !self.filter.accepts(theta, phi) {
+            return None;
+        }
+        let switching =
+            r.slope < 0.0 && alpha * (-r.slope).powf(s.s_phi) > s.delta * r.theta.powf(s.s_theta);
+        if r.theta <= self.theta_min && switching {
+            return (phi <= r.phi + s.eta_phi * alpha * r.slope).then_some(true);
+        }
+        let decrease =
+            theta <= (1.0 - s.gamma_theta) * r.theta || phi <= r.phi - s.gamma_phi * r.theta;
+        decrease.then_some(false)
+    }
+
+    /// Adds the corner of an h-type step to the filter (eq. (22)).
+    pub fn augment(&mut self, r: &Reference, f_type: bool, s: &Settings) {
+        if !f_type {
+            self.filter.add(
+                (1.0 - s.gamma_theta) * r.theta,
+                r.phi - s.gamma_phi * r.theta,
+            );
+        }
     }
 }

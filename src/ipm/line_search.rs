@@ -3,7 +3,7 @@
 //! θ_max, θ_min; it finds the step and the trial point, and the solver takes the step.
 
 use super::barrier::Barrier;
-use super::filter::Filter;
+use super::filter::{FilterRule, Reference};
 use super::iterate::{Evaluated, Iterate, theta};
 use super::kkt::Kkt;
 use super::problem::Problem;
@@ -51,14 +51,6 @@ pub(crate) enum Search {
     },
 }
 
-/// The current point's filter quantities.
-struct Reference {
-    theta: f64,
-    phi: f64,
-    /// ∇φ_μᵀ Δw.
-    slope: f64,
-}
-
 /// What a search reads: the problem, the settings, μ and τ, the iterate and its values.
 pub(crate) struct At<'x, 'a> {
     pub p: &'x Problem<'a>,
@@ -102,56 +94,18 @@ impl At<'_, '_> {
     }
 }
 
-/// The filter and the infeasibility bounds of the line search.
+/// The backtracking filter line search: the acceptance rule and its filter.
 #[derive(Debug, Clone)]
 pub(crate) struct LineSearch {
-    pub filter: Filter,
-    theta_max: f64,
-    theta_min: f64,
+    pub rule: FilterRule,
 }
 
 impl LineSearch {
     /// An empty filter with θ_max, θ_min from the infeasibility θ₀ of the start point.
     pub fn new(theta0: f64, s: &Settings) -> Self {
         Self {
-            filter: Filter::default(),
-            theta_max: s.theta_max_fact * theta0.max(1.0),
-            theta_min: s.theta_min_fact * theta0.max(1.0),
+            rule: FilterRule::new(theta0, s),
         }
-    }
-
-    /// α_min of eq. (23): below it the line search gives up and asks for restoration.
-    fn alpha_min(&self, r: &Reference, s: &Settings) -> f64 {
-        let bound = if r.slope < 0.0 {
-            let base = s.gamma_theta.min(-s.gamma_phi * r.theta / r.slope);
-            if r.theta <= self.theta_min {
-                base.min(s.delta * r.theta.powf(s.s_theta) / (-r.slope).powf(s.s_phi))
-            } else {
-                base
-            }
-        } else {
-            s.gamma_theta
-        };
-        s.alpha_min_frac * bound
-    }
-
-    /// Is the trial acceptable (eqs. (18)–(21))? Returns whether it is an f-type step.
-    fn acceptable(&self, r: &Reference, t: &Trial, alpha: f64, s: &Settings) -> Option<bool> {
-        if t.theta.is_nan()
-            || t.theta > self.theta_max
-            || !t.phi.is_finite()
-            || !self.filter.accepts(t.theta, t.phi)
-        {
-            return None;
-        }
-        let switching =
-            r.slope < 0.0 && alpha * (-r.slope).powf(s.s_phi) > s.delta * r.theta.powf(s.s_theta);
-        if r.theta <= self.theta_min && switching {
-            return (t.phi <= r.phi + s.eta_phi * alpha * r.slope).then_some(true);
-        }
-        let decrease =
-            t.theta <= (1.0 - s.gamma_theta) * r.theta || t.phi <= r.phi - s.gamma_phi * r.theta;
-        decrease.then_some(false)
     }
 
     /// Backtracks from the fraction-to-the-boundary step along `d`, trying second-order
@@ -183,7 +137,7 @@ impl LineSearch {
         let mut alpha = alpha_max;
         let mut backtracks = 0;
         loop {
-            if alpha < self.alpha_min(&r, s) {
+            if alpha < self.rule.alpha_min(&r, s) {
                 return Search::NeedsRestoration { tiny };
             }
             let Some(trial) = at.trial(at.step(&d.dw, alpha)) else {
@@ -191,8 +145,8 @@ impl LineSearch {
                 backtracks += 1;
                 continue;
             };
-            if let Some(f_type) = self.acceptable(&r, &trial, alpha, s) {
-                self.augment(&r, f_type, s);
+            if let Some(f_type) = self.rule.acceptable(&r, trial.theta, trial.phi, alpha, s) {
+                self.rule.augment(&r, f_type, s);
                 return Search::Accepted(Accepted {
                     trial,
                     correction: None,
@@ -244,8 +198,8 @@ impl LineSearch {
             let dy = rhs.split_off(nw);
             let alpha_soc = p.max_primal_step(&at.it.w, &rhs, at.barrier.tau);
             let trial = at.trial(at.step(&rhs, alpha_soc))?;
-            if let Some(f_type) = self.acceptable(r, &trial, alpha, s) {
-                self.augment(r, f_type, s);
+            if let Some(f_type) = self.rule.acceptable(r, trial.theta, trial.phi, alpha, s) {
+                self.rule.augment(r, f_type, s);
                 return Some(Accepted {
                     trial,
                     correction: Some((rhs, dy)),
@@ -264,15 +218,5 @@ impl LineSearch {
             }
         }
         None
-    }
-
-    /// Adds the corner of an h-type step to the filter (eq. (22)).
-    fn augment(&mut self, r: &Reference, f_type: bool, s: &Settings) {
-        if !f_type {
-            self.filter.add(
-                (1.0 - s.gamma_theta) * r.theta,
-                r.phi - s.gamma_phi * r.theta,
-            );
-        }
     }
 }

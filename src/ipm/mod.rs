@@ -14,8 +14,8 @@
 //! ```
 
 mod barrier;
-mod convergence;
-mod filter;
+pub(crate) mod convergence;
+pub(crate) mod filter;
 mod init;
 mod iterate;
 mod kkt;

@@ -326,7 +326,7 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
             .barrier
             .update(e0.overall(), &barrier_error, &average, s);
         if update.changed {
-            self.search.filter.clear();
+            self.search.rule.filter.clear();
         }
         self.factor_kkt()?;
         if update.probe {
@@ -335,7 +335,7 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
                 None => s.mu_min,
             };
             self.barrier.set_probed(mu, s);
-            self.search.filter.clear();
+            self.search.rule.filter.clear();
         }
         Ok(())
     }
@@ -597,7 +597,14 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
         );
         let settings = restoration_settings(s, mu_r);
         let offset = self.iter_offset + self.progress.iter;
-        let exit = ExitTest::new(&resto, &self.search.filter, (theta_r, phi_r), mu, offset, s);
+        let exit = ExitTest::new(
+            &resto,
+            &self.search.rule.filter,
+            (theta_r, phi_r),
+            mu,
+            offset,
+            s,
+        );
         let kkt = self.restoration_kkt.take();
         let mut inner = match Solver::new(&resto, &settings, self.session, Some(&warm), kkt) {
             Ok(inner) => inner,
@@ -666,7 +673,7 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
         match status {
             Some(status) => Phase::Done(status),
             None => {
-                self.search.filter.add(theta_r, phi_r);
+                self.search.rule.filter.add(theta_r, phi_r);
                 Phase::Regular
             }
         }

@@ -41,7 +41,7 @@ pub use session::Session;
 pub(crate) use settings::with_origin;
 pub use settings::{
     AlgorithmKind, HessianApproximation, LinearSolver, MuStrategy, NlpScalingMethod, Settings,
-    SettingsError,
+    SettingsError, SqpGlobalization,
 };
 pub use status::Status;
 pub use warm_start::WarmStart;

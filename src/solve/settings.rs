@@ -255,7 +255,8 @@ settings! {
     warm_start_mult_bound_push: f64 = 1e-3, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Warm-start multipliers are clipped to ±this.
     warm_start_mult_init_max: f64 = 1e6, [f64::MIN_POSITIVE, f64::INFINITY];
-    /// Hessian: `exact` (the default) or `limited-memory`; see [`HessianApproximation`].
+    /// Hessian: `exact` (the default), `limited-memory` (interior-point method) or `bfgs`
+    /// (SQP); see [`HessianApproximation`].
     hessian_approximation: HessianApproximation = HessianApproximation::Exact, [..];
     /// L-BFGS: number of stored pairs.
     limited_memory_max_history: usize = 6, [0, 1000];
@@ -277,6 +278,9 @@ settings! {
     obj_scaling_factor: f64 = 1.0, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Linear solver: `faer` (sparse LDLᵀ, the default) or `dense` (dense LBLᵀ).
     linear_solver: LinearSolver = LinearSolver::Faer, [..];
+    /// stride's own: how the SQP method accepts steps, `filter` (the default) or `merit`;
+    /// see [`SqpGlobalization`].
+    sqp_globalization: SqpGlobalization = SqpGlobalization::Filter, [..];
 }
 
 /// A type an option can have: parsed from its text form.
@@ -371,6 +375,16 @@ choice! {
 }
 
 choice! {
+    /// The SQP method's step acceptance (`sqp_globalization`, stride's own option).
+    SqpGlobalization {
+        /// The filter of the interior-point method, on (‖v(c)‖₁, f).
+        Filter = "filter",
+        /// The ℓ1 exact merit function f + ν‖v(c)‖₁.
+        Merit = "merit",
+    }
+}
+
+choice! {
     /// The barrier-parameter update (`mu_strategy`).
     MuStrategy {
         /// Fiacco–McCormick: μ decreases once the barrier problem is solved to κ_ε μ.
@@ -387,6 +401,8 @@ choice! {
         Exact = "exact",
         /// L-BFGS; the model's Hessian is never evaluated.
         LimitedMemory = "limited-memory",
+        /// Dense damped BFGS (stride's own value, for `algorithm=sqp` and n ≤ 2000).
+        Bfgs = "bfgs",
     }
 }
 
@@ -469,6 +485,22 @@ impl Settings {
                     reason: format!("must not be smaller than {small} = {sv}"),
                 });
             }
+        }
+        let unsupported = match (self.algorithm, self.hessian_approximation) {
+            (AlgorithmKind::Ipm, HessianApproximation::Bfgs) => {
+                Some("algorithm=ipm takes exact or limited-memory")
+            }
+            (AlgorithmKind::Sqp, HessianApproximation::LimitedMemory) => {
+                Some("algorithm=sqp takes exact or bfgs (its QP solver needs B as a matrix)")
+            }
+            _ => None,
+        };
+        if let Some(reason) = unsupported {
+            return Err(invalid(
+                "hessian_approximation",
+                self.hessian_approximation.name(),
+                reason.to_string(),
+            ));
         }
         Ok(())
     }

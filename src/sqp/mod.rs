@@ -1,13 +1,19 @@
 //! Sequential quadratic programming, the paper's solver family (SNOPT's), beside the
 //! interior-point method: the `algorithm=sqp` option.
 //!
-//! A line search on the ℓ1 merit function ([`solver`]) over QP subproblems solved by
-//! clarabel ([`qp`]), with the exact Lagrangian Hessian made positive definite by the
-//! inertia machinery of `linsol` ([`convexify`]). Still to come: the filter, quasi-Newton
-//! Hessians, the elastic mode for inconsistent linearisations and the second-order
-//! correction.
+//! Each iteration ([`solver`]) solves a QP subproblem with clarabel ([`qp`]), or its
+//! elastic form when the linearisation is inconsistent ([`elastic`]), with the exact
+//! Lagrangian Hessian made positive definite by the inertia machinery of `linsol`
+//! ([`convexify`]) or a damped BFGS matrix ([`bfgs`]), and accepts the step by the
+//! interior-point method's filter or an ℓ1 merit function, with second-order corrections
+//! ([`line_search`]).
 
+mod bfgs;
 pub mod convexify;
+mod elastic;
+mod hessian;
+mod line_search;
+mod point;
 pub mod qp;
 mod solver;
 

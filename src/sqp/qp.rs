@@ -36,6 +36,7 @@ pub struct QpShape<'a> {
 }
 
 /// The values of one QP, at the point x.
+#[derive(Clone, Copy)]
 pub struct QpData<'a> {
     /// The Hessian on the shape's pattern.
     pub hessian: &'a [f64],

@@ -190,12 +190,26 @@ fn compare_with_default(option: &str, value: &str) -> usize {
     solved
 }
 
-/// The SQP method (`algorithm=sqp`: exact Hessians made positive definite, clarabel QPs, an
-/// ℓ1 merit line search) on the same set, to the same f* tolerance. Without the elastic mode
-/// it stops on an inconsistent linearisation (hs015, hs061, hs063); the floor is what it
-/// solves today, 69 of 82 (issue 22 asks for 90 %).
+/// The SQP method (`algorithm=sqp`: exact Hessians made positive definite, clarabel QPs,
+/// elastic QPs on inconsistent linearisations, the filter with second-order corrections) on
+/// the same set, to the same f* tolerance. Issue 22 asks for 90 % (74 of 82); it solves 76.
+/// Beyond the interior-point method's it reaches f* on hs044, hs057 and hs108; it misses hs064
+/// (the dual infeasibility stalls near 1e-5) and, like the interior-point method, hs002,
+/// hs013, hs016, hs020 and hs055.
 #[test]
 fn sequential_quadratic_programming_solves_the_hs_set() {
     let solved = compare_with_default("algorithm", "sqp");
-    assert!(solved >= 69, "SQP solved only {solved} problems");
+    assert!(solved >= 76, "SQP solved only {solved} problems");
+}
+
+/// The SQP method with the damped BFGS Hessian (`hessian_approximation=bfgs`): 78 of 82.
+#[test]
+fn sqp_with_damped_bfgs_solves_the_hs_set() {
+    let mut settings = Settings::default();
+    settings.set("algorithm", "sqp").unwrap();
+    settings.set("hessian_approximation", "bfgs").unwrap();
+    let outcomes = Runner::run(settings);
+    print_table(&outcomes);
+    let solved = outcomes.iter().filter(|o| o.solved()).count();
+    assert!(solved >= 78, "SQP with BFGS solved only {solved} problems");
 }

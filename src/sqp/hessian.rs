@@ -1,0 +1,220 @@
+//! The QP's Hessian B: the exact Lagrangian Hessian made positive definite ([`Convexifier`],
+//! `hessian_approximation=exact`) or the damped BFGS matrix ([`DampedBfgs`],
+//! `hessian_approximation=bfgs`).
+
+use super::bfgs::{self, DampedBfgs};
+use super::convexify::{Active, Convexifier};
+use super::point::{Duals, Point, add_jacobian_transpose_times, jacobian_times, max_abs};
+use super::qp::QpSolution;
+use crate::nlp::{Bounds, Nlp};
+use crate::solve::{HessianApproximation, Settings, SolveError};
+
+/// What enters B's active-set term ([`Convexifier`]): rows and bounds.
+pub(super) struct ActiveSet {
+    rows: Vec<bool>,
+    bounds: Vec<bool>,
+}
+
+impl ActiveSet {
+    /// At the start: the equalities, the inequalities at or beyond a bound and the
+    /// variables at a bound.
+    pub fn initial(p: &Point, cb: &Bounds, xb: &Bounds) -> Self {
+        let at = |v: f64, lo: f64, up: f64| v <= lo || v >= up;
+        Self {
+            rows: p
+                .c
+                .iter()
+                .zip(cb.lower.iter().zip(&cb.upper))
+                .map(|(&c, (&lo, &up))| lo == up || at(c, lo, up))
+                .collect(),
+            bounds: p
+                .x
+                .iter()
+                .zip(xb.lower.iter().zip(&xb.upper))
+                .map(|(&x, (&lo, &up))| at(x, lo, up))
+                .collect(),
+        }
+    }
+
+    /// What the QP just solved has active: the equalities and every row or bound with a
+    /// non-zero multiplier.
+    pub fn of(solution: &QpSolution, cb: &Bounds) -> Self {
+        let z = |j: usize| solution.z_lower[j].max(solution.z_upper[j]);
+        let scale = max_abs(&solution.lambda)
+            .max(max_abs(&solution.z_lower))
+            .max(max_abs(&solution.z_upper))
+            .max(1.0);
+        Self {
+            rows: solution
+                .lambda
+                .iter()
+                .zip(cb.lower.iter().zip(&cb.upper))
+                .map(|(&l, (&lo, &up))| lo == up || l.abs() > 1e-8 * scale)
+                .collect(),
+            bounds: (0..solution.step.len())
+                .map(|j| z(j) > 1e-8 * scale)
+                .collect(),
+        }
+    }
+
+    pub fn view(&self) -> Active<'_> {
+        Active {
+            rows: &self.rows,
+            bounds: &self.bounds,
+        }
+    }
+}
+
+/// The multipliers of the unmodified QP from those of the one with the active-set term ρ
+/// ([`Convexifier`]): λ_i = λ̃_i + ρ (J d)_i, and z_U,j − z_L,j = z̃_U,j − z̃_L,j + ρ d_j
+/// (added to the side with a finite bound that keeps both non-negative; a negative multiplier
+/// left over counts in the dual infeasibility).
+pub(super) fn recover_multipliers(
+    nlp: &dyn Nlp,
+    jac: &[f64],
+    active: &ActiveSet,
+    rho: f64,
+    solution: &mut QpSolution,
+) {
+    if rho == 0.0 {
+        return;
+    }
+    let xb = &nlp.info().variable_bounds;
+    let jd = jacobian_times(nlp, jac, &solution.step);
+    for ((l, jd), &a) in solution.lambda.iter_mut().zip(&jd).zip(&active.rows) {
+        if a {
+            *l += rho * jd;
+        }
+    }
+    for (j, &a) in active.bounds.iter().enumerate() {
+        let push = rho * solution.step[j];
+        let upper_side = push > 0.0 && xb.upper[j].is_finite() || !xb.lower[j].is_finite();
+        if a && upper_side {
+            solution.z_upper[j] += push;
+        } else if a {
+            solution.z_lower[j] -= push;
+        }
+    }
+}
+
+/// B for one QP: its values on the model's pattern, what to add to its diagonal, the
+/// inertia shift δ and the active-set weight ρ that made it.
+pub(super) struct Made<'a> {
+    pub values: &'a [f64],
+    pub diagonal: &'a [f64],
+    pub delta: f64,
+    pub rho: f64,
+}
+
+/// Why no B could be made.
+pub(super) enum NotMade {
+    /// The model's Hessian failed to evaluate.
+    Evaluation,
+    /// The exact Hessian could not be made positive definite.
+    NotConvexifiable,
+}
+
+/// The Hessian model of the QPs.
+pub(super) enum HessianModel {
+    Exact {
+        convexifier: Box<Convexifier>,
+        hessian: Vec<f64>,
+    },
+    Bfgs {
+        bfgs: DampedBfgs,
+        zeros: Vec<f64>,
+    },
+}
+
+impl HessianModel {
+    /// The model `s.hessian_approximation` asks for.
+    pub fn new(nlp: &dyn Nlp, s: &Settings) -> Result<Self, SolveError> {
+        let info = nlp.info();
+        let n = info.n();
+        match s.hessian_approximation {
+            HessianApproximation::Exact => {
+                let (jac, hess) = (nlp.jacobian_pattern(), nlp.hessian_pattern());
+                Ok(Self::Exact {
+                    convexifier: Box::new(Convexifier::new(
+                        n,
+                        (hess.rows(), hess.cols()),
+                        (jac.rows(), jac.cols()),
+                    )?),
+                    hessian: vec![0.0; hess.nnz()],
+                })
+            }
+            HessianApproximation::Bfgs if n <= bfgs::MAX_VARIABLES => Ok(Self::Bfgs {
+                bfgs: DampedBfgs::new(n),
+                zeros: vec![0.0; n],
+            }),
+            HessianApproximation::Bfgs => Err(SolveError::Problem(format!(
+                "hessian_approximation=bfgs keeps a dense n × n matrix: n = {n} is above its \
+                 limit of {}; use hessian_approximation=exact",
+                bfgs::MAX_VARIABLES
+            ))),
+            HessianApproximation::LimitedMemory => Err(SolveError::Problem(
+                "algorithm=sqp has no limited-memory Hessian (its QP solver needs B as a \
+                 matrix); use hessian_approximation=bfgs or exact"
+                    .into(),
+            )),
+        }
+    }
+
+    /// The lower-triangle pattern of B.
+    pub fn pattern(&self) -> (&[usize], &[usize]) {
+        match self {
+            Self::Exact { convexifier, .. } => convexifier.pattern(),
+            Self::Bfgs { bfgs, .. } => bfgs.pattern(),
+        }
+    }
+
+    /// B at `p` with multipliers `duals`; the exact model adds its active-set term on
+    /// `active`.
+    pub fn make(
+        &mut self,
+        nlp: &dyn Nlp,
+        p: &Point,
+        duals: &Duals,
+        active: &ActiveSet,
+        s: &Settings,
+    ) -> Result<Made<'_>, NotMade> {
+        match self {
+            Self::Exact {
+                convexifier,
+                hessian,
+            } => {
+                nlp.hessian(&p.x, 1.0, &duals.lambda, hessian)
+                    .map_err(|_| NotMade::Evaluation)?;
+                let b = convexifier
+                    .convexify(hessian, &p.jac, active.view(), s)
+                    .map_err(|_| NotMade::NotConvexifiable)?;
+                Ok(Made {
+                    values: b.values,
+                    diagonal: b.diagonal,
+                    delta: b.delta,
+                    rho: b.rho,
+                })
+            }
+            Self::Bfgs { bfgs, zeros } => Ok(Made {
+                values: bfgs.values(),
+                diagonal: zeros,
+                delta: 0.0,
+                rho: 0.0,
+            }),
+        }
+    }
+
+    /// After the step from `old` to `new` with the new multipliers λ: the BFGS update with
+    /// s = x₊ − x and y = ∇ₓL(x₊, λ) − ∇ₓL(x, λ) (the bound terms cancel).
+    pub fn after_step(&mut self, nlp: &dyn Nlp, old: &Point, new: &Point, lambda: &[f64]) {
+        let Self::Bfgs { bfgs, .. } = self else {
+            return;
+        };
+        let s: Vec<f64> = new.x.iter().zip(&old.x).map(|(a, b)| a - b).collect();
+        let mut y: Vec<f64> = new.grad.iter().zip(&old.grad).map(|(a, b)| a - b).collect();
+        add_jacobian_transpose_times(nlp, &new.jac, lambda, &mut y);
+        let minus: Vec<f64> = lambda.iter().map(|l| -l).collect();
+        add_jacobian_transpose_times(nlp, &old.jac, &minus, &mut y);
+        bfgs.update(&s, &y);
+    }
+}

@@ -1,0 +1,126 @@
+//! The functions and multipliers at one SQP iterate, and its optimality errors.
+
+use crate::ad::EvalResult;
+use crate::nlp::{Bounds, Nlp};
+use crate::solve::{Errors, Settings};
+
+/// The functions at one point.
+pub(super) struct Point {
+    pub x: Vec<f64>,
+    pub f: f64,
+    pub grad: Vec<f64>,
+    pub c: Vec<f64>,
+    pub jac: Vec<f64>,
+}
+
+/// The multipliers (IPOPT's signs).
+pub(super) struct Duals {
+    pub lambda: Vec<f64>,
+    pub z_lower: Vec<f64>,
+    pub z_upper: Vec<f64>,
+}
+
+/// f(x), with c(x) into `c`.
+pub(super) fn values(nlp: &dyn Nlp, x: &[f64], c: &mut [f64]) -> EvalResult<f64> {
+    let f = nlp.objective(x)?;
+    nlp.constraints(x, c)?;
+    Ok(f)
+}
+
+/// The point x with its values f, c (from [`values`]) and its derivatives.
+pub(super) fn with_derivatives(
+    nlp: &dyn Nlp,
+    x: Vec<f64>,
+    f: f64,
+    c: Vec<f64>,
+) -> EvalResult<Point> {
+    let mut grad = vec![0.0; x.len()];
+    nlp.gradient(&x, &mut grad)?;
+    let mut jac = vec![0.0; nlp.jacobian_pattern().nnz()];
+    nlp.jacobian(&x, &mut jac)?;
+    Ok(Point { x, f, grad, c, jac })
+}
+
+pub(super) fn evaluate(nlp: &dyn Nlp, x: Vec<f64>) -> EvalResult<Point> {
+    let mut c = vec![0.0; nlp.info().m()];
+    let f = values(nlp, &x, &mut c)?;
+    with_derivatives(nlp, x, f, c)
+}
+
+/// J d, J on the NLP's Jacobian pattern.
+pub(super) fn jacobian_times(nlp: &dyn Nlp, jac: &[f64], d: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; nlp.info().m()];
+    for ((r, c), v) in nlp.jacobian_pattern().entries().zip(jac) {
+        out[r] += v * d[c];
+    }
+    out
+}
+
+/// out += Jᵀ y.
+pub(super) fn add_jacobian_transpose_times(nlp: &dyn Nlp, jac: &[f64], y: &[f64], out: &mut [f64]) {
+    for ((r, c), v) in nlp.jacobian_pattern().entries().zip(jac) {
+        out[c] += v * y[r];
+    }
+}
+
+/// ‖v(c)‖₁ and ‖v(c)‖∞, v the violation of c_L ≤ c ≤ c_U.
+pub(super) fn violation(c: &[f64], b: &Bounds) -> (f64, f64) {
+    let v = c
+        .iter()
+        .zip(b.lower.iter().zip(&b.upper))
+        .map(|(&ci, (&lo, &up))| (lo - ci).max(ci - up).max(0.0));
+    v.fold((0.0, 0.0), |(sum, max), vi| (sum + vi, f64::max(max, vi)))
+}
+
+pub(super) fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |a, b| a.max(b.abs()))
+}
+
+/// The optimality errors at μ = 0 with IPOPT's dual and complementarity scalings.
+pub(super) fn errors(nlp: &dyn Nlp, p: &Point, d: &Duals, s: &Settings) -> Errors {
+    let info = nlp.info();
+    let (xl, xu) = (&info.variable_bounds.lower, &info.variable_bounds.upper);
+    let mut dual = p.grad.clone();
+    add_jacobian_transpose_times(nlp, &p.jac, &d.lambda, &mut dual);
+    for (j, r) in dual.iter_mut().enumerate() {
+        *r += d.z_upper[j] - d.z_lower[j];
+    }
+    let mut complementarity: f64 = 0.0;
+    let mut bounds = 0usize;
+    for j in 0..info.n() {
+        if xl[j].is_finite() {
+            complementarity = complementarity.max(((p.x[j] - xl[j]) * d.z_lower[j]).abs());
+            bounds += 1;
+        }
+        if xu[j].is_finite() {
+            complementarity = complementarity.max(((xu[j] - p.x[j]) * d.z_upper[j]).abs());
+            bounds += 1;
+        }
+    }
+    let z1: f64 = d.z_lower.iter().chain(&d.z_upper).map(|v| v.abs()).sum();
+    let y1: f64 = d.lambda.iter().map(|v| v.abs()).sum();
+    let s_max = s.s_max;
+    let dual_scaling = s_max.max((y1 + z1) / (info.m() + bounds).max(1) as f64) / s_max;
+    let compl_scaling = s_max.max(z1 / bounds.max(1) as f64) / s_max;
+    let (_, violation) = violation(&p.c, &info.constraint_bounds);
+    // Dual feasibility includes the signs: z_L, z_U ≥ 0 (the QP's multipliers are, but a
+    // blend or a recovered multiplier may not be).
+    let wrong_sign = d
+        .z_lower
+        .iter()
+        .chain(&d.z_upper)
+        .fold(0.0f64, |a, &z| a.max(-z));
+    let dual_inf = max_abs(&dual).max(wrong_sign);
+    Errors {
+        dual_infeasibility: dual_inf,
+        constraint_violation: violation,
+        bound_violation: 0.0,
+        primal_infeasibility: violation,
+        complementarity,
+        scaled_dual_infeasibility: dual_inf,
+        scaled_primal_infeasibility: violation,
+        scaled_complementarity: complementarity,
+        dual_scaling,
+        compl_scaling,
+    }
+}
