@@ -34,6 +34,9 @@ pub struct Args {
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    /// NLP solver of every case: ipm (default) or sqp (the paper's solver family).
+    #[arg(long, default_value = "ipm")]
+    solver: String,
 }
 
 fn options(args: &Args) -> Result<PaperOptions, CliError> {
@@ -57,6 +60,10 @@ fn options(args: &Args) -> Result<PaperOptions, CliError> {
             message,
         })?;
     }
+    study.algorithm = args.solver.parse().map_err(|message| CliError::Invalid {
+        arg: "--solver",
+        message,
+    })?;
     study
         .validate()
         .map_err(|e| CliError::Failed(e.to_string()))?;

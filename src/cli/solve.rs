@@ -38,6 +38,9 @@ pub struct Args {
     /// Number of initial guesses; the best optimum is kept.
     #[arg(long, default_value_t = 4)]
     starts: usize,
+    /// NLP solver: ipm (the interior-point method, default) or sqp.
+    #[arg(long, default_value = "ipm")]
+    solver: String,
     /// Print one JSON object instead of the solver log and summary.
     #[arg(long)]
     json: bool,
@@ -71,7 +74,11 @@ fn setup(args: &Args) -> Result<(GaitProblem, GaitOptions), CliError> {
     if args.starts == 0 {
         return Err(invalid("--starts")("must be at least 1".into()));
     }
-    let settings = settings_from(&args.options, if args.json { 0 } else { 5 })?;
+    let mut settings = settings_from(&args.options, if args.json { 0 } else { 5 })?;
+    settings.algorithm = args.solver.parse().map_err(invalid("--solver"))?;
+    settings
+        .validate()
+        .map_err(|e| invalid("--solver")(e.to_string()))?;
     let options = GaitOptions {
         transcription,
         starts: args.starts,

@@ -7,6 +7,7 @@ use crate::gait::{
     NodeTrajectory, StartOutcome, Transcription, best_of, gait_settings, solve_guess, solve_start,
 };
 use crate::ipm::Settings;
+use crate::solve::AlgorithmKind;
 use serde::Serialize;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -36,6 +37,9 @@ pub struct StudyOptions {
     /// fewer iterations on the low-speed MCOT cases but as many solve-seconds over the study,
     /// and one sensitivity start of it stalls, see `benches/README.md`).
     pub transcription: Transcription,
+    /// The NLP algorithm of every solve (the interior-point method; `sqp` for the paper's own
+    /// solver family).
+    pub algorithm: AlgorithmKind,
 }
 
 impl Default for StudyOptions {
@@ -51,6 +55,7 @@ impl Default for StudyOptions {
             detail_speed: 0.7,
             legs: LegKind::ALL.to_vec(),
             transcription: Transcription::Multiple,
+            algorithm: AlgorithmKind::Ipm,
         }
     }
 }
@@ -255,6 +260,7 @@ impl StudyOptions {
             transcription: self.transcription,
             settings: Settings {
                 print_level: 0,
+                algorithm: self.algorithm,
                 ..gait_settings()
             },
             ..GaitOptions::default()

@@ -16,22 +16,29 @@ pub(super) struct ActiveSet {
 }
 
 impl ActiveSet {
-    /// At the start: the equalities, the inequalities at or beyond a bound and the
-    /// variables at a bound.
+    /// At the start: the equalities and every inequality and bound that is on its bound.
     pub fn initial(p: &Point, cb: &Bounds, xb: &Bounds) -> Self {
-        let at = |v: f64, lo: f64, up: f64| v <= lo || v >= up;
+        let all = Self {
+            rows: vec![true; p.c.len()],
+            bounds: vec![true; p.x.len()],
+        };
+        all.at(p, cb, xb)
+    }
+
+    /// The part of this prediction that holds at `p`: the equalities, and the inequalities
+    /// and bounds that are on their bound there. (On a row or bound merely near its bound the
+    /// term ρ(J_i d)² or ρ d_j² would hold the step back from reaching it.)
+    pub fn at(&self, p: &Point, cb: &Bounds, xb: &Bounds) -> Self {
+        let on_either = |v: f64, lo: f64, up: f64| on(v, lo) || on(v, up);
         Self {
-            rows: p
-                .c
-                .iter()
-                .zip(cb.lower.iter().zip(&cb.upper))
-                .map(|(&c, (&lo, &up))| lo == up || at(c, lo, up))
+            rows: (0..p.c.len())
+                .map(|i| {
+                    let (lo, up) = (cb.lower[i], cb.upper[i]);
+                    lo == up || self.rows[i] && on_either(p.c[i], lo, up)
+                })
                 .collect(),
-            bounds: p
-                .x
-                .iter()
-                .zip(xb.lower.iter().zip(&xb.upper))
-                .map(|(&x, (&lo, &up))| at(x, lo, up))
+            bounds: (0..p.x.len())
+                .map(|j| self.bounds[j] && on_either(p.x[j], xb.lower[j], xb.upper[j]))
                 .collect(),
         }
     }
@@ -65,13 +72,19 @@ impl ActiveSet {
     }
 }
 
+/// Whether `v` lies on the bound `b` (to the QP solver's accuracy).
+fn on(v: f64, b: f64) -> bool {
+    b.is_finite() && (v - b).abs() <= 1e-8 * b.abs().max(1.0)
+}
+
 /// The multipliers of the unmodified QP from those of the one with the active-set term ρ
-/// ([`Convexifier`]): λ_i = λ̃_i + ρ (J d)_i, and z_U,j − z_L,j = z̃_U,j − z̃_L,j + ρ d_j
-/// (added to the side with a finite bound that keeps both non-negative; a negative multiplier
-/// left over counts in the dual infeasibility).
+/// ([`Convexifier`]) at `p`: λ_i = λ̃_i + ρ (J d)_i, and z_U,j − z_L,j = z̃_U,j − z̃_L,j + ρ d_j
+/// on the side whose bound x + d is at. Only for the rows and bounds active at the QP's
+/// solution: on the others the term is plain convexification, and ρ (J d)_i would put a
+/// multiplier on an inactive constraint (ρ may be large, and J d is never exactly 0).
 pub(super) fn recover_multipliers(
     nlp: &dyn Nlp,
-    jac: &[f64],
+    p: &Point,
     active: &ActiveSet,
     rho: f64,
     solution: &mut QpSolution,
@@ -79,20 +92,21 @@ pub(super) fn recover_multipliers(
     if rho == 0.0 {
         return;
     }
-    let xb = &nlp.info().variable_bounds;
-    let jd = jacobian_times(nlp, jac, &solution.step);
-    for ((l, jd), &a) in solution.lambda.iter_mut().zip(&jd).zip(&active.rows) {
-        if a {
-            *l += rho * jd;
+    let info = nlp.info();
+    let (cb, xb) = (&info.constraint_bounds, &info.variable_bounds);
+    let jd = jacobian_times(nlp, &p.jac, &solution.step);
+    for (i, &a) in active.rows.iter().enumerate() {
+        let next = p.c[i] + jd[i];
+        if a && (on(next, cb.lower[i]) || on(next, cb.upper[i])) {
+            solution.lambda[i] += rho * jd[i];
         }
     }
     for (j, &a) in active.bounds.iter().enumerate() {
-        let push = rho * solution.step[j];
-        let upper_side = push > 0.0 && xb.upper[j].is_finite() || !xb.lower[j].is_finite();
-        if a && upper_side {
-            solution.z_upper[j] += push;
-        } else if a {
-            solution.z_lower[j] -= push;
+        let (d, next) = (solution.step[j], p.x[j] + solution.step[j]);
+        if a && on(next, xb.upper[j]) {
+            solution.z_upper[j] += rho * d;
+        } else if a && on(next, xb.lower[j]) {
+            solution.z_lower[j] -= rho * d;
         }
     }
 }

@@ -349,7 +349,8 @@ pub(super) fn run(
         if let Some(limit) = session.limit(iteration) {
             break limit;
         }
-        let b = match hessian.make(nlp, &point, &duals, &active, s) {
+        let active_here = active.at(&point, &info.constraint_bounds, &info.variable_bounds);
+        let b = match hessian.make(nlp, &point, &duals, &active_here, s) {
             Ok(b) => b,
             Err(NotMade::Evaluation) => break Status::EvaluationError,
             Err(NotMade::NotConvexifiable) => break Status::StepComputationFailed,
@@ -378,7 +379,7 @@ pub(super) fn run(
         kkt.solves += 1;
         delta = b.delta + qp.shift;
         qp_log = (qp.solution.iterations, qp.elastic);
-        recover_multipliers(nlp, &point.jac, &active, b.rho, &mut qp.solution);
+        recover_multipliers(nlp, &point, &active_here, b.rho, &mut qp.solution);
         let largest = max_abs(&qp.solution.lambda);
         if search.penalty < largest {
             search.penalty = PENALTY_MARGIN * largest;
