@@ -11,3 +11,4 @@ mod ipm_scaling;
 mod module_graph;
 mod multi_start;
 mod ocp;
+mod sqp;

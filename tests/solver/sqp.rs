@@ -1,0 +1,260 @@
+//! The SQP method (`algorithm=sqp`) on problems built to exercise one of its parts: the
+//! second-order correction against the Maratos effect, the elastic mode on inconsistent
+//! linearisations, local infeasibility, an unbounded QP, and the statuses it shares with the
+//! interior-point method.
+
+use stride::ad::{EvalResult, Scalar};
+use stride::ipm::{Flow, Settings, Snapshot, SolveControl, Status, solve, solve_controlled};
+use stride::models::Hs071;
+use stride::nlp::{Bounds, Model, ModelNlp};
+use stride::solve::solve_with_output;
+use stride_hs as hs;
+
+fn sqp(options: &[(&str, &str)]) -> Settings {
+    let mut s = Settings {
+        print_level: 0,
+        ..Settings::default()
+    };
+    s.set("algorithm", "sqp").unwrap();
+    for (k, v) in options {
+        s.set(k, v).unwrap();
+    }
+    s
+}
+
+/// Powell's example of the Maratos effect (Nocedal & Wright, Example 15.4):
+/// min 2(x₁² + x₂² − 1) − x₁ s.t. x₁² + x₂² = 1, solution (1, 0) with f* = −1 and, in
+/// IPOPT's sign convention (∇f + λ∇c = 0), λ* = −3/2.
+/// From a point on the circle near the solution the full SQP step increases both f and the
+/// violation, so the filter and the merit function reject it.
+struct Powell {
+    angle: f64,
+}
+
+impl Model for Powell {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::equal(1, 1.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![self.angle.cos(), self.angle.sin()]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok((x[0] * x[0] + x[1] * x[1] - 1.0) * 2.0 - x[0])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0] * x[0] + x[1] * x[1];
+        Ok(())
+    }
+}
+
+/// With multipliers near λ* the full step from (cos θ, sin θ) is rejected; the second-order
+/// correction is taken instead (tag F or H), without backtracking, where with `max_soc=0`
+/// the step is cut. Both reach (1, 0).
+#[test]
+fn the_second_order_correction_overcomes_the_maratos_effect() {
+    let nlp = ModelNlp::exact(Powell { angle: 0.3 }).unwrap();
+    let warm = stride::ipm::WarmStart {
+        x: Powell { angle: 0.3 }.start(),
+        lambda: vec![-1.5],
+        z_lower: vec![0.0; 2],
+        z_upper: vec![0.0; 2],
+        mu: None,
+    };
+    let run = |options: &[(&str, &str)]| {
+        let control = SolveControl {
+            warm_start: Some(&warm),
+            ..SolveControl::default()
+        };
+        let (sol, report) = solve_controlled(&nlp, &sqp(options), control).unwrap();
+        assert_eq!(report.status, Status::Optimal, "{options:?}");
+        // tol = 1e-8 leaves a violation of about 2e-10, which f weighs by 2.
+        assert!((sol.objective + 1.0).abs() < 1e-9, "f = {}", sol.objective);
+        assert!(
+            (sol.x[0] - 1.0).abs() < 1e-8 && sol.x[1].abs() < 1e-8,
+            "{:?}",
+            sol.x
+        );
+        report
+    };
+    for globalization in ["filter", "merit"] {
+        let corrected = run(&[("sqp_globalization", globalization)]);
+        let first = &corrected.history[1];
+        assert!(
+            matches!(first.tag, 'F' | 'H' | 'M') && first.line_search_trials == 0,
+            "{globalization}: first step {:?}",
+            first
+        );
+        let plain = run(&[("sqp_globalization", globalization), ("max_soc", "0")]);
+        assert!(
+            plain.history[1].line_search_trials > 0,
+            "{globalization}: without corrections the full step was not cut: {:?}",
+            plain.history[1]
+        );
+    }
+}
+
+/// hs063's linearisation at its start is inconsistent with its bounds (the QP is
+/// infeasible; without the elastic mode the solve ended there): the log marks the elastic
+/// QP's iteration count with `e`, and the solve reaches f* = 961.7151721 (Hock &
+/// Schittkowski 1981).
+#[test]
+fn the_elastic_mode_gets_past_an_inconsistent_linearisation() {
+    let problem = hs::PROBLEMS.iter().find(|p| p.name == "hs063").unwrap();
+    let nlp = problem.nlp();
+    let settings = Settings {
+        print_level: 5,
+        ..sqp(&[])
+    };
+    let mut log = Vec::new();
+    let (sol, report) = solve_with_output(&*nlp, &settings, &mut log).unwrap();
+    let log = String::from_utf8(log).unwrap();
+    let elastic = log.lines().any(|l| {
+        l.split_whitespace().any(|w| {
+            w.strip_suffix('e')
+                .is_some_and(|n| n.parse::<u32>().is_ok())
+        })
+    });
+    assert!(elastic, "no elastic QP in the log:\n{log}");
+    assert_eq!(report.status, Status::Optimal);
+    assert!(
+        (sol.objective - 961.715_172_1).abs() < 1e-6 * 961.7,
+        "f = {}",
+        sol.objective
+    );
+}
+
+/// x₁ + x₂ ≥ 3 with x ∈ [0, 1]²: every QP is infeasible, the elastic QP moves to (1, 1)
+/// and then cannot reduce the violation 1 any further.
+struct Unreachable;
+
+impl Model for Unreachable {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn variable_bounds(&self) -> Bounds {
+        Bounds::uniform(2, 0.0, 1.0)
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![3.0],
+            upper: vec![f64::INFINITY],
+        }
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![0.5, 0.2]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x[0] * x[0] + x[1] * x[1])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0] + x[1];
+        Ok(())
+    }
+}
+
+#[test]
+fn an_infeasible_problem_ends_as_local_infeasibility_at_the_least_violation() {
+    for globalization in ["filter", "merit"] {
+        let nlp = ModelNlp::exact(Unreachable).unwrap();
+        let (sol, report) = solve(&nlp, &sqp(&[("sqp_globalization", globalization)])).unwrap();
+        assert_eq!(report.status, Status::LocalInfeasibility, "{globalization}");
+        assert!(
+            (sol.x[0] - 1.0).abs() < 1e-8 && (sol.x[1] - 1.0).abs() < 1e-8,
+            "{globalization}: {:?}",
+            sol.x
+        );
+        assert!((report.errors.constraint_violation - 1.0).abs() < 1e-8);
+    }
+}
+
+/// min −x₁ − x₂ s.t. x₁ − x₂ = 0: the QPs are unbounded (the Hessian is 0), the QP solver
+/// says so, B gets a diagonal shift, and the steps grow until the iterates diverge.
+struct Unbounded;
+
+impl Model for Unbounded {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::equal(1, 0.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![0.0, 0.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(-x[0] - x[1])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0] - x[1];
+        Ok(())
+    }
+}
+
+#[test]
+fn an_unbounded_problem_diverges() {
+    let nlp = ModelNlp::exact(Unbounded).unwrap();
+    let (sol, report) = solve(&nlp, &sqp(&[("diverging_iterates_tol", "1e6")])).unwrap();
+    assert_eq!(report.status, Status::Diverging, "{report:?}");
+    assert!(sol.x[0] > 1e6 && (sol.x[0] - sol.x[1]).abs() < 1e-6 * sol.x[0]);
+}
+
+/// The limits and the callback end an SQP solve as they end an interior-point one.
+#[test]
+fn limits_and_the_callback_give_the_shared_statuses() {
+    let nlp = ModelNlp::exact(Hs071).unwrap();
+    let (_, report) = solve(&nlp, &sqp(&[("max_iter", "2")])).unwrap();
+    assert_eq!(report.status, Status::MaxIterations);
+    assert_eq!(report.iterations, 2);
+    let (_, report) = solve(&nlp, &sqp(&[("max_wall_time", "0")])).unwrap();
+    assert_eq!(report.status, Status::TimeLimit);
+    let mut seen = Vec::new();
+    let mut callback = |s: &Snapshot<'_>| {
+        seen.push(s.iteration);
+        if s.iteration == 2 {
+            Flow::Stop
+        } else {
+            Flow::Continue
+        }
+    };
+    let control = SolveControl {
+        callback: Some(&mut callback),
+        ..SolveControl::default()
+    };
+    let (_, report) = solve_controlled(&nlp, &sqp(&[]), control).unwrap();
+    assert_eq!(report.status, Status::UserStop);
+    assert_eq!(seen, [0, 1, 2]);
+    let (sol, report) = solve(&nlp, &sqp(&[("hessian_approximation", "bfgs")])).unwrap();
+    assert_eq!(report.status, Status::Optimal);
+    assert!((sol.objective - 17.014_017_3).abs() < 1e-6 * 17.0);
+}
+
+/// The Hessian choice must fit the algorithm: the error names the option.
+#[test]
+fn hessian_approximations_are_checked_against_the_algorithm() {
+    let mut s = Settings::default();
+    s.set("hessian_approximation", "bfgs").unwrap();
+    let e = s.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("hessian_approximation") && e.contains("algorithm=ipm"),
+        "{e}"
+    );
+    let mut s = sqp(&[]);
+    s.set("hessian_approximation", "limited-memory").unwrap();
+    let e = s.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("hessian_approximation") && e.contains("algorithm=sqp"),
+        "{e}"
+    );
+}
