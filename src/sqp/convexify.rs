@@ -8,7 +8,7 @@
 //!    is the one of the unmodified QP, while for ρ large enough B is positive definite when
 //!    the reduced Hessian is (Debreu's lemma). The multipliers λ̃, z̃ of the modified QP give
 //!    λ_i = λ̃_i + ρ (J d)_i, and z_U,j = z̃_U,j + ρ d_j or z_L,j = z̃_L,j − ρ d_j.
-//! 2. Failing that, B = ∇²L + δI with the smallest δ of IPOPT's δ_w schedule (Wächter &
+//! 2. Failing that, B = ∇²L + ρ(…) + δI with a moderate ρ and the smallest δ of IPOPT's δ_w schedule (Wächter &
 //!    Biegler 2006, Algorithm IC) and its settings (`first_hessian_perturbation`,
 //!    `perturb_inc_fact*`, `perturb_dec_fact`, `min/max_hessian_perturbation`).
 //!
@@ -29,6 +29,10 @@ pub struct Active<'a> {
 
 /// The values of ρ tried, relative to max(1, ‖∇²L‖∞ / max_i ‖J_i‖²).
 const PENALTIES: [f64; 5] = [1.0, 1e2, 1e4, 1e6, 1e8];
+/// ρ kept beside δI when no ρ alone makes B positive definite (the reduced Hessian is not):
+/// it removes the negative curvature across the active constraints, so δ only needs to
+/// cover the reduced Hessian's, as the interior-point method's δ_w does.
+const SHIFTED_PENALTY: f64 = 1e2;
 
 /// Builds B for each new Hessian on a pattern that holds ∇²L and every row's JᵢᵀJᵢ.
 pub struct Convexifier {
@@ -155,17 +159,19 @@ impl Convexifier {
         if self.positive_definite(0.0) {
             return Ok((0.0, 0.0));
         }
+        let mut rho = 0.0;
         if active.rows.iter().chain(active.bounds).any(|&a| a) {
             let scale = self.penalty_scale(hessian, jacobian);
-            for rho in PENALTIES.map(|p| p * scale) {
-                self.fill(hessian, jacobian, active, rho);
+            for penalty in PENALTIES.map(|p| p * scale) {
+                self.fill(hessian, jacobian, active, penalty);
                 if self.positive_definite(0.0) {
-                    return Ok((rho, 0.0));
+                    return Ok((penalty, 0.0));
                 }
             }
-            self.fill(hessian, jacobian, active, 0.0);
+            rho = SHIFTED_PENALTY * scale;
+            self.fill(hessian, jacobian, active, rho);
         }
-        self.shift(s).map(|delta| (0.0, delta))
+        self.shift(s).map(|delta| (rho, delta))
     }
 
     /// max(1, ‖∇²L‖∞ / max_i ‖J_i‖²): ρ JᵢᵀJᵢ then competes with the Hessian from ρ = 1·scale.
