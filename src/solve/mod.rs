@@ -104,7 +104,8 @@ pub struct Outcome {
     pub scaling: Scaling,
     /// Linear-algebra counts.
     pub linear_algebra: KktStats,
-    /// Seconds in factorisations and linear solves.
+    /// Seconds in factorisations and linear solves (the SQP method: its convexifying
+    /// factorisations and its QP solves).
     pub linear_solver_seconds: f64,
     /// One record per iteration, iteration 0 included.
     pub history: Vec<IterationRecord>,

@@ -172,27 +172,28 @@ impl Qps {
             Err(e) => return Err(NoStep::Qp(e)),
         }
         let mut weight = (ELASTIC_WEIGHT * max_abs(data.gradient).max(1.0)).max(penalty);
-        for attempt in 1..=ELASTIC_TRIES {
+        let mut attempt = 1;
+        loop {
             let (step, shift) = with_shift(data.diagonal, s, |diagonal| {
                 self.elastic.solve(&QpData { diagonal, ..data }, weight)
             })
             .map_err(NoStep::Qp)?;
             let reduction = theta - step.violation;
-            let enough = reduction >= ELASTIC_REDUCTION * theta;
-            if enough || attempt == ELASTIC_TRIES {
-                if reduction <= s.tol * theta.max(1.0) {
-                    return Err(NoStep::LocallyInfeasible);
-                }
-                return Ok(QpStep {
-                    solution: step.solution,
-                    shift,
-                    predicted_violation: step.violation,
-                    elastic: true,
-                });
+            if reduction < ELASTIC_REDUCTION * theta && attempt < ELASTIC_TRIES {
+                weight *= 10.0;
+                attempt += 1;
+                continue;
             }
-            weight *= 10.0;
+            if reduction <= s.tol * theta.max(1.0) {
+                return Err(NoStep::LocallyInfeasible);
+            }
+            return Ok(QpStep {
+                solution: step.solution,
+                shift,
+                predicted_violation: step.violation,
+                elastic: true,
+            });
         }
-        unreachable!("the last elastic attempt returns")
     }
 }
 
@@ -317,6 +318,7 @@ pub(super) fn run(
     let mut kkt = KktStats::default();
     let (mut last, mut delta, mut qp_log) = (None::<Accepted>, 0.0, (0u32, false));
     let (mut iteration, mut acceptable_iterations, mut tiny_steps) = (0, 0, 0);
+    let mut linear_solver_seconds = 0.0;
     let mut last_errors;
     let status = loop {
         let e = errors(nlp, &point, &duals, s);
@@ -350,6 +352,7 @@ pub(super) fn run(
             break limit;
         }
         let active_here = active.at(&point, &info.constraint_bounds, &info.variable_bounds);
+        let clock = std::time::Instant::now();
         let b = match hessian.make(nlp, &point, &duals, &active_here, s) {
             Ok(b) => b,
             Err(NotMade::Evaluation) => break Status::EvaluationError,
@@ -366,7 +369,9 @@ pub(super) fn run(
             x: &point.x,
         };
         let (theta, _) = violation(&point.c, &info.constraint_bounds);
-        let mut qp = match qps.step(data, theta, search.penalty, s) {
+        let step = qps.step(data, theta, search.penalty, s);
+        linear_solver_seconds += clock.elapsed().as_secs_f64();
+        let mut qp = match step {
             Ok(qp) => qp,
             Err(NoStep::LocallyInfeasible) => break Status::LocalInfeasibility,
             Err(NoStep::Qp(failure)) => {
@@ -389,6 +394,7 @@ pub(super) fn run(
             predicted_violation: qp.predicted_violation,
         };
         let shift = qp.shift;
+        let mut soc_seconds = 0.0;
         let mut correct = |constraints: &[f64]| {
             let diagonal: Vec<f64> = data.diagonal.iter().map(|d| d + shift).collect();
             let corrected = QpData {
@@ -396,9 +402,13 @@ pub(super) fn run(
                 constraints,
                 ..data
             };
-            qps.regular.solve(&corrected).ok().map(|q| q.step)
+            let clock = std::time::Instant::now();
+            let step = qps.regular.solve(&corrected).ok().map(|q| q.step);
+            soc_seconds += clock.elapsed().as_secs_f64();
+            step
         };
         let accepted = search.search(nlp, s, &point, &direction, &mut correct);
+        linear_solver_seconds += soc_seconds;
         active = ActiveSet::of(&qp.solution, &info.constraint_bounds);
         let Some(accepted) = accepted else {
             break match s.sqp_globalization {
@@ -442,7 +452,7 @@ pub(super) fn run(
         mu: 0.0,
         scaling: Scaling::identity(m),
         linear_algebra: kkt,
-        linear_solver_seconds: 0.0,
+        linear_solver_seconds,
         history,
     })
 }

@@ -164,3 +164,38 @@ fn low_speed_mcot_start_converges_without_stalling() {
         );
     }
 }
+
+/// The SQP method (the paper's solver family) reaches the interior-point method's optimum of
+/// the paper's problem at N = 20, TCOT and MCOT, serial leg, from the same start, within
+/// 1e-6 relative (issue 22; the full table for three legs and N = 20, 40 is in
+/// benches/README.md).
+#[test]
+fn sqp_reaches_the_interior_point_optimum_of_the_gait() {
+    for cost in [CostKind::Tcot, CostKind::Mcot] {
+        let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), cost);
+        problem.nodes = 20;
+        let solve_with = |algorithm: &str| {
+            let mut settings = Settings {
+                print_level: 0,
+                ..gait_settings()
+            };
+            settings.set("algorithm", algorithm).unwrap();
+            let options = GaitOptions {
+                starts: 1,
+                settings,
+                ..GaitOptions::default()
+            };
+            solve_gait(&problem, &options, &mut std::io::sink()).unwrap()
+        };
+        let (ipm, sqp) = (solve_with("ipm"), solve_with("sqp"));
+        assert!(sqp.status.is_success(), "{cost:?}: {:?}", sqp.status);
+        assert!(sqp.max_violation <= 1e-8);
+        let rel = (sqp.cost - ipm.cost).abs() / ipm.cost;
+        assert!(
+            rel <= 1e-6,
+            "{cost:?}: SQP {} vs IPM {}",
+            sqp.cost,
+            ipm.cost
+        );
+    }
+}

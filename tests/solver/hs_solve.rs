@@ -39,6 +39,8 @@ struct Outcome {
     bound_violation: f64,
     largest_bound: f64,
     iterations: usize,
+    /// Wall time of the solve, derivative set-up included.
+    seconds: f64,
 }
 
 impl Outcome {
@@ -76,10 +78,11 @@ impl Runner {
 fn print_table(outcomes: &[Outcome]) {
     for o in outcomes {
         println!(
-            "{:<6} {:<18} {:>4} it  f = {:<22.15e} f* = {:<14.8e} viol = {:.1e}{}",
+            "{:<6} {:<18} {:>4} it {:>8.2} ms  f = {:<22.15e} f* = {:<14.8e} viol = {:.1e}{}",
             o.name,
             format!("{:?}", o.status),
             o.iterations,
+            o.seconds * 1e3,
             o.objective,
             o.f_star,
             o.violation,
@@ -108,7 +111,9 @@ impl Runner {
             .chain(&bounds.upper)
             .filter(|b| b.is_finite());
         let largest_bound = finite.fold(0.0f64, |a, b| a.max(b.abs()));
+        let clock = std::time::Instant::now();
         let (sol, report) = solve(&*nlp, &self.settings).expect("solve starts");
+        let seconds = clock.elapsed().as_secs_f64();
         Outcome {
             name: problem.name.to_string(),
             status: report.status,
@@ -118,6 +123,7 @@ impl Runner {
             bound_violation: report.errors.bound_violation,
             largest_bound,
             iterations: report.iterations,
+            seconds,
         }
     }
 }
