@@ -22,7 +22,7 @@ use crate::solve::Settings;
 
 /// Armijo's sufficient-decrease fraction η of the merit function.
 const ARMIJO: f64 = 1e-4;
-/// The smallest step length of the merit line search.
+/// The smallest step length of either line search.
 const MIN_STEP: f64 = 1e-12;
 /// Objective values within this relative distance count as equal in the acceptance tests
 /// (IPOPT compares them the same way: 10 ε relative to the current value), so rounding
