@@ -6,6 +6,7 @@ use crate::gait::{
     solve_gait,
 };
 use crate::ipm::Settings;
+use crate::solve::AlgorithmKind;
 use std::process::ExitCode;
 
 /// Arguments of `stride solve`. The defaults are the paper's headline case.
@@ -74,11 +75,8 @@ fn setup(args: &Args) -> Result<(GaitProblem, GaitOptions), CliError> {
     if args.starts == 0 {
         return Err(invalid("--starts")("must be at least 1".into()));
     }
-    let mut settings = settings_from(&args.options, if args.json { 0 } else { 5 })?;
-    settings.algorithm = args.solver.parse().map_err(invalid("--solver"))?;
-    settings
-        .validate()
-        .map_err(|e| invalid("--solver")(e.to_string()))?;
+    let algorithm = args.solver.parse().map_err(invalid("--solver"))?;
+    let settings = settings_from(&args.options, if args.json { 0 } else { 5 }, algorithm)?;
     let options = GaitOptions {
         transcription,
         starts: args.starts,
@@ -88,15 +86,20 @@ fn setup(args: &Args) -> Result<(GaitProblem, GaitOptions), CliError> {
     Ok((problem, options))
 }
 
-/// The gait's interior-point settings ([`gait_settings`]) at `print_level`, changed by
+/// The gait's settings ([`gait_settings`]) at `print_level` with `algorithm`, changed by
 /// `--option NAME=VALUE` arguments.
-pub(super) fn settings_from(options: &[String], print_level: usize) -> Result<Settings, CliError> {
+pub(super) fn settings_from(
+    options: &[String],
+    print_level: usize,
+    algorithm: AlgorithmKind,
+) -> Result<Settings, CliError> {
     let invalid = |message: String| CliError::Invalid {
         arg: "--option",
         message,
     };
     let mut settings = Settings {
         print_level,
+        algorithm,
         ..gait_settings()
     };
     for option in options {

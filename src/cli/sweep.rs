@@ -4,6 +4,7 @@
 use super::CliError;
 use super::solve::settings_from;
 use crate::gait::{CostKind, GaitOptions, LegKind, Transcription};
+use crate::solve::AlgorithmKind;
 use crate::sweep::{Progress, ResultsFile, Shard, SweepSpec, merge, parse_grid, run_sweep};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -114,7 +115,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let options = GaitOptions {
         transcription,
         starts: args.starts,
-        settings: settings_from(&args.options, 0)?,
+        settings: settings_from(&args.options, 0, AlgorithmKind::Ipm)?,
         ..GaitOptions::default()
     };
     if args.threads == Some(0) {

@@ -255,8 +255,8 @@ settings! {
     warm_start_mult_bound_push: f64 = 1e-3, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Warm-start multipliers are clipped to ±this.
     warm_start_mult_init_max: f64 = 1e6, [f64::MIN_POSITIVE, f64::INFINITY];
-    /// Hessian: `exact` (the default), `limited-memory` (interior-point method) or `bfgs`
-    /// (SQP); see [`HessianApproximation`].
+    /// Hessian: `exact` (the default), `limited-memory` or `bfgs` (dense, SQP only); see
+    /// [`HessianApproximation`].
     hessian_approximation: HessianApproximation = HessianApproximation::Exact, [..];
     /// L-BFGS: number of stored pairs.
     limited_memory_max_history: usize = 6, [0, 1000];
@@ -399,7 +399,7 @@ choice! {
     HessianApproximation {
         /// The model's exact Hessian.
         Exact = "exact",
-        /// L-BFGS; the model's Hessian is never evaluated.
+        /// L-BFGS (damped, for the SQP method); the model's Hessian is never evaluated.
         LimitedMemory = "limited-memory",
         /// Dense damped BFGS (stride's own value, for `algorithm=sqp` and n ≤ 2000).
         Bfgs = "bfgs",
@@ -489,9 +489,6 @@ impl Settings {
         let unsupported = match (self.algorithm, self.hessian_approximation) {
             (AlgorithmKind::Ipm, HessianApproximation::Bfgs) => {
                 Some("algorithm=ipm takes exact or limited-memory")
-            }
-            (AlgorithmKind::Sqp, HessianApproximation::LimitedMemory) => {
-                Some("algorithm=sqp takes exact or bfgs (its QP solver needs B as a matrix)")
             }
             _ => None,
         };

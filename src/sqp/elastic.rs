@@ -30,9 +30,10 @@ pub(super) struct ElasticStep {
 }
 
 impl ElasticQp {
-    /// The elastic QP of `shape` (`tolerance` as for [`QpSubproblem::new`]).
-    pub fn new(shape: &QpShape<'_>, tolerance: f64) -> Result<Self, QpFailure> {
-        let (n, m) = (shape.n, shape.constraint_bounds.lower.len());
+    /// The elastic QP of `shape` (`tolerance` as for [`QpSubproblem::new`]) with elastic
+    /// variables on its first `m` rows (the NLP's; rows beyond them are kept exact).
+    pub fn new(shape: &QpShape<'_>, m: usize, tolerance: f64) -> Result<Self, QpFailure> {
+        let n = shape.n;
         let (jr, jc) = shape.jacobian;
         let rows: Vec<usize> = jr.iter().copied().chain(0..m).chain(0..m).collect();
         let cols: Vec<usize> = jc.iter().copied().chain(n..n + 2 * m).collect();

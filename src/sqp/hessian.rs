@@ -1,9 +1,11 @@
 //! The QP's Hessian B: the exact Lagrangian Hessian made positive definite ([`Convexifier`],
-//! `hessian_approximation=exact`) or the damped BFGS matrix ([`DampedBfgs`],
-//! `hessian_approximation=bfgs`).
+//! `hessian_approximation=exact`), the dense damped BFGS matrix ([`DampedBfgs`],
+//! `hessian_approximation=bfgs`) or its limited-memory form, lifted into the QP
+//! ([`LimitedBfgs`], `hessian_approximation=limited-memory`).
 
 use super::bfgs::{self, DampedBfgs};
 use super::convexify::{Active, Convexifier};
+use super::lbfgs::{Lifting, LimitedBfgs};
 use super::point::{Duals, Point, add_jacobian_transpose_times, jacobian_times, max_abs};
 use super::qp::QpSolution;
 use crate::nlp::{Bounds, Nlp};
@@ -138,6 +140,10 @@ pub(super) enum HessianModel {
         bfgs: DampedBfgs,
         zeros: Vec<f64>,
     },
+    LimitedMemory {
+        bfgs: LimitedBfgs,
+        zeros: Vec<f64>,
+    },
 }
 
 impl HessianModel {
@@ -166,19 +172,35 @@ impl HessianModel {
                  limit of {}; use hessian_approximation=exact",
                 bfgs::MAX_VARIABLES
             ))),
-            HessianApproximation::LimitedMemory => Err(SolveError::Problem(
-                "algorithm=sqp has no limited-memory Hessian (its QP solver needs B as a \
-                 matrix); use hessian_approximation=bfgs or exact"
-                    .into(),
-            )),
+            HessianApproximation::LimitedMemory => Ok(Self::LimitedMemory {
+                bfgs: LimitedBfgs::new(n, s.limited_memory_max_history),
+                zeros: vec![0.0; n],
+            }),
         }
     }
 
-    /// The lower-triangle pattern of B.
+    /// The lower-triangle pattern of B (empty for the lifted limited-memory B).
     pub fn pattern(&self) -> (&[usize], &[usize]) {
         match self {
             Self::Exact { convexifier, .. } => convexifier.pattern(),
             Self::Bfgs { bfgs, .. } => bfgs.pattern(),
+            Self::LimitedMemory { .. } => (&[], &[]),
+        }
+    }
+
+    /// The width of the limited-memory lifting, if B is lifted.
+    pub fn lifting_width(&self) -> Option<usize> {
+        match self {
+            Self::LimitedMemory { bfgs, .. } => Some(bfgs.width()),
+            _ => None,
+        }
+    }
+
+    /// The limited-memory B's lifting ([`LimitedBfgs::lifting`]), if B is lifted.
+    pub fn lifting(&self) -> Option<Lifting> {
+        match self {
+            Self::LimitedMemory { bfgs, .. } => Some(bfgs.lifting()),
+            _ => None,
         }
     }
 
@@ -215,20 +237,30 @@ impl HessianModel {
                 delta: 0.0,
                 rho: 0.0,
             }),
+            Self::LimitedMemory { zeros, .. } => Ok(Made {
+                values: &[],
+                diagonal: zeros,
+                delta: 0.0,
+                rho: 0.0,
+            }),
         }
     }
 
     /// After the step from `old` to `new` with the new multipliers λ: the BFGS update with
     /// s = x₊ − x and y = ∇ₓL(x₊, λ) − ∇ₓL(x, λ) (the bound terms cancel).
     pub fn after_step(&mut self, nlp: &dyn Nlp, old: &Point, new: &Point, lambda: &[f64]) {
-        let Self::Bfgs { bfgs, .. } = self else {
+        if matches!(self, Self::Exact { .. }) {
             return;
-        };
+        }
         let s: Vec<f64> = new.x.iter().zip(&old.x).map(|(a, b)| a - b).collect();
         let mut y: Vec<f64> = new.grad.iter().zip(&old.grad).map(|(a, b)| a - b).collect();
         add_jacobian_transpose_times(nlp, &new.jac, lambda, &mut y);
         let minus: Vec<f64> = lambda.iter().map(|l| -l).collect();
         add_jacobian_transpose_times(nlp, &old.jac, &minus, &mut y);
-        bfgs.update(&s, &y);
+        match self {
+            Self::Bfgs { bfgs, .. } => bfgs.update(&s, &y),
+            Self::LimitedMemory { bfgs, .. } => bfgs.update(&s, &y),
+            Self::Exact { .. } => {}
+        }
     }
 }

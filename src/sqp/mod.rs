@@ -4,7 +4,7 @@
 //! Each iteration ([`solver`]) solves a QP subproblem with clarabel ([`qp`]), or its
 //! elastic form when the linearisation is inconsistent ([`elastic`]), with the exact
 //! Lagrangian Hessian made positive definite by the inertia machinery of `linsol`
-//! ([`convexify`]) or a damped BFGS matrix ([`bfgs`]), and accepts the step by the
+//! ([`convexify`]) or a damped BFGS matrix, dense ([`bfgs`]) or limited-memory ([`lbfgs`]), and accepts the step by the
 //! interior-point method's filter or an ℓ1 merit function, with second-order corrections
 //! ([`line_search`]).
 
@@ -12,6 +12,7 @@ mod bfgs;
 pub mod convexify;
 mod elastic;
 mod hessian;
+mod lbfgs;
 mod line_search;
 mod point;
 pub mod qp;

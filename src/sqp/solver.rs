@@ -18,8 +18,9 @@
 //! QP step keeps x + d inside. The optimality error is the interior-point method's at μ = 0
 //! (Wächter & Biegler 2006, eq. (5)) on the unscaled problem, with its tests.
 
-use super::elastic::ElasticQp;
+use super::elastic::{ElasticQp, ElasticStep};
 use super::hessian::{ActiveSet, HessianModel, NotMade, recover_multipliers};
+use super::lbfgs::{Lift, Lifting};
 use super::line_search::{Accepted, Direction, Globalization, LineSearch};
 use super::point::{Duals, Point, errors, evaluate, max_abs, violation, with_derivatives};
 use super::qp::{QpData, QpFailure, QpShape, QpSolution, QpSubproblem};
@@ -121,14 +122,21 @@ struct QpStep {
     elastic: bool,
 }
 
-/// The QPs of one NLP: the regular one and the elastic one, on one Hessian pattern.
+/// The QPs of one NLP: the regular one and the elastic one, on one Hessian pattern, or on
+/// the variables of a limited-memory lifting ([`Lift`]).
 struct Qps {
     regular: QpSubproblem,
     elastic: ElasticQp,
+    lift: Option<Lift>,
 }
 
 impl Qps {
-    fn new(nlp: &dyn Nlp, hessian: (&[usize], &[usize]), s: &Settings) -> Result<Self, SolveError> {
+    fn new(
+        nlp: &dyn Nlp,
+        hessian: (&[usize], &[usize]),
+        lifting_width: Option<usize>,
+        s: &Settings,
+    ) -> Result<Self, SolveError> {
         let info = nlp.info();
         let jac = nlp.jacobian_pattern();
         let shape = QpShape {
@@ -138,12 +146,48 @@ impl Qps {
             constraint_bounds: &info.constraint_bounds,
             variable_bounds: &info.variable_bounds,
         };
+        let lift = lifting_width.map(|width| Lift::new(&shape, width));
+        let shape = lift.as_ref().map_or(shape, Lift::shape);
         let tolerance = (s.tol * 1e-2).clamp(1e-12, 1e-8);
         let problem = |e: QpFailure| SolveError::Problem(e.to_string());
         Ok(Self {
             regular: QpSubproblem::new(&shape, tolerance).map_err(problem)?,
-            elastic: ElasticQp::new(&shape, tolerance).map_err(problem)?,
+            elastic: ElasticQp::new(&shape, info.m(), tolerance).map_err(problem)?,
+            lift,
         })
+    }
+
+    /// The regular QP of `data` (lifted if B is).
+    fn solve_regular(
+        &mut self,
+        data: &QpData<'_>,
+        lifting: Option<&Lifting>,
+    ) -> Result<QpSolution, QpFailure> {
+        match (&mut self.lift, lifting) {
+            (Some(lift), Some(l)) => {
+                let mut solution = self.regular.solve(&lift.data(data, l))?;
+                lift.truncate(&mut solution);
+                Ok(solution)
+            }
+            _ => self.regular.solve(data),
+        }
+    }
+
+    /// The elastic QP of `data` with weight `weight` (lifted if B is).
+    fn solve_elastic(
+        &mut self,
+        data: &QpData<'_>,
+        lifting: Option<&Lifting>,
+        weight: f64,
+    ) -> Result<ElasticStep, QpFailure> {
+        match (&mut self.lift, lifting) {
+            (Some(lift), Some(l)) => {
+                let mut step = self.elastic.solve(&lift.data(data, l), weight)?;
+                lift.truncate(&mut step.solution);
+                Ok(step)
+            }
+            _ => self.elastic.solve(data, weight),
+        }
     }
 
     /// The step: the regular QP's, or, when its linearisation is inconsistent, the elastic
@@ -152,12 +196,13 @@ impl Qps {
     fn step(
         &mut self,
         data: QpData<'_>,
+        lifting: Option<&Lifting>,
         theta: f64,
         penalty: f64,
         s: &Settings,
     ) -> Result<QpStep, NoStep> {
         let regular = with_shift(data.diagonal, s, |diagonal| {
-            self.regular.solve(&QpData { diagonal, ..data })
+            self.solve_regular(&QpData { diagonal, ..data }, lifting)
         });
         match regular {
             Ok((solution, shift)) => {
@@ -175,7 +220,7 @@ impl Qps {
         let mut attempt = 1;
         loop {
             let (step, shift) = with_shift(data.diagonal, s, |diagonal| {
-                self.elastic.solve(&QpData { diagonal, ..data }, weight)
+                self.solve_elastic(&QpData { diagonal, ..data }, lifting, weight)
             })
             .map_err(NoStep::Qp)?;
             let reduction = theta - step.violation;
@@ -301,7 +346,7 @@ pub(super) fn run(
         reason: e.to_string(),
     })?;
     let mut hessian = HessianModel::new(nlp, s)?;
-    let mut qps = Qps::new(nlp, hessian.pattern(), s)?;
+    let mut qps = Qps::new(nlp, hessian.pattern(), hessian.lifting_width(), s)?;
     let (theta0, _) = violation(&point.c, &info.constraint_bounds);
     let mut search = LineSearch {
         globalization: match s.sqp_globalization {
@@ -353,6 +398,7 @@ pub(super) fn run(
         }
         let active_here = active.at(&point, &info.constraint_bounds, &info.variable_bounds);
         let clock = std::time::Instant::now();
+        let lifting = hessian.lifting();
         let b = match hessian.make(nlp, &point, &duals, &active_here, s) {
             Ok(b) => b,
             Err(NotMade::Evaluation) => break Status::EvaluationError,
@@ -369,7 +415,7 @@ pub(super) fn run(
             x: &point.x,
         };
         let (theta, _) = violation(&point.c, &info.constraint_bounds);
-        let step = qps.step(data, theta, search.penalty, s);
+        let step = qps.step(data, lifting.as_ref(), theta, search.penalty, s);
         linear_solver_seconds += clock.elapsed().as_secs_f64();
         let mut qp = match step {
             Ok(qp) => qp,
@@ -403,7 +449,10 @@ pub(super) fn run(
                 ..data
             };
             let clock = std::time::Instant::now();
-            let step = qps.regular.solve(&corrected).ok().map(|q| q.step);
+            let step = qps
+                .solve_regular(&corrected, lifting.as_ref())
+                .ok()
+                .map(|q| q.step);
             soc_seconds += clock.elapsed().as_secs_f64();
             step
         };

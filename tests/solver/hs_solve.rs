@@ -208,14 +208,21 @@ fn sequential_quadratic_programming_solves_the_hs_set() {
     assert!(solved >= 76, "SQP solved only {solved} problems");
 }
 
-/// The SQP method with the damped BFGS Hessian (`hessian_approximation=bfgs`): 78 of 82.
+/// The SQP method with the damped BFGS Hessian, dense (`hessian_approximation=bfgs`) and
+/// limited-memory (history 6, lifted into the QP): 78 of 82 each.
 #[test]
 fn sqp_with_damped_bfgs_solves_the_hs_set() {
-    let mut settings = Settings::default();
-    settings.set("algorithm", "sqp").unwrap();
-    settings.set("hessian_approximation", "bfgs").unwrap();
-    let outcomes = Runner::run(settings);
-    print_table(&outcomes);
-    let solved = outcomes.iter().filter(|o| o.solved()).count();
-    assert!(solved >= 78, "SQP with BFGS solved only {solved} problems");
+    for hessian in ["bfgs", "limited-memory"] {
+        let mut settings = Settings::default();
+        settings.set("algorithm", "sqp").unwrap();
+        settings.set("hessian_approximation", hessian).unwrap();
+        let outcomes = Runner::run(settings);
+        print_table(&outcomes);
+        let solved = outcomes.iter().filter(|o| o.solved()).count();
+        println!("SQP with {hessian}: solved {solved} of {}", outcomes.len());
+        assert!(
+            solved >= 78,
+            "SQP with {hessian} solved only {solved} problems"
+        );
+    }
 }

@@ -240,9 +240,10 @@ fn limits_and_the_callback_give_the_shared_statuses() {
     assert!((sol.objective - 17.014_017_3).abs() < 1e-6 * 17.0);
 }
 
-/// The Hessian choice must fit the algorithm: the error names the option.
+/// The dense BFGS is the SQP method's: with the interior-point method the error names the
+/// option.
 #[test]
-fn hessian_approximations_are_checked_against_the_algorithm() {
+fn dense_bfgs_is_rejected_for_the_interior_point_method() {
     let mut s = Settings::default();
     s.set("hessian_approximation", "bfgs").unwrap();
     let e = s.validate().unwrap_err().to_string();
@@ -250,11 +251,9 @@ fn hessian_approximations_are_checked_against_the_algorithm() {
         e.contains("hessian_approximation") && e.contains("algorithm=ipm"),
         "{e}"
     );
-    let mut s = sqp(&[]);
-    s.set("hessian_approximation", "limited-memory").unwrap();
-    let e = s.validate().unwrap_err().to_string();
     assert!(
-        e.contains("hessian_approximation") && e.contains("algorithm=sqp"),
-        "{e}"
+        sqp(&[("hessian_approximation", "limited-memory")])
+            .validate()
+            .is_ok()
     );
 }
