@@ -23,8 +23,28 @@ pub(super) struct DampedBfgs {
     scaled: bool,
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Powell's damped change r = θ y + (1 − θ) B s of eq. 18.15, from s, y and B s, with sᵀBs;
+/// `None` when sᵀBs is not positive and finite (no step, or an overflow): no update then.
+pub(super) fn damped_change(s: &[f64], y: &[f64], bs: &[f64]) -> Option<(Vec<f64>, f64)> {
+    let (sbs, sy) = (dot(s, bs), dot(s, y));
+    if !(sbs > 0.0 && sbs.is_finite() && sy.is_finite()) {
+        return None;
+    }
+    let theta = if sy >= 0.2 * sbs {
+        1.0
+    } else {
+        0.8 * sbs / (sbs - sy)
+    };
+    let r = y
+        .iter()
+        .zip(bs)
+        .map(|(y, bs)| theta * y + (1.0 - theta) * bs)
+        .collect();
+    Some((r, sbs))
 }
 
 impl DampedBfgs {
@@ -83,20 +103,9 @@ impl DampedBfgs {
         let bs: Vec<f64> = (0..n)
             .map(|i| dot(&self.b[i * n..(i + 1) * n], s))
             .collect();
-        let sbs = dot(s, &bs);
-        if !(sbs > 0.0 && sbs.is_finite() && sy.is_finite()) {
+        let Some((r, sbs)) = damped_change(s, y, &bs) else {
             return;
-        }
-        let theta = if sy >= 0.2 * sbs {
-            1.0
-        } else {
-            0.8 * sbs / (sbs - sy)
         };
-        let r: Vec<f64> = y
-            .iter()
-            .zip(&bs)
-            .map(|(y, bs)| theta * y + (1.0 - theta) * bs)
-            .collect();
         let sr = dot(s, &r);
         for i in 0..n {
             for j in 0..n {

@@ -13,7 +13,7 @@
 //! v − T Uᵀd = 0 and t − d − U v = 0, and the diagonal P = ξI on t. Its pattern is fixed (U and
 //! T padded with zeros up to the memory), its storage O(nk).
 
-use super::point::max_abs;
+use super::bfgs::{damped_change, dot};
 use super::qp::{QpData, QpShape, QpSolution};
 use crate::nlp::Bounds;
 
@@ -32,10 +32,6 @@ pub(super) struct Lifting {
     pub basis: Vec<Vec<f64>>,
     pub root: Vec<Vec<f64>>,
     pub xi: f64,
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
@@ -86,20 +82,9 @@ impl LimitedBfgs {
     /// beyond the memory; ξ = rᵀr / sᵀr for the first pair (eq. 6.20).
     pub fn update(&mut self, s: &[f64], y: &[f64]) {
         let bs = self.times_with(&self.terms(), s);
-        let (sbs, sy) = (dot(s, &bs), dot(s, y));
-        if !(sbs > 0.0 && sbs.is_finite() && sy.is_finite()) || max_abs(s) == 0.0 {
+        let Some((r, _)) = damped_change(s, y, &bs) else {
             return;
-        }
-        let theta = if sy >= 0.2 * sbs {
-            1.0
-        } else {
-            0.8 * sbs / (sbs - sy)
         };
-        let r: Vec<f64> = y
-            .iter()
-            .zip(&bs)
-            .map(|(y, bs)| theta * y + (1.0 - theta) * bs)
-            .collect();
         if self.steps.is_empty() {
             let scale = dot(&r, &r) / dot(s, &r);
             if scale.is_finite() && scale > 0.0 {
