@@ -2,7 +2,8 @@
 //!
 //! `cargo run --release --example scalable -- MODEL SIZE` with MODEL one of `brachistochrone`
 //! (SIZE intervals), `minimal-surface`, `elliptic-control` (SIZE cells per side), `rosenbrock`
-//! (SIZE variables), `chain` (SIZE segments).
+//! (SIZE variables), `chain` (SIZE segments); any further arguments are options,
+//! `NAME=VALUE` (e.g. `algorithm=sqp`).
 
 use stride::ipm::{Settings, SolveReport, solve};
 use stride::models::{
@@ -21,11 +22,18 @@ fn peak_rss_mib() -> f64 {
     kib / 1024.0
 }
 
-fn run<M: Model>(model: M) -> Result<(), Box<dyn std::error::Error>> {
-    let settings = Settings {
+fn run<M: Model>(model: M, options: &[String]) -> Result<(), Box<dyn std::error::Error>> {
+    let mut settings = Settings {
         print_level: 0,
         ..Settings::default()
     };
+    for option in options {
+        let (name, value) = option
+            .split_once('=')
+            .ok_or_else(|| format!("'{option}' is not NAME=VALUE"))?;
+        settings.set(name, value)?;
+    }
+    settings.validate()?;
     let (n, m, name) = (model.num_variables(), model.num_constraints(), model.name());
     let nlp = ModelNlp::exact(model)?;
     let (solution, report) = solve(&nlp, &settings)?;
@@ -55,16 +63,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let which = args.get(1).map_or("brachistochrone", |s| s.as_str());
     let size: Option<usize> = args.get(2).map(|s| s.parse()).transpose()?;
+    let options = args.get(3..).unwrap_or_default();
     match which {
-        "brachistochrone" => run(Brachistochrone::new(size.unwrap_or(25_000))),
-        "minimal-surface" => run(MinimalSurface {
-            cells: size.unwrap_or(318),
-        }),
-        "elliptic-control" => run(EllipticControl::new(size.unwrap_or(225))),
-        "rosenbrock" => run(ChainedRosenbrock {
-            n: size.unwrap_or(100_000),
-        }),
-        "chain" => run(HangingChain::new(size.unwrap_or(10_000), 1.5)?),
+        "brachistochrone" => run(Brachistochrone::new(size.unwrap_or(25_000)), options),
+        "minimal-surface" => run(
+            MinimalSurface {
+                cells: size.unwrap_or(318),
+            },
+            options,
+        ),
+        "elliptic-control" => run(EllipticControl::new(size.unwrap_or(225)), options),
+        "rosenbrock" => run(
+            ChainedRosenbrock {
+                n: size.unwrap_or(100_000),
+            },
+            options,
+        ),
+        "chain" => run(HangingChain::new(size.unwrap_or(10_000), 1.5)?, options),
         other => Err(format!("unknown model '{other}'").into()),
     }
 }

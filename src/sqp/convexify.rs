@@ -7,15 +7,18 @@
 //!    active face J_i d and d_j are fixed, so the term only adds a constant there and the step
 //!    is the one of the unmodified QP, while for ρ large enough B is positive definite when
 //!    the reduced Hessian is (Debreu's lemma). The multipliers λ̃, z̃ of the modified QP give
-//!    λ_i = λ̃_i + ρ (J d)_i, and z_U,j = z̃_U,j + ρ d_j or z_L,j = z̃_L,j − ρ d_j.
-//! 2. Failing that, B = ∇²L + ρ(…) + δI with a moderate ρ and the smallest δ of IPOPT's δ_w schedule (Wächter &
-//!    Biegler 2006, Algorithm IC) and its settings (`first_hessian_perturbation`,
-//!    `perturb_inc_fact*`, `perturb_dec_fact`, `min/max_hessian_perturbation`).
+//!    λ_i = λ̃_i + ρ (J d)_i, and z_U,j = z̃_U,j + ρ d_j or z_L,j = z̃_L,j − ρ d_j. Only rows
+//!    within a fill budget can be in A (a dense row would make the QP dense), and ρ is only
+//!    tried when the term's rank can cover ∇²L's non-positive eigenvalues.
+//! 2. Failing that, B = ∇²L + ρ(…) + δI with a moderate ρ and the smallest δ of IPOPT's δ_w
+//!    schedule (Wächter & Biegler 2006, Algorithm IC) and its settings
+//!    (`first_hessian_perturbation`, `perturb_inc_fact*`, `perturb_dec_fact`,
+//!    `min/max_hessian_perturbation`).
 //!
 //! Positive definiteness is read from the inertia of `linsol`'s LDLᵀ factorisation, the
 //! interior-point method's machinery.
 
-use crate::linsol::{FaerLdlt, LinsolError, SymmetricPattern, SymmetricSolver};
+use crate::linsol::{FaerLdlt, Inertia, LinsolError, SymmetricPattern, SymmetricSolver};
 use crate::solve::Settings;
 
 /// The constraint rows and the variable bounds predicted active.
@@ -34,13 +37,27 @@ const PENALTIES: [f64; 5] = [1.0, 1e2, 1e4, 1e6, 1e8];
 /// cover the reduced Hessian's, as the interior-point method's δ_w does.
 const SHIFTED_PENALTY: f64 = 1e2;
 
-/// Builds B for each new Hessian on a pattern that holds ∇²L and every row's JᵢᵀJᵢ.
+/// The most entries the rows' products JᵢᵀJᵢ may add to B's pattern:
+/// max(`FILL_FLOOR`, `FILL_FACTOR` · (n + nnz ∇²L + nnz J)). A row with a dense gradient would
+/// make B, and so the QP's KKT matrix, dense (the hanging chain's one row over all n variables
+/// adds n²/2 entries and turns each clarabel iteration into a dense factorisation); rows past
+/// the budget are left to the δI shift. Rows are admitted shortest first.
+const FILL_FACTOR: usize = 2;
+/// A dense block of about 140 × 140 costs little to factorise whatever the problem's size.
+const FILL_FLOOR: usize = 10_000;
+
+/// Builds B for each new Hessian on a pattern that holds ∇²L and the admitted rows' JᵢᵀJᵢ.
 pub struct Convexifier {
     n: usize,
     hessian_nnz: usize,
-    /// For each entry of a row's outer product beyond the Hessian's: the Jacobian entries
-    /// (k₁, k₂) it multiplies and their row.
-    products: Vec<(usize, usize, usize)>,
+    /// For each distinct entry of the rows' outer products (after the Hessian's entries), the
+    /// range of `terms` that sum into it.
+    starts: Vec<usize>,
+    terms: Vec<Term>,
+    /// The row of each Jacobian entry.
+    jacobian_rows: Vec<usize>,
+    /// `penalised[i]`: row i's JᵢᵀJᵢ is in B's pattern.
+    penalised: Vec<bool>,
     rows: Vec<usize>,
     cols: Vec<usize>,
     /// B's values on (`rows`, `cols`), then δ on the diagonal for the factorisation.
@@ -50,6 +67,79 @@ pub struct Convexifier {
     diagonal: Vec<f64>,
     solver: FaerLdlt,
     last_delta: f64,
+}
+
+/// (row, column) of an entry of B's lower triangle.
+type Position = (usize, usize);
+/// Jacobian entries (k₁, k₂) whose product sums into an entry of B, and their row.
+type Term = (usize, usize, usize);
+
+/// The rows' outer-product entries within the fill budget: the distinct positions (lower
+/// triangle), for each the terms (k₁, k₂, row) that sum into it, and which rows were admitted.
+struct Products {
+    positions: Vec<Position>,
+    starts: Vec<usize>,
+    terms: Vec<Term>,
+    penalised: Vec<bool>,
+}
+
+impl Products {
+    fn new(n: usize, hessian_nnz: usize, jacobian: (&[usize], &[usize])) -> Self {
+        let m = jacobian.0.iter().max().map_or(0, |&r| r + 1);
+        let mut by_row: Vec<Vec<usize>> = vec![Vec::new(); m];
+        for (k, &r) in jacobian.0.iter().enumerate() {
+            by_row[r].push(k);
+        }
+        let budget = FILL_FLOOR.max(FILL_FACTOR * (n + hessian_nnz + jacobian.0.len()));
+        let mut order: Vec<usize> = (0..m).collect();
+        order.sort_by_key(|&i| (by_row[i].len(), i));
+        let mut index = std::collections::HashMap::new();
+        let mut positions = Vec::new();
+        let mut tagged = Vec::new();
+        let mut penalised = vec![false; m];
+        for i in order {
+            let entries = &by_row[i];
+            let row_terms: Vec<(Position, Term)> = entries
+                .iter()
+                .enumerate()
+                .flat_map(|(a, &k1)| entries[..=a].iter().map(move |&k2| (k1, k2)))
+                .map(|(k1, k2)| {
+                    let (c1, c2) = (jacobian.1[k1], jacobian.1[k2]);
+                    ((c1.max(c2), c1.min(c2)), (k1, k2, i))
+                })
+                .collect();
+            let mut fresh: Vec<Position> = row_terms
+                .iter()
+                .map(|&(at, _)| at)
+                .filter(|at| !index.contains_key(at))
+                .collect();
+            fresh.sort_unstable();
+            fresh.dedup();
+            if positions.len() + fresh.len() > budget {
+                continue;
+            }
+            for at in fresh {
+                index.insert(at, positions.len());
+                positions.push(at);
+            }
+            penalised[i] = true;
+            tagged.extend(row_terms.into_iter().map(|(at, t)| (index[&at], t)));
+        }
+        tagged.sort_unstable();
+        let mut starts = vec![0; positions.len() + 1];
+        for &(e, _) in &tagged {
+            starts[e + 1] += 1;
+        }
+        for e in 0..positions.len() {
+            starts[e + 1] += starts[e];
+        }
+        Self {
+            positions,
+            starts,
+            terms: tagged.into_iter().map(|(_, t)| t).collect(),
+            penalised,
+        }
+    }
 }
 
 /// The Hessian could not be made positive definite below `max_hessian_perturbation`.
@@ -80,24 +170,11 @@ impl Convexifier {
         hessian: (&[usize], &[usize]),
         jacobian: (&[usize], &[usize]),
     ) -> Result<Self, LinsolError> {
-        let (mut rows, mut cols) = (hessian.0.to_vec(), hessian.1.to_vec());
-        let m = jacobian.0.iter().max().map_or(0, |&r| r + 1);
-        let mut by_row: Vec<Vec<usize>> = vec![Vec::new(); m];
-        for (k, &r) in jacobian.0.iter().enumerate() {
-            by_row[r].push(k);
-        }
-        let mut products = Vec::new();
-        for (i, entries) in by_row.iter().enumerate() {
-            for (a, &k1) in entries.iter().enumerate() {
-                for &k2 in &entries[..=a] {
-                    let (c1, c2) = (jacobian.1[k1], jacobian.1[k2]);
-                    rows.push(c1.max(c2));
-                    cols.push(c1.min(c2));
-                    products.push((k1, k2, i));
-                }
-            }
-        }
         let hessian_nnz = hessian.0.len();
+        let products = Products::new(n, hessian_nnz, jacobian);
+        let (mut rows, mut cols) = (hessian.0.to_vec(), hessian.1.to_vec());
+        rows.extend(products.positions.iter().map(|&(r, _)| r));
+        cols.extend(products.positions.iter().map(|&(_, c)| c));
         let pattern = SymmetricPattern::new(
             n,
             rows.iter().copied().chain(0..n).collect(),
@@ -109,7 +186,10 @@ impl Convexifier {
         Ok(Self {
             n,
             hessian_nnz,
-            products,
+            starts: products.starts,
+            terms: products.terms,
+            jacobian_rows: jacobian.0.to_vec(),
+            penalised: products.penalised,
             values: vec![0.0; pattern.nnz()],
             extra: vec![0.0; n],
             diagonal: vec![0.0; n],
@@ -123,6 +203,11 @@ impl Convexifier {
     /// The lower-triangle pattern of B: the Hessian's entries, then the rows' products.
     pub fn pattern(&self) -> (&[usize], &[usize]) {
         (&self.rows, &self.cols)
+    }
+
+    /// `penalised()[i]`: row i can carry the active-set term (it is within the fill budget).
+    pub fn penalised(&self) -> &[bool] {
+        &self.penalised
     }
 
     /// A positive definite B from the Hessian values `hessian`, the Jacobian values
@@ -156,11 +241,21 @@ impl Convexifier {
         s: &Settings,
     ) -> Result<(f64, f64), NotConvexifiable> {
         self.fill(hessian, jacobian, active, 0.0);
-        if self.positive_definite(0.0) {
-            return Ok((0.0, 0.0));
-        }
+        let positive = match self.inertia(0.0) {
+            Some(inertia) if inertia.is(self.n, 0) => return Ok((0.0, 0.0)),
+            Some(inertia) => inertia.positive,
+            None => 0,
+        };
+        // A term of rank r turns at most r eigenvalues positive (interlacing), so ρ alone can
+        // only work when r covers the Hessian's non-positive ones.
+        let rank = active
+            .rows
+            .iter()
+            .chain(active.bounds)
+            .filter(|&&a| a)
+            .count();
         let mut rho = 0.0;
-        if active.rows.iter().chain(active.bounds).any(|&a| a) {
+        if rank > 0 && positive + rank >= self.n {
             let scale = self.penalty_scale(hessian, jacobian);
             for penalty in PENALTIES.map(|p| p * scale) {
                 self.fill(hessian, jacobian, active, penalty);
@@ -177,13 +272,10 @@ impl Convexifier {
     /// max(1, ‖∇²L‖∞ / max_i ‖J_i‖²): ρ JᵢᵀJᵢ then competes with the Hessian from ρ = 1·scale.
     fn penalty_scale(&self, hessian: &[f64], jacobian: &[f64]) -> f64 {
         let h = hessian.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let mut row_norms: Vec<f64> = Vec::new();
-        for &(k1, k2, i) in &self.products {
-            if k1 == k2 {
-                if row_norms.len() <= i {
-                    row_norms.resize(i + 1, 0.0);
-                }
-                row_norms[i] += jacobian[k1] * jacobian[k1];
+        let mut row_norms = vec![0.0; self.penalised.len()];
+        for (&i, &v) in self.jacobian_rows.iter().zip(jacobian) {
+            if self.penalised[i] {
+                row_norms[i] += v * v;
             }
         }
         let j = row_norms.iter().fold(0.0f64, |a, &v| a.max(v));
@@ -193,12 +285,12 @@ impl Convexifier {
     fn fill(&mut self, hessian: &[f64], jacobian: &[f64], active: Active<'_>, rho: f64) {
         self.values[..self.hessian_nnz].copy_from_slice(hessian);
         let products = &mut self.values[self.hessian_nnz..self.rows.len()];
-        for (v, &(k1, k2, i)) in products.iter_mut().zip(&self.products) {
-            *v = if active.rows[i] {
-                rho * jacobian[k1] * jacobian[k2]
-            } else {
-                0.0
-            };
+        for (e, v) in products.iter_mut().enumerate() {
+            *v = self.terms[self.starts[e]..self.starts[e + 1]]
+                .iter()
+                .filter(|&&(_, _, i)| active.rows[i])
+                .map(|&(k1, k2, _)| rho * jacobian[k1] * jacobian[k2])
+                .sum();
         }
         for (e, &a) in self.extra.iter_mut().zip(active.bounds) {
             *e = if a { rho } else { 0.0 };
@@ -228,14 +320,16 @@ impl Convexifier {
     }
 
     fn positive_definite(&mut self, delta: f64) -> bool {
+        self.inertia(delta).is_some_and(|i| i.is(self.n, 0))
+    }
+
+    /// The inertia of B + δI with the current fill (`None` if the factorisation failed).
+    fn inertia(&mut self, delta: f64) -> Option<Inertia> {
         let b = self.rows.len();
         for (v, &e) in self.values[b..].iter_mut().zip(&self.extra) {
             *v = delta + e;
         }
-        match self.solver.factor(&self.values) {
-            Ok(inertia) => inertia.is(self.n, 0),
-            Err(_) => false,
-        }
+        self.solver.factor(&self.values).ok()
     }
 }
 
@@ -289,5 +383,20 @@ mod tests {
             .unwrap();
         assert_eq!((b.delta, b.diagonal[0]), (0.0, 0.0));
         assert!(b.diagonal[1] > 1.0);
+    }
+
+    #[test]
+    fn a_dense_row_is_left_out_of_the_pattern_and_the_active_set_term() {
+        // Row 0 touches all n = 200 variables (20 100 products, above the 10 000 floor);
+        // row 1 touches two (3 products).
+        let n = 200;
+        let diagonal: Vec<usize> = (0..n).collect();
+        let mut jr = vec![0; n];
+        let mut jc: Vec<usize> = (0..n).collect();
+        jr.extend([1, 1]);
+        jc.extend([3, 7]);
+        let c = Convexifier::new(n, (&diagonal, &diagonal), (&jr, &jc)).unwrap();
+        assert_eq!(c.penalised(), &[false, true]);
+        assert_eq!(c.pattern().0.len(), n + 3);
     }
 }

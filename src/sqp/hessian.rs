@@ -66,6 +66,17 @@ impl ActiveSet {
         }
     }
 
+    /// This set without the rows that cannot carry the active-set term
+    /// ([`Convexifier::penalised`]); `None` keeps every row.
+    pub fn restricted_to(mut self, penalised: Option<&[bool]>) -> Self {
+        if let Some(penalised) = penalised {
+            for (a, &p) in self.rows.iter_mut().zip(penalised) {
+                *a &= p;
+            }
+        }
+        self
+    }
+
     pub fn view(&self) -> Active<'_> {
         Active {
             rows: &self.rows,
@@ -188,6 +199,14 @@ impl HessianModel {
         }
     }
 
+    /// The rows that can carry the exact model's active-set term (`None`: every row).
+    pub fn penalised_rows(&self) -> Option<&[bool]> {
+        match self {
+            Self::Exact { convexifier, .. } => Some(convexifier.penalised()),
+            _ => None,
+        }
+    }
+
     /// The width of the limited-memory lifting, if B is lifted.
     pub fn lifting_width(&self) -> Option<usize> {
         match self {
@@ -204,13 +223,20 @@ impl HessianModel {
         }
     }
 
-    /// B at `p` with multipliers `duals`; the exact model adds its active-set term on
-    /// `active`.
+    /// Evaluates the Lagrangian Hessian at `p` with multipliers `duals`, for the exact model.
+    pub fn evaluate(&mut self, nlp: &dyn Nlp, p: &Point, duals: &Duals) -> Result<(), NotMade> {
+        if let Self::Exact { hessian, .. } = self {
+            nlp.hessian(&p.x, 1.0, &duals.lambda, hessian)
+                .map_err(|_| NotMade::Evaluation)?;
+        }
+        Ok(())
+    }
+
+    /// B at `p` from the last [`evaluate`](Self::evaluate); the exact model adds its
+    /// active-set term on `active`.
     pub fn make(
         &mut self,
-        nlp: &dyn Nlp,
         p: &Point,
-        duals: &Duals,
         active: &ActiveSet,
         s: &Settings,
     ) -> Result<Made<'_>, NotMade> {
@@ -219,8 +245,6 @@ impl HessianModel {
                 convexifier,
                 hessian,
             } => {
-                nlp.hessian(&p.x, 1.0, &duals.lambda, hessian)
-                    .map_err(|_| NotMade::Evaluation)?;
                 let b = convexifier
                     .convexify(hessian, &p.jac, active.view(), s)
                     .map_err(|_| NotMade::NotConvexifiable)?;

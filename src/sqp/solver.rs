@@ -396,10 +396,13 @@ pub(super) fn run(
         if let Some(limit) = session.limit(iteration) {
             break limit;
         }
-        let active_here = active.at(&point, &info.constraint_bounds, &info.variable_bounds);
-        let clock = std::time::Instant::now();
+        let active_here = active
+            .at(&point, &info.constraint_bounds, &info.variable_bounds)
+            .restricted_to(hessian.penalised_rows());
         let lifting = hessian.lifting();
-        let b = match hessian.make(nlp, &point, &duals, &active_here, s) {
+        let made = hessian.evaluate(nlp, &point, &duals);
+        let clock = std::time::Instant::now();
+        let b = match made.and_then(|()| hessian.make(&point, &active_here, s)) {
             Ok(b) => b,
             Err(NotMade::Evaluation) => break Status::EvaluationError,
             Err(NotMade::NotConvexifiable) => break Status::StepComputationFailed,
