@@ -8,8 +8,7 @@
 //!    is the one of the unmodified QP, while for ρ large enough B is positive definite when
 //!    the reduced Hessian is (Debreu's lemma). The multipliers λ̃, z̃ of the modified QP give
 //!    λ_i = λ̃_i + ρ (J d)_i, and z_U,j = z̃_U,j + ρ d_j or z_L,j = z̃_L,j − ρ d_j. Only rows
-//!    within a fill budget can be in A (a dense row would make the QP dense), and ρ is only
-//!    tried when the term's rank can cover ∇²L's non-positive eigenvalues.
+//!    within a fill budget can be in A (a dense row would make the QP dense).
 //! 2. Failing that, B = ∇²L + ρ(…) + δI with a moderate ρ and the smallest δ of IPOPT's δ_w
 //!    schedule (Wächter & Biegler 2006, Algorithm IC) and its settings
 //!    (`first_hessian_perturbation`, `perturb_inc_fact*`, `perturb_dec_fact`,
@@ -18,7 +17,7 @@
 //! Positive definiteness is read from the inertia of `linsol`'s LDLᵀ factorisation, the
 //! interior-point method's machinery.
 
-use crate::linsol::{FaerLdlt, Inertia, LinsolError, SymmetricPattern, SymmetricSolver};
+use crate::linsol::{FaerLdlt, LinsolError, SymmetricPattern, SymmetricSolver};
 use crate::solve::Settings;
 
 /// The constraint rows and the variable bounds predicted active.
@@ -50,10 +49,9 @@ const FILL_FLOOR: usize = 10_000;
 pub struct Convexifier {
     n: usize,
     hessian_nnz: usize,
-    /// For each distinct entry of the rows' outer products (after the Hessian's entries), the
-    /// range of `terms` that sum into it.
-    starts: Vec<usize>,
-    terms: Vec<Term>,
+    /// For each entry of the rows' outer products (after the Hessian's entries): the
+    /// Jacobian entries (k₁, k₂) it multiplies and their row.
+    products: Vec<(usize, usize, usize)>,
     /// The row of each Jacobian entry.
     jacobian_rows: Vec<usize>,
     /// `penalised[i]`: row i's JᵢᵀJᵢ is in B's pattern.
@@ -71,15 +69,13 @@ pub struct Convexifier {
 
 /// (row, column) of an entry of B's lower triangle.
 type Position = (usize, usize);
-/// Jacobian entries (k₁, k₂) whose product sums into an entry of B, and their row.
-type Term = (usize, usize, usize);
 
-/// The rows' outer-product entries within the fill budget: the distinct positions (lower
-/// triangle), for each the terms (k₁, k₂, row) that sum into it, and which rows were admitted.
+/// The rows' outer-product entries within the fill budget, one per product term (entries at
+/// the same position sum), and which rows were admitted.
 struct Products {
     positions: Vec<Position>,
-    starts: Vec<usize>,
-    terms: Vec<Term>,
+    /// The Jacobian entries (k₁, k₂) each entry multiplies and their row.
+    terms: Vec<(usize, usize, usize)>,
     penalised: Vec<bool>,
 }
 
@@ -90,53 +86,44 @@ impl Products {
         for (k, &r) in jacobian.0.iter().enumerate() {
             by_row[r].push(k);
         }
+        let position = |k1: usize, k2: usize| {
+            let (c1, c2) = (jacobian.1[k1], jacobian.1[k2]);
+            (c1.max(c2), c1.min(c2))
+        };
+        let row_pairs = |entries: &[usize]| -> Vec<(usize, usize)> {
+            let pairs = entries.iter().enumerate();
+            pairs
+                .flat_map(|(a, &k1)| entries[..=a].iter().map(move |&k2| (k1, k2)))
+                .collect()
+        };
         let budget = FILL_FLOOR.max(FILL_FACTOR * (n + hessian_nnz + jacobian.0.len()));
         let mut order: Vec<usize> = (0..m).collect();
         order.sort_by_key(|&i| (by_row[i].len(), i));
-        let mut index = std::collections::HashMap::new();
-        let mut positions = Vec::new();
-        let mut tagged = Vec::new();
+        let mut distinct = std::collections::HashSet::new();
         let mut penalised = vec![false; m];
         for i in order {
-            let entries = &by_row[i];
-            let row_terms: Vec<(Position, Term)> = entries
+            let pairs = row_pairs(&by_row[i]);
+            let fresh: std::collections::HashSet<Position> = pairs
                 .iter()
-                .enumerate()
-                .flat_map(|(a, &k1)| entries[..=a].iter().map(move |&k2| (k1, k2)))
-                .map(|(k1, k2)| {
-                    let (c1, c2) = (jacobian.1[k1], jacobian.1[k2]);
-                    ((c1.max(c2), c1.min(c2)), (k1, k2, i))
-                })
+                .map(|&(k1, k2)| position(k1, k2))
+                .filter(|at| !distinct.contains(at))
                 .collect();
-            let mut fresh: Vec<Position> = row_terms
-                .iter()
-                .map(|&(at, _)| at)
-                .filter(|at| !index.contains_key(at))
-                .collect();
-            fresh.sort_unstable();
-            fresh.dedup();
-            if positions.len() + fresh.len() > budget {
-                continue;
+            if distinct.len() + fresh.len() <= budget {
+                distinct.extend(fresh);
+                penalised[i] = true;
             }
-            for at in fresh {
-                index.insert(at, positions.len());
-                positions.push(at);
+        }
+        let mut positions = Vec::new();
+        let mut terms = Vec::new();
+        for (i, entries) in by_row.iter().enumerate().filter(|&(i, _)| penalised[i]) {
+            for (k1, k2) in row_pairs(entries) {
+                positions.push(position(k1, k2));
+                terms.push((k1, k2, i));
             }
-            penalised[i] = true;
-            tagged.extend(row_terms.into_iter().map(|(at, t)| (index[&at], t)));
-        }
-        tagged.sort_unstable();
-        let mut starts = vec![0; positions.len() + 1];
-        for &(e, _) in &tagged {
-            starts[e + 1] += 1;
-        }
-        for e in 0..positions.len() {
-            starts[e + 1] += starts[e];
         }
         Self {
             positions,
-            starts,
-            terms: tagged.into_iter().map(|(_, t)| t).collect(),
+            terms,
             penalised,
         }
     }
@@ -186,8 +173,7 @@ impl Convexifier {
         Ok(Self {
             n,
             hessian_nnz,
-            starts: products.starts,
-            terms: products.terms,
+            products: products.terms,
             jacobian_rows: jacobian.0.to_vec(),
             penalised: products.penalised,
             values: vec![0.0; pattern.nnz()],
@@ -241,21 +227,11 @@ impl Convexifier {
         s: &Settings,
     ) -> Result<(f64, f64), NotConvexifiable> {
         self.fill(hessian, jacobian, active, 0.0);
-        let positive = match self.inertia(0.0) {
-            Some(inertia) if inertia.is(self.n, 0) => return Ok((0.0, 0.0)),
-            Some(inertia) => inertia.positive,
-            None => 0,
-        };
-        // A term of rank r turns at most r eigenvalues positive (interlacing), so ρ alone can
-        // only work when r covers the Hessian's non-positive ones.
-        let rank = active
-            .rows
-            .iter()
-            .chain(active.bounds)
-            .filter(|&&a| a)
-            .count();
+        if self.positive_definite(0.0) {
+            return Ok((0.0, 0.0));
+        }
         let mut rho = 0.0;
-        if rank > 0 && positive + rank >= self.n {
+        if active.rows.iter().chain(active.bounds).any(|&a| a) {
             let scale = self.penalty_scale(hessian, jacobian);
             for penalty in PENALTIES.map(|p| p * scale) {
                 self.fill(hessian, jacobian, active, penalty);
@@ -285,12 +261,12 @@ impl Convexifier {
     fn fill(&mut self, hessian: &[f64], jacobian: &[f64], active: Active<'_>, rho: f64) {
         self.values[..self.hessian_nnz].copy_from_slice(hessian);
         let products = &mut self.values[self.hessian_nnz..self.rows.len()];
-        for (e, v) in products.iter_mut().enumerate() {
-            *v = self.terms[self.starts[e]..self.starts[e + 1]]
-                .iter()
-                .filter(|&&(_, _, i)| active.rows[i])
-                .map(|&(k1, k2, _)| rho * jacobian[k1] * jacobian[k2])
-                .sum();
+        for (v, &(k1, k2, i)) in products.iter_mut().zip(&self.products) {
+            *v = if active.rows[i] {
+                rho * jacobian[k1] * jacobian[k2]
+            } else {
+                0.0
+            };
         }
         for (e, &a) in self.extra.iter_mut().zip(active.bounds) {
             *e = if a { rho } else { 0.0 };
@@ -320,16 +296,14 @@ impl Convexifier {
     }
 
     fn positive_definite(&mut self, delta: f64) -> bool {
-        self.inertia(delta).is_some_and(|i| i.is(self.n, 0))
-    }
-
-    /// The inertia of B + δI with the current fill (`None` if the factorisation failed).
-    fn inertia(&mut self, delta: f64) -> Option<Inertia> {
         let b = self.rows.len();
         for (v, &e) in self.values[b..].iter_mut().zip(&self.extra) {
             *v = delta + e;
         }
-        self.solver.factor(&self.values).ok()
+        match self.solver.factor(&self.values) {
+            Ok(inertia) => inertia.is(self.n, 0),
+            Err(_) => false,
+        }
     }
 }
 
