@@ -7,6 +7,8 @@ pub use stride_core::{ad, models, nlp, ocp, ode, variables};
 
 pub mod ampl;
 #[cfg(feature = "app")]
+pub mod bench;
+#[cfg(feature = "app")]
 pub mod cli;
 pub mod gait;
 pub mod ipm;

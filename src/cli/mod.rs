@@ -5,6 +5,7 @@
 //! argument at fault.
 
 mod ampl;
+mod bench;
 mod gradcheck;
 mod paper;
 mod solve;
@@ -33,6 +34,9 @@ enum Command {
     /// Solve a design study (any product of legs, r, V, D, costs) into JSON lines; resumable,
     /// shardable (`--shard K/N`), and `--merge` combines shards.
     Sweep(sweep::Args),
+    /// Benchmark solver variants on a suite (hs, scalable, gait, nl:DIR): checked results,
+    /// shifted geometric means, performance and data profiles.
+    Bench(bench::Args),
     /// Solve an AMPL `.nl` file (as written by AMPL, Pyomo or JuMP) and print the solution.
     Ampl(ampl::Args),
 }
@@ -78,6 +82,7 @@ pub fn main() -> ExitCode {
         Command::Paper(args) => paper::run_paper(&args),
         Command::Ampl(args) => ampl::run_human(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::Bench(args) => bench::run(&args),
     };
     match outcome {
         Ok(code) => code,

@@ -55,7 +55,10 @@ impl FilterRule {
         }
     }
 
-    /// α_min of eq. (23): below it the line search gives up.
+    /// α_min of eq. (23): below it the line search gives up. Never below machine epsilon:
+    /// at θ = 0 eq. (23) gives 0, and a search whose trials never pass (a direction that is
+    /// not one of descent, e.g. from finite-difference gradients) would otherwise halve α
+    /// forever.
     pub fn alpha_min(&self, r: &Reference, s: &Settings) -> f64 {
         let bound = if r.slope < 0.0 {
             let base = s.gamma_theta.min(-s.gamma_phi * r.theta / r.slope);
@@ -67,7 +70,7 @@ impl FilterRule {
         } else {
             s.gamma_theta
         };
-        s.alpha_min_frac * bound
+        (s.alpha_min_frac * bound).max(f64::EPSILON)
     }
 
     /// Is a trial with (θ, φ) at step α acceptable (eqs. (18)–(21))? Returns whether it is

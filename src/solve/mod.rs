@@ -32,6 +32,7 @@ mod summary;
 mod warm_start;
 
 pub use callback::{Callback, Flow, PhaseKind, Snapshot};
+pub(crate) use counted::Counted;
 pub use counted::EvalCounts;
 pub use errors::Errors;
 pub use multi_start::{ContinuationStep, FromStart, MultiStart, Run, continuation, multi_start};
@@ -48,7 +49,7 @@ pub use warm_start::WarmStart;
 
 use crate::linsol::LinsolError;
 use crate::nlp::Nlp;
-use counted::Counted;
+
 use std::io::Write;
 use thiserror::Error;
 

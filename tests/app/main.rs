@@ -7,6 +7,7 @@ mod ampl_mutation;
 mod ampl_operators;
 mod ampl_reader;
 mod ampl_solve;
+mod bench;
 mod cli;
 mod cli_sweep;
 mod gait_condensed;

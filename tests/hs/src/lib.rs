@@ -1,13 +1,18 @@
 //! The Hock–Schittkowski problems of `stride::models::hs` as a registry: each problem's name,
 //! its published reference values and a constructor of its `Box<dyn Nlp>`.
 //!
+//! [`SCALABLE`] holds instances of the large sparse families at benchmark sizes.
+//!
 //! The registry is a crate of its own so that the generic model code of the 82 problems (the
 //! dual widths of their derivatives) is compiled once, here, with a profile of its own (opt-level
-//! 1, default codegen units; the root manifest), for every test that runs the set, and not into
-//! the stride library that every user builds.
+//! 1, default codegen units; the root manifest), for every test that runs the set and for
+//! `stride bench`, and not into the stride library.
 
-use stride::models::hs::*;
-use stride::nlp::{DerivativeMode, ModelError, ModelNlp, Nlp};
+use stride_core::models::hs::*;
+use stride_core::models::{
+    Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, MinimalSurface,
+};
+use stride_core::nlp::{DerivativeMode, ModelError, ModelNlp, Nlp};
 
 /// One problem of the set: its name, its published reference values, and its model turned into
 /// an [`Nlp`].
@@ -42,7 +47,7 @@ impl std::fmt::Debug for Problem {
     }
 }
 
-fn build<M: stride::nlp::Model + Default + Send + Sync + 'static>(
+fn build<M: stride_core::nlp::Model + Default + Send + Sync + 'static>(
     mode: DerivativeMode,
 ) -> Result<Box<dyn Nlp + Send + Sync>, ModelError> {
     Ok(Box::new(ModelNlp::new(M::default(), mode)?))
@@ -57,6 +62,56 @@ macro_rules! registry {
         )*];
     };
 }
+
+/// One instance of a scalable family: its name (with its size) and its constructor.
+#[derive(Clone, Copy)]
+pub struct Scalable {
+    /// The name, e.g. `"brachistochrone-2000"`.
+    pub name: &'static str,
+    build: fn(DerivativeMode) -> Result<Box<dyn Nlp + Send + Sync>, ModelError>,
+}
+
+impl Scalable {
+    /// The instance with derivatives computed as `mode` says.
+    pub fn nlp_with(&self, mode: DerivativeMode) -> Result<Box<dyn Nlp + Send + Sync>, ModelError> {
+        (self.build)(mode)
+    }
+}
+
+fn boxed<M: stride_core::nlp::Model + Send + Sync + 'static>(
+    model: M,
+    mode: DerivativeMode,
+) -> Result<Box<dyn Nlp + Send + Sync>, ModelError> {
+    Ok(Box::new(ModelNlp::new(model, mode)?))
+}
+
+/// The scalable families at sizes that solve in well under a second each with the default
+/// interior-point method.
+pub const SCALABLE: &[Scalable] = &[
+    Scalable {
+        name: "brachistochrone-2000",
+        build: |mode| boxed(Brachistochrone::new(2000), mode),
+    },
+    Scalable {
+        name: "minimal-surface-30",
+        build: |mode| boxed(MinimalSurface { cells: 30 }, mode),
+    },
+    Scalable {
+        name: "elliptic-control-30",
+        build: |mode| boxed(EllipticControl::new(30), mode),
+    },
+    Scalable {
+        name: "chained-rosenbrock-1000",
+        build: |mode| boxed(ChainedRosenbrock { n: 1000 }, mode),
+    },
+    Scalable {
+        name: "hanging-chain-100",
+        build: |mode| {
+            let chain = HangingChain::new(100, 1.5).expect("a valid chain");
+            boxed(chain, mode)
+        },
+    },
+];
 
 /// The problem called `name`.
 pub fn find(name: &str) -> Option<&'static Problem> {

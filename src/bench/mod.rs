@@ -1,0 +1,28 @@
+//! Benchmarking solver variants the way the field does (`stride bench`): every problem of a
+//! suite solved by every variant, each result checked independently from the returned point,
+//! and the outcome summarised as solved counts, shifted geometric means and Dolan–Moré
+//! performance and Moré–Wild data profiles.
+//!
+//! - [`variant`]: a variant is a set of solver options with a short name (presets and
+//!   `name:key=value,...`), including how derivatives are obtained ([`fd`]).
+//! - [`suite`]: the problems (`hs`, `scalable`, `gait`, `nl:DIR`).
+//! - [`runner`]: runs every (problem, variant) pair in parallel, each with its own time limit,
+//!   a panic or an error recorded as that run's result.
+//! - [`check`]: the claim check (unscaled feasibility, stationarity and complementarity at the
+//!   returned point, from the problem's own derivatives).
+//! - [`stats`]: shifted geometric means and the profiles; [`report`]: the files in `--out`.
+
+pub mod check;
+pub mod fd;
+pub mod record;
+pub mod report;
+pub mod runner;
+pub mod stats;
+pub mod suite;
+pub mod variant;
+
+pub use check::{Checked, check_claim};
+pub use record::{EvaluationCounts, RunRecord};
+pub use runner::{BenchOptions, run_benchmark};
+pub use suite::{BenchProblem, Suite};
+pub use variant::{Derivatives, Variant};

@@ -1,0 +1,168 @@
+//! The benchmark's problem sets: `hs` (the crate's Hock–Schittkowski set), `scalable` (the
+//! large sparse families at fixed sizes), `gait` (the paper's NLP: TCOT and MCOT, three legs,
+//! N = 20 and 40, r = 2, V = 0.7, D = 0.5, from the first start guess) and `nl:DIR` (every
+//! `.nl` file in a folder, read as the AMPL interface reads it).
+
+use super::variant::Variant;
+use crate::ampl::{AmplNlp, read_nl};
+use crate::gait::start::guess;
+use crate::gait::{CostKind, GaitProblem, Leg, LegKind, gait_settings};
+use crate::nlp::{DerivativeMode, Nlp};
+use crate::ocp::OcpNlp;
+use crate::solve::Settings;
+use std::path::{Path, PathBuf};
+
+/// One problem of a suite.
+pub trait BenchProblem: Send + Sync {
+    /// The name in the tables.
+    fn name(&self) -> String;
+    /// The problem as `variant` solves it (the gait's transcription comes from the variant),
+    /// with its own exact derivatives.
+    fn nlp(&self, variant: &Variant) -> Result<Box<dyn Nlp>, String>;
+    /// The settings the variant's options apply to (the gait's tuned ones for the gait).
+    fn base_settings(&self) -> Settings {
+        Settings::default()
+    }
+}
+
+/// A named list of problems.
+pub struct Suite {
+    /// `hs`, `scalable`, `gait` or `nl:DIR`.
+    pub name: String,
+    /// The problems in name order.
+    pub problems: Vec<Box<dyn BenchProblem>>,
+}
+
+impl Suite {
+    /// The suite called `spec`.
+    pub fn named(spec: &str) -> Result<Self, String> {
+        let problems: Vec<Box<dyn BenchProblem>> = match spec {
+            "hs" => stride_hs::PROBLEMS
+                .iter()
+                .map(|p| Box::new(Hs(p)) as Box<dyn BenchProblem>)
+                .collect(),
+            "scalable" => stride_hs::SCALABLE
+                .iter()
+                .map(|p| Box::new(ScalableFamily(p)) as Box<dyn BenchProblem>)
+                .collect(),
+            "gait" => gait_cases()?,
+            _ => match spec.strip_prefix("nl:") {
+                Some(dir) => nl_files(Path::new(dir))?,
+                None => {
+                    return Err(format!(
+                        "unknown suite '{spec}': expected hs, scalable, gait or nl:DIR"
+                    ));
+                }
+            },
+        };
+        Ok(Self {
+            name: spec.to_string(),
+            problems,
+        })
+    }
+}
+
+struct Hs(&'static stride_hs::Problem);
+
+impl BenchProblem for Hs {
+    fn name(&self) -> String {
+        self.0.name.to_string()
+    }
+
+    fn nlp(&self, _: &Variant) -> Result<Box<dyn Nlp>, String> {
+        let nlp = self.0.nlp_with(DerivativeMode::Exact);
+        nlp.map(|p| p as Box<dyn Nlp>).map_err(|e| e.to_string())
+    }
+}
+
+struct ScalableFamily(&'static stride_hs::Scalable);
+
+impl BenchProblem for ScalableFamily {
+    fn name(&self) -> String {
+        self.0.name.to_string()
+    }
+
+    fn nlp(&self, _: &Variant) -> Result<Box<dyn Nlp>, String> {
+        let nlp = self.0.nlp_with(DerivativeMode::Exact);
+        nlp.map(|p| p as Box<dyn Nlp>).map_err(|e| e.to_string())
+    }
+}
+
+struct Gait {
+    name: String,
+    problem: GaitProblem,
+}
+
+fn gait_cases() -> Result<Vec<Box<dyn BenchProblem>>, String> {
+    let mut cases: Vec<Box<dyn BenchProblem>> = Vec::new();
+    for cost in [CostKind::Tcot, CostKind::Mcot] {
+        for kind in [LegKind::Serial, LegKind::Parallel, LegKind::Symmetric] {
+            for nodes in [20, 40] {
+                let leg = Leg::new(kind, 2.0).map_err(|e| e.to_string())?;
+                let mut problem = GaitProblem::paper(leg, cost);
+                problem.nodes = nodes;
+                let name = format!("{}-{kind}-N{nodes}", cost.name());
+                cases.push(Box::new(Gait { name, problem }));
+            }
+        }
+    }
+    Ok(cases)
+}
+
+impl BenchProblem for Gait {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn nlp(&self, variant: &Variant) -> Result<Box<dyn Nlp>, String> {
+        let model = self
+            .problem
+            .model(variant.transcription)
+            .map_err(|e| e.to_string())?;
+        let start = guess(&self.problem, 0)
+            .pack(&model)
+            .map_err(|e| e.to_string())?;
+        let model = model.with_start(start).map_err(|e| e.to_string())?;
+        Ok(Box::new(OcpNlp::new(model).map_err(|e| e.to_string())?))
+    }
+
+    fn base_settings(&self) -> Settings {
+        gait_settings()
+    }
+}
+
+struct NlFile {
+    path: PathBuf,
+}
+
+fn nl_files(dir: &Path) -> Result<Vec<Box<dyn BenchProblem>>, String> {
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "nl"))
+        .collect();
+    paths.sort();
+    if paths.is_empty() {
+        return Err(format!("{} holds no .nl file", dir.display()));
+    }
+    Ok(paths
+        .into_iter()
+        .map(|path| Box::new(NlFile { path }) as Box<dyn BenchProblem>)
+        .collect())
+}
+
+impl BenchProblem for NlFile {
+    fn name(&self) -> String {
+        self.path
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned())
+    }
+
+    fn nlp(&self, _: &Variant) -> Result<Box<dyn Nlp>, String> {
+        let nl = read_nl(&self.path).map_err(|e| e.to_string())?;
+        Ok(Box::new(
+            AmplNlp::new(&nl, None).map_err(|e| e.to_string())?,
+        ))
+    }
+}
