@@ -95,9 +95,12 @@ fn evaluations(r: &RunRecord) -> f64 {
 /// Writes `runs.csv`, `runs.json`, `summary.md` and the profiles into `dir`.
 pub fn write_all(dir: &Path, records: &[RunRecord], context: &Context<'_>) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    // Each file whole or not at all: written beside, then renamed over the old one.
     let write = |name: &str, text: &str| {
-        let path = dir.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        let (path, partial) = (dir.join(name), dir.join(format!(".{name}.partial")));
+        std::fs::write(&partial, text)
+            .and_then(|()| std::fs::rename(&partial, &path))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
     };
     write("runs.csv", &csv(records))?;
     let json = serde_json::to_string_pretty(records).map_err(|e| e.to_string())?;

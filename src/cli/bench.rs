@@ -72,7 +72,15 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     }
     let threads = match args.threads {
         Some(0) => return Err(invalid("--threads")("must be at least 1".into())),
-        Some(t) => t.min(available_threads()),
+        Some(t) if t > available_threads() => {
+            eprintln!(
+                "stride: warning: --threads {t} is more than the {} this machine runs at once; using {}",
+                available_threads(),
+                available_threads()
+            );
+            available_threads()
+        }
+        Some(t) => t,
         None => 0,
     };
     let mut variants = Vec::new();
