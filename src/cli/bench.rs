@@ -1,7 +1,7 @@
 //! `stride bench`: every problem of a suite solved by every variant, checked, summarised and
 //! profiled (`stride::bench`); `--compare OLD NEW` for two earlier runs.
 
-use super::CliError;
+use super::{CliError, worker_threads};
 use crate::bench::report::{Context, changes, write_all};
 use crate::bench::{BenchOptions, RunRecord, Suite, Variant, run_benchmark};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -70,19 +70,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             args.time_limit
         )));
     }
-    let threads = match args.threads {
-        Some(0) => return Err(invalid("--threads")("must be at least 1".into())),
-        Some(t) if t > available_threads() => {
-            eprintln!(
-                "stride: warning: --threads {t} is more than the {} this machine runs at once; using {}",
-                available_threads(),
-                available_threads()
-            );
-            available_threads()
-        }
-        Some(t) => t,
-        None => 0,
-    };
+    let threads = worker_threads(args.threads)?;
     let mut variants = Vec::new();
     for spec in args.variants.iter().chain(&args.variant) {
         let v = Variant::parse(spec).map_err(invalid("--variants"))?;
@@ -145,10 +133,6 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     write_all(&args.out, &records, &context).map_err(CliError::Failed)?;
     print_counts(&records, &variants, &args.out);
     Ok(ExitCode::SUCCESS)
-}
-
-fn available_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// The output folder must be writable, and its results are not replaced without

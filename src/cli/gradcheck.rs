@@ -1,6 +1,6 @@
 //! `stride gradcheck`: the derivative checker on the built-in models.
 
-use super::CliError;
+use super::{CliError, say};
 use crate::ad::fd::Scheme;
 use crate::gait::{CostKind, GaitError, GaitProblem, Leg, LegKind, Transcription};
 use crate::models::{
@@ -10,6 +10,7 @@ use crate::models::{
 use crate::nlp::check::{CheckOptions, CheckPoint, CheckReport, SweepRow, check_derivatives};
 use crate::nlp::{Model, ModelNlp};
 use crate::ocp::OcpNlp;
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -100,13 +101,13 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     if args.json {
         let text =
             serde_json::to_string_pretty(&reports).map_err(|e| CliError::Failed(e.to_string()))?;
-        println!("{text}");
+        say!("{text}")?;
     } else {
         let mut out = std::io::stdout().lock();
         for report in &reports {
             report
                 .write_text(&mut out, args.top)
-                .map_err(|e| CliError::Failed(format!("writing the report: {e}")))?;
+                .map_err(CliError::Output)?;
         }
     }
     let passed = reports.iter().all(CheckReport::passed);
@@ -253,7 +254,7 @@ fn write_plots(dir: &PathBuf, reports: &[CheckReport]) -> Result<(), CliError> {
     for report in reports.iter().filter(|r| !r.sweep.is_empty()) {
         let path = dir.join(format!("gradcheck-{}.svg", report.problem));
         sweep_svg(report, &path).map_err(|e| CliError::Failed(e.to_string()))?;
-        eprintln!("wrote {}", path.display());
+        let _ = writeln!(std::io::stderr(), "wrote {}", path.display());
     }
     Ok(())
 }

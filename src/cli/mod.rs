@@ -55,7 +55,53 @@ pub enum CliError {
     /// Anything else that stopped the command.
     #[error("{0}")]
     Failed(String),
+    /// Standard output could not be written (a full disk); a closed pipe is not reported.
+    #[error("cannot write to standard output: {0}")]
+    Output(std::io::Error),
 }
+
+/// The worker count for `--threads`: 0 (rayon's one per core) when not given, an error for 0,
+/// and at most the machine's parallelism, with a warning (thousands of threads on two cores
+/// make no progress).
+pub(crate) fn worker_threads(threads: Option<usize>) -> Result<usize, CliError> {
+    let available = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match threads {
+        None => Ok(0),
+        Some(0) => Err(CliError::Invalid {
+            arg: "--threads",
+            message: "must be at least 1".into(),
+        }),
+        Some(t) if t > available => {
+            use std::io::Write;
+            let _ = writeln!(
+                std::io::stderr(),
+                "stride: warning: --threads {t} is more than the {available} this machine runs at once; using {available}"
+            );
+            Ok(available)
+        }
+        Some(t) => Ok(t),
+    }
+}
+
+/// Writes to standard output and flushes, as `print!` does, but returns the failure.
+pub(crate) fn emit(text: std::fmt::Arguments<'_>) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_fmt(text)
+        .and_then(|()| out.flush())
+        .map_err(CliError::Output)
+}
+
+/// `println!` to standard output through [`emit`]: `say!("{x}")?`.
+macro_rules! say {
+    () => {
+        $crate::cli::emit(format_args!("\n"))
+    };
+    ($($arg:tt)*) => {
+        $crate::cli::emit(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+pub(crate) use say;
 
 /// Parses the command line, runs the command and maps the outcome to an exit code.
 pub fn main() -> ExitCode {
@@ -86,8 +132,11 @@ pub fn main() -> ExitCode {
     };
     match outcome {
         Ok(code) => code,
+        // The reader went away (`stride solve | head`): end quietly, as Unix tools do.
+        Err(CliError::Output(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("stride: error: {e}");
+            use std::io::Write;
+            let _ = writeln!(std::io::stderr(), "stride: error: {e}");
             ExitCode::from(2)
         }
     }

@@ -1,12 +1,13 @@
 //! `stride paper`: regenerates the paper's figures, results and report.
 
-use super::CliError;
+use super::{CliError, say, worker_threads};
 use crate::gait::CostKind;
 use crate::paper::sensitivity::{Parameter, full_variations};
 use crate::paper::study::{Case, Progress, StudyOptions, Sweep, describe};
 use crate::paper::{PaperOptions, run};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -87,14 +88,8 @@ fn options(args: &Args) -> Result<PaperOptions, CliError> {
 /// Runs `stride paper`: exit 0 when every case's best start converged, 1 otherwise.
 pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
     let options = options(args)?;
-    if args.threads == Some(0) {
-        return Err(CliError::Invalid {
-            arg: "--threads",
-            message: "must be at least 1".into(),
-        });
-    }
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
+        .num_threads(worker_threads(args.threads)?)
         .build()
         .map_err(|e| CliError::Failed(e.to_string()))?;
     let (sweeps, solves) = (options.study.sweeps().len(), options.study.solves() as u64);
@@ -121,7 +116,9 @@ pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
             let line = sweep_line(sweep, cases);
             match &bar {
                 Some(bar) => bar.set_message(line),
-                None => eprintln!("[{k}/{sweeps}] {line}"),
+                None => {
+                    let _ = writeln!(std::io::stderr(), "[{k}/{sweeps}] {line}");
+                }
             }
         }
     };
@@ -136,7 +133,7 @@ pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
         .iter()
         .filter(|c| !c.result.status.is_success())
         .count();
-    println!(
+    say!(
         "stride paper: {} cases, {} solves in {:.1} s; {} files in {} ({} cases failed)",
         outcome.cases.len(),
         outcome.solves,
@@ -144,7 +141,7 @@ pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
         outcome.files.len(),
         options.out.display(),
         failed
-    );
+    )?;
     Ok(if failed == 0 {
         ExitCode::SUCCESS
     } else {

@@ -1,6 +1,6 @@
 //! `stride solve`: one gait optimisation of the paper's problem.
 
-use super::CliError;
+use super::{CliError, say};
 use crate::gait::{
     CostKind, GaitOptions, GaitProblem, GaitResult, Leg, LegKind, Transcription, gait_settings,
     solve_gait,
@@ -127,9 +127,9 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     drop(log);
     if args.json {
         let text = serde_json::to_string(&result).map_err(|e| CliError::Failed(e.to_string()))?;
-        println!("{text}");
+        say!("{text}")?;
     } else {
-        print_summary(&result);
+        print_summary(&result)?;
     }
     Ok(
         if matches!(
@@ -143,26 +143,46 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     )
 }
 
-fn print_summary(r: &GaitResult) {
-    println!();
-    println!(
+fn print_summary(r: &GaitResult) -> Result<(), CliError> {
+    say!()?;
+    say!(
         "gait: {} leg, r = {}, V = {}, D = {}, {} with N = {}, L_min = {} ({:?} shooting)",
-        r.leg, r.ratio, r.speed, r.step, r.cost_kind, r.nodes, r.lmin, r.transcription
-    );
-    println!(
+        r.leg,
+        r.ratio,
+        r.speed,
+        r.step,
+        r.cost_kind,
+        r.nodes,
+        r.lmin,
+        r.transcription
+    )?;
+    say!(
         "  {} = {:.8}   status {:?} after {} iterations, {} of {} starts agree",
-        r.cost_kind, r.cost, r.status, r.iterations, r.starts_agreed, r.starts
-    );
-    println!(
+        r.cost_kind,
+        r.cost,
+        r.status,
+        r.iterations,
+        r.starts_agreed,
+        r.starts
+    )?;
+    say!(
         "  peak torques |Γ1| = {:.4}, |Γ2| = {:.4}; max violation {:.1e}; {:.3} s",
-        r.peak_torque[0], r.peak_torque[1], r.max_violation, r.solve_seconds
-    );
+        r.peak_torque[0],
+        r.peak_torque[1],
+        r.max_violation,
+        r.solve_seconds
+    )?;
     let t = &r.trajectory;
-    println!("  node      X        Y       Ẋ        Ẏ       F");
+    say!("  node      X        Y       Ẋ        Ẏ       F")?;
     for i in 0..t.x.len() {
-        println!(
+        say!(
             "  {i:>4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>7.4}",
-            t.x[i], t.y[i], t.vx[i], t.vy[i], t.force[i]
-        );
+            t.x[i],
+            t.y[i],
+            t.vx[i],
+            t.vy[i],
+            t.force[i]
+        )?;
     }
+    Ok(())
 }

@@ -1,11 +1,12 @@
 //! `stride sweep`: a design study over any product of legs, r, V, D and costs, as JSON lines;
 //! resumable, shardable, and `--merge` to combine shards.
 
-use super::CliError;
 use super::solve::settings_from;
+use super::{CliError, worker_threads};
 use crate::gait::{CostKind, GaitOptions, LegKind, Transcription};
 use crate::solve::AlgorithmKind;
 use crate::sweep::{Progress, ResultsFile, Shard, SweepSpec, merge, parse_grid, run_sweep};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -118,17 +119,15 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         settings: settings_from(&args.options, 0, AlgorithmKind::Ipm)?,
         ..GaitOptions::default()
     };
-    if args.threads == Some(0) {
-        return Err(invalid("--threads")("must be at least 1".into()));
-    }
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
+        .num_threads(worker_threads(args.threads)?)
         .build()
         .map_err(|e| CliError::Failed(e.to_string()))?;
     let (mut file, cut) =
         ResultsFile::open(&args.out).map_err(|e| CliError::Failed(e.to_string()))?;
     if let Some(bytes) = cut {
-        eprintln!(
+        let _ = writeln!(
+            std::io::stderr(),
             "stride sweep: removed a cut-off last line ({bytes} bytes) of {} left by an interrupted run",
             args.out.display()
         );
@@ -143,13 +142,15 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             c.step,
             c.biped.cost.name()
         );
-        match p.result {
-            None => eprintln!("[{}/{}] {what}: already in the results", p.done, p.of),
-            Some(r) => eprintln!(
+        let mut err = std::io::stderr();
+        let _ = match p.result {
+            None => writeln!(err, "[{}/{}] {what}: already in the results", p.done, p.of),
+            Some(r) => writeln!(
+                err,
                 "[{}/{}] {what}: cost {:.6e}, {:?}, {} iterations, {:.2} s",
                 p.done, p.of, r.cost, r.status, r.iterations, r.solve_seconds
             ),
-        }
+        };
     };
     let summary = pool
         .install(|| {
@@ -157,7 +158,8 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             run_sweep(&cases, &options, shard, &mut file, batch, &mut report)
         })
         .map_err(|e| CliError::Failed(e.to_string()))?;
-    eprintln!(
+    let _ = writeln!(
+        std::io::stderr(),
         "stride sweep: {} of {} cases in this shard; {} solved now ({} did not converge), {} were already in {}",
         summary.in_shard,
         summary.total,
@@ -178,7 +180,8 @@ fn run_merge(args: &Args) -> Result<ExitCode, CliError> {
         return Err(invalid("--merge")("give the result files to merge".into()));
     }
     let summary = merge(&args.inputs, &args.out).map_err(|e| CliError::Failed(e.to_string()))?;
-    eprintln!(
+    let _ = writeln!(
+        std::io::stderr(),
         "stride sweep --merge: {} cases from {} files into {} ({} duplicate lines dropped)",
         summary.cases,
         args.inputs.len(),

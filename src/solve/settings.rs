@@ -47,7 +47,8 @@ macro_rules! check_range {
         if lo <= v && v <= hi {
             Ok(())
         } else {
-            Err(format!("must be in [{lo}, {hi}]"))
+            // Debug: 1e-9 and 1e20 as such, not 0.000000001 and 100000000000000000000.
+            Err(format!("must be in [{lo:?}, {hi:?}]"))
         }
     }};
 }
@@ -92,7 +93,7 @@ macro_rules! settings {
             fn check_ranges(&self) -> Result<(), SettingsError> {
                 $(
                     check_range!(self.$name, $range).map_err(|reason| {
-                        invalid(stringify!($name), &self.$name.to_string(), reason)
+                        invalid(stringify!($name), &format!("{:?}", self.$name), reason)
                     })?;
                 )*
                 Ok(())
@@ -457,11 +458,11 @@ impl Settings {
     }
 
     /// Checks every option against its range, and the relations between options that single
-    /// ranges cannot express.
+    /// ranges cannot express. (`tol` may be looser than `acceptable_tol`, as IPOPT allows: the
+    /// optimality test then ends the solve first.)
     pub fn validate(&self) -> Result<(), SettingsError> {
         self.check_ranges()?;
         let pairs = [
-            ("acceptable_tol", self.acceptable_tol, "tol", self.tol),
             ("sigma_max", self.sigma_max, "sigma_min", self.sigma_min),
             (
                 "limited_memory_init_val_max",
@@ -481,8 +482,8 @@ impl Settings {
                 return Err(SettingsError::Invalid {
                     origin: String::new(),
                     name: big.to_string(),
-                    value: bv.to_string(),
-                    reason: format!("must not be smaller than {small} = {sv}"),
+                    value: format!("{bv:?}"),
+                    reason: format!("must not be smaller than {small} = {sv:?}"),
                 });
             }
         }

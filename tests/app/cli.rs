@@ -182,3 +182,37 @@ fn gradcheck_plot_into_a_file_path_fails_cleanly() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a directory");
     std::fs::remove_file(&file).ok();
 }
+
+/// `stride … | head -1`: the reader goes away; the command ends quietly (exit 0, no panic).
+/// Output to a full disk is a clear error (exit 2).
+#[test]
+fn a_closed_pipe_ends_quietly_and_a_full_disk_is_an_error() {
+    use std::process::Stdio;
+    for args in [
+        &["gradcheck", "--model", "hs071"][..],
+        &["solve", "--nodes", "8", "--starts", "1"][..],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_stride"))
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("run stride");
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("wait");
+        let err = stderr(&out);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(out.status.success(), "{args:?}: {:?} {err}", out.status);
+    }
+    if let Ok(full) = std::fs::File::create("/dev/full") {
+        let out = Command::new(env!("CARGO_BIN_EXE_stride"))
+            .args(["gradcheck", "--model", "hs071"])
+            .stdout(full)
+            .output()
+            .expect("run stride");
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("cannot write to standard output"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
