@@ -72,6 +72,23 @@ fn bad_solver_options_name_the_option() {
     );
 }
 
+/// Inputs outside the model's range name the parameter instead of failing deep inside the
+/// integrator; a step of nearly two leg lengths is solved (or fails) with a status.
+#[test]
+fn out_of_range_gait_parameters_are_named() {
+    assert_usage_error(&["solve", "--speed", "1e300"], "speed V = 1e300");
+    assert_usage_error(&["solve", "--speed", "1e-300"], "speed V = 1e-300");
+    assert_usage_error(&["solve", "--ratio", "1e300"], "leg ratio r = 1e300");
+    assert_usage_error(
+        &["solve", "--ratio", "1e-300"],
+        "r must lie in (0.1111, 9.0000)",
+    );
+    let out = stride(&["solve", "--step", "1.99", "--nodes", "8", "--starts", "1"]);
+    let err = stderr(&out);
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{err}");
+    assert!(!err.contains("start value"), "{err}");
+}
+
 #[test]
 fn help_and_version_exit_0() {
     assert_eq!(stride(&["--help"]).status.code(), Some(0));

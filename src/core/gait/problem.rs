@@ -34,6 +34,11 @@ impl std::str::FromStr for Transcription {
     }
 }
 
+/// The range of speeds [`GaitProblem::validate`] accepts (units of √(g L_max)).
+pub const MIN_SPEED: f64 = 1e-3;
+/// See [`MIN_SPEED`].
+pub const MAX_SPEED: f64 = 10.0;
+
 /// The walking problem: leg, speed V, step length D, cost, grid and bounds.
 #[derive(Debug, Clone)]
 pub struct GaitProblem {
@@ -142,6 +147,28 @@ impl GaitProblem {
             return Err(GaitError::Invalid(format!(
                 "need lmin < lmax <= 1 (the leg's full length), got lmin = {}, lmax = {}",
                 self.lmin, self.lmax
+            )));
+        }
+        if !(MIN_SPEED..=MAX_SPEED).contains(&self.speed) {
+            return Err(GaitError::Invalid(format!(
+                "speed V = {:e} is outside [{MIN_SPEED:e}, {MAX_SPEED:e}] (in units of \
+                 √(g L_max); the paper's are 0.3 to 1.0): the step's duration D/V must be one \
+                 the integrator can resolve",
+                self.speed
+            )));
+        }
+        let (l1, l2) = (self.biped.leg.l1(), self.biped.leg.l2());
+        if (l2 - l1).abs() >= self.lmin {
+            let (lo, hi) = (
+                (1.0 - self.lmin) / (1.0 + self.lmin),
+                (1.0 + self.lmin) / (1.0 - self.lmin),
+            );
+            return Err(GaitError::Invalid(format!(
+                "leg ratio r = {:e} cannot shorten the leg to lmin = {}: its shortest reach \
+                 |l2 - l1| is {:.4}; with this lmin, r must lie in ({lo:.4}, {hi:.4})",
+                self.biped.leg.ratio(),
+                self.lmin,
+                (l2 - l1).abs()
             )));
         }
         if self.step >= 2.0 * self.lmax {

@@ -25,9 +25,15 @@ pub fn guess(p: &GaitProblem, k: usize) -> NodeTrajectory<f64> {
     for i in 0..=n {
         let x = -half + p.step * i as f64 / n as f64;
         let s = x / half;
-        let arc = (radius * radius - x * x).sqrt();
+        let arc = (radius * radius - x * x).max(0.0).sqrt();
         let height = arc - dip * (1.0 - s * s);
-        let slope = -x / arc + dip * 2.0 * s / half;
+        // A step of nearly two leg lengths puts the arc's ends at the ground (arc = 0): there
+        // the guess is flat, and the floor below lifts it.
+        let slope = if arc > 0.0 {
+            -x / arc + dip * 2.0 * s / half
+        } else {
+            0.0
+        };
         let height = height.max(p.lmin * 1.01);
         t.x.push(x);
         t.y.push(height);
