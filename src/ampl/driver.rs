@@ -62,9 +62,9 @@ pub fn run(
 ) -> Outcome {
     let version = env!("CARGO_PKG_VERSION");
     let (nl_path, sol_path) = stub_paths(stub);
-    let fail = |out: &mut dyn Write, code: i32, message: String, dims: (usize, usize, Vec<i64>)| {
-        let _ = writeln!(out, "stride {version}: {message}");
-        eprintln!("stride: error: {message}");
+    // The message once, on stderr (and in the .sol for AMPL's caller).
+    let fail = |code: i32, message: String, dims: (usize, usize, Vec<i64>)| {
+        let _ = writeln!(std::io::stderr(), "stride: error: {message}");
         let mut sol = None;
         if mode == Mode::Ampl {
             let file = SolFile {
@@ -77,7 +77,13 @@ pub fn run(
             };
             match file.write(&sol_path) {
                 Ok(()) => sol = Some(sol_path.clone()),
-                Err(e) => eprintln!("stride: error: cannot write {}: {e}", sol_path.display()),
+                Err(e) => {
+                    let _ = writeln!(
+                        std::io::stderr(),
+                        "stride: error: cannot write {}: {e}",
+                        sol_path.display()
+                    );
+                }
             }
         }
         Outcome {
@@ -89,12 +95,12 @@ pub fn run(
     let dir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
     let options = match AmplOptions::gather(&dir, env, args) {
         Ok(o) => o,
-        Err(e) => return fail(out, INVALID_OPTION, e.to_string(), (0, 0, vec![])),
+        Err(e) => return fail(INVALID_OPTION, e.to_string(), (0, 0, vec![])),
     };
     let t0 = Instant::now();
     let nl = match read_nl(&nl_path) {
         Ok(nl) => nl,
-        Err(e) => return fail(out, INVALID_PROBLEM, e.to_string(), (0, 0, vec![])),
+        Err(e) => return fail(INVALID_PROBLEM, e.to_string(), (0, 0, vec![])),
     };
     let t_read = t0.elapsed().as_secs_f64();
     let dims = (nl.header.n_con, nl.header.n_var, nl.header.options.clone());
@@ -115,7 +121,7 @@ pub fn run(
     };
     let mut nlp = match nlp {
         Ok(p) => p,
-        Err(e) => return fail(out, INVALID_PROBLEM, e.to_string(), dims),
+        Err(e) => return fail(INVALID_PROBLEM, e.to_string(), dims),
     };
     let base = sol_path.with_extension("");
     nlp.set_names(
@@ -142,7 +148,7 @@ pub fn run(
     }
     let (solution, report) = match solve_with_output(&nlp, settings, out) {
         Ok(r) => r,
-        Err(e) => return fail(out, INVALID_PROBLEM, e.to_string(), dims),
+        Err(e) => return fail(INVALID_PROBLEM, e.to_string(), dims),
     };
     let (code, text) = solve_result(report.status);
     let sign = nlp.sign();
@@ -214,7 +220,11 @@ pub fn run(
         match file.write(&sol_path) {
             Ok(()) => sol = Some(sol_path.clone()),
             Err(e) => {
-                eprintln!("stride: error: cannot write {}: {e}", sol_path.display());
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "stride: error: cannot write {}: {e}",
+                    sol_path.display()
+                );
                 return Outcome {
                     exit: 2,
                     sol: None,

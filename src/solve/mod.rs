@@ -49,7 +49,6 @@ pub use warm_start::WarmStart;
 
 use crate::linsol::LinsolError;
 use crate::nlp::Nlp;
-
 use std::io::Write;
 use thiserror::Error;
 
