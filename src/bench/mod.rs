@@ -22,7 +22,7 @@ pub mod suite;
 pub mod variant;
 
 pub use check::{Checked, check_claim};
-pub use record::{EvaluationCounts, RunRecord};
+pub use record::RunRecord;
 pub use runner::{BenchOptions, run_benchmark};
 pub use suite::{BenchProblem, Suite};
 pub use variant::{Derivatives, Variant};

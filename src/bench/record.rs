@@ -1,30 +1,7 @@
 //! One run's result, as written to `runs.csv` and `runs.json`.
 
+use crate::solve::EvalCounts;
 use serde::{Deserialize, Serialize};
-
-/// Calls of the problem's own functions in one run. For a finite-difference variant these are
-/// the calls the differences made (an FD gradient of n variables costs n + 1 or 2n objective
-/// values), so the counts compare the work of exact and approximate derivatives.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct EvaluationCounts {
-    /// Objective values.
-    pub objective: usize,
-    /// Objective gradients.
-    pub gradient: usize,
-    /// Constraint values.
-    pub constraints: usize,
-    /// Constraint Jacobians.
-    pub jacobian: usize,
-    /// Lagrangian Hessians.
-    pub hessian: usize,
-}
-
-impl EvaluationCounts {
-    /// Every call, of any kind: the profiles' evaluation measure.
-    pub fn total(&self) -> usize {
-        self.objective + self.gradient + self.constraints + self.jacobian + self.hessian
-    }
-}
 
 /// The result of solving one problem with one variant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -46,8 +23,11 @@ pub struct RunRecord {
     pub solved: bool,
     /// Iterations (0 when the run did not return).
     pub iterations: usize,
-    /// Calls of the problem's functions.
-    pub evaluations: EvaluationCounts,
+    /// Calls of the problem's own functions. For a finite-difference variant these are the
+    /// calls the differences made (an FD gradient of n variables costs n + 1 or 2n objective
+    /// values), so the counts compare the work of exact and approximate derivatives; their
+    /// total is the profiles' evaluation measure.
+    pub evaluations: EvalCounts,
     /// Wall time of the solve in seconds, the median of the repeats.
     pub seconds: f64,
     /// Objective at the returned point (NaN when none).

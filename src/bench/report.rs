@@ -24,6 +24,8 @@ pub struct Context<'a> {
     pub variants: &'a [(String, String)],
     /// The per-solve time limit in seconds.
     pub time_limit: f64,
+    /// Markdown put before the summary (a comparison's [`changes`]).
+    pub preface: &'a str,
 }
 
 /// The records as a problem × variant table (both in first-appearance order).
@@ -147,7 +149,7 @@ pub fn csv(records: &[RunRecord]) -> String {
 /// `summary.md`.
 pub fn summary(records: &[RunRecord], context: &Context<'_>) -> String {
     let table = Table::new(records);
-    let mut out = String::new();
+    let mut out = context.preface.to_string();
     let _ = writeln!(out, "# Benchmark: suite `{}`\n", context.suite);
     let _ = writeln!(out, "Made by `{}`.\n", context.command);
     let _ = writeln!(

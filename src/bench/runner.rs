@@ -5,7 +5,7 @@
 
 use super::check::check_claim;
 use super::fd::FiniteDifferenceNlp;
-use super::record::{EvaluationCounts, RunRecord};
+use super::record::RunRecord;
 use super::suite::{BenchProblem, Suite};
 use super::variant::{Derivatives, Variant};
 use crate::ad::fd::Scheme;
@@ -74,7 +74,7 @@ pub fn run_one(problem: &dyn BenchProblem, variant: &Variant, options: &BenchOpt
         claimed: false,
         solved: false,
         iterations: 0,
-        evaluations: EvaluationCounts::default(),
+        evaluations: EvalCounts::default(),
         seconds: f64::NAN,
         objective: f64::NAN,
         primal_infeasibility: f64::NAN,
@@ -156,7 +156,6 @@ fn attempt(
 
 fn fill(record: &mut RunRecord, run: &Attempt) {
     let status = run.solution.status;
-    let c = run.counts;
     record.n = run.n;
     record.m = run.m;
     record.status = serde_json::to_value(status)
@@ -165,13 +164,7 @@ fn fill(record: &mut RunRecord, run: &Attempt) {
         .unwrap_or_else(|| format!("{status:?}"));
     record.claimed = status.is_success();
     record.iterations = run.report.iterations;
-    record.evaluations = EvaluationCounts {
-        objective: c.objective,
-        gradient: c.gradient,
-        constraints: c.constraints,
-        jacobian: c.jacobian,
-        hessian: c.hessian,
-    };
+    record.evaluations = run.counts;
     record.objective = run.solution.objective;
     match &run.checked {
         Ok(checked) => {

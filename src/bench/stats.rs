@@ -29,53 +29,48 @@ pub struct Curve {
 /// (`None`: not solved). Returns one curve per variant over log₂ τ ∈ [0, `end`], where `end`
 /// lies past the largest finite ratio so that failures show as the gap to 1 at the right.
 pub fn performance_profiles(costs: &[Vec<Option<f64>>]) -> (Vec<Curve>, f64) {
-    let variants = costs.first().map_or(0, Vec::len);
-    let problems = costs.len().max(1) as f64;
-    let ratios: Vec<Vec<f64>> = (0..variants)
-        .map(|s| {
-            let mut r: Vec<f64> = costs
-                .iter()
-                .filter_map(|row| {
-                    let best = row.iter().flatten().fold(f64::INFINITY, |a, &b| a.min(b));
-                    row[s].map(|t| (t / best).log2())
-                })
-                .collect();
-            r.sort_by(f64::total_cmp);
-            r
-        })
-        .collect();
+    let ratios = per_variant(costs, |p, t| {
+        let best = costs[p]
+            .iter()
+            .flatten()
+            .fold(f64::INFINITY, |a, &b| a.min(b));
+        (t / best).log2()
+    });
     let largest = ratios.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
     let end = (1.1 * largest).max(largest + 0.5);
-    let curves = ratios
-        .iter()
-        .map(|r| step_curve(r, problems, 0.0, end))
-        .collect();
-    (curves, end)
+    (curves(&ratios, costs.len(), end), end)
 }
 
 /// Data profiles: `evaluations[p][s]` to solve problem p with variant s (`None`: not solved),
 /// `sizes[p]` = n_p. One curve per variant over κ ∈ [0, `end`] simplex gradients.
 pub fn data_profiles(evaluations: &[Vec<Option<f64>>], sizes: &[usize]) -> (Vec<Curve>, f64) {
-    let variants = evaluations.first().map_or(0, Vec::len);
-    let problems = evaluations.len().max(1) as f64;
-    let kappas: Vec<Vec<f64>> = (0..variants)
-        .map(|s| {
-            let mut k: Vec<f64> = evaluations
-                .iter()
-                .zip(sizes)
-                .filter_map(|(row, &n)| row[s].map(|e| e / (n as f64 + 1.0)))
-                .collect();
-            k.sort_by(f64::total_cmp);
-            k
-        })
-        .collect();
+    let kappas = per_variant(evaluations, |p, e| e / (sizes[p] as f64 + 1.0));
     let largest = kappas.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
     let end = 1.1 * largest.max(1.0);
-    let curves = kappas
+    (curves(&kappas, evaluations.len(), end), end)
+}
+
+/// For each variant s, `measure(p, values[p][s])` over the problems it solved, sorted.
+fn per_variant(values: &[Vec<Option<f64>>], measure: impl Fn(usize, f64) -> f64) -> Vec<Vec<f64>> {
+    let variants = values.first().map_or(0, Vec::len);
+    (0..variants)
+        .map(|s| {
+            let mut v: Vec<f64> = (0..values.len())
+                .filter_map(|p| values[p][s].map(|t| measure(p, t)))
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v
+        })
+        .collect()
+}
+
+/// One step curve per variant from 0 to `end`, each problem of `problems` adding 1/`problems`.
+fn curves(sorted: &[Vec<f64>], problems: usize, end: f64) -> Vec<Curve> {
+    let total = problems.max(1) as f64;
+    sorted
         .iter()
-        .map(|k| step_curve(k, problems, 0.0, end))
-        .collect();
-    (curves, end)
+        .map(|x| step_curve(x, total, 0.0, end))
+        .collect()
 }
 
 /// The step function of the sorted values `xs` (each adds 1/`total`) from `start` to `end`.

@@ -6,9 +6,8 @@
 use super::variant::Variant;
 use crate::ampl::{AmplNlp, read_nl};
 use crate::gait::start::guess;
-use crate::gait::{CostKind, GaitProblem, Leg, LegKind, gait_settings};
-use crate::nlp::{DerivativeMode, Nlp};
-use crate::ocp::OcpNlp;
+use crate::gait::{CostKind, GaitProblem, Leg, LegKind, gait_nlp, gait_settings};
+use crate::nlp::{DerivativeMode, ModelError, Nlp};
 use crate::solve::Settings;
 use std::path::{Path, PathBuf};
 
@@ -39,11 +38,11 @@ impl Suite {
         let problems: Vec<Box<dyn BenchProblem>> = match spec {
             "hs" => stride_hs::PROBLEMS
                 .iter()
-                .map(|p| Box::new(Hs(p)) as Box<dyn BenchProblem>)
+                .map(|p| registered(p.name, move || p.nlp_with(DerivativeMode::Exact)))
                 .collect(),
             "scalable" => stride_hs::SCALABLE
                 .iter()
-                .map(|p| Box::new(ScalableFamily(p)) as Box<dyn BenchProblem>)
+                .map(|p| registered(p.name, move || p.nlp_with(DerivativeMode::Exact)))
                 .collect(),
             "gait" => gait_cases()?,
             _ => match spec.strip_prefix("nl:") {
@@ -62,28 +61,30 @@ impl Suite {
     }
 }
 
-struct Hs(&'static stride_hs::Problem);
-
-impl BenchProblem for Hs {
-    fn name(&self) -> String {
-        self.0.name.to_string()
-    }
-
-    fn nlp(&self, _: &Variant) -> Result<Box<dyn Nlp>, String> {
-        let nlp = self.0.nlp_with(DerivativeMode::Exact);
-        nlp.map(|p| p as Box<dyn Nlp>).map_err(|e| e.to_string())
-    }
+fn registered(
+    name: &'static str,
+    build: impl Fn() -> Result<Box<dyn Nlp + Send + Sync>, ModelError> + Send + Sync + 'static,
+) -> Box<dyn BenchProblem> {
+    Box::new(Registered {
+        name,
+        build: Box::new(build),
+    })
 }
 
-struct ScalableFamily(&'static stride_hs::Scalable);
+/// A problem of `stride-hs`'s registries: its name and its constructor with exact
+/// derivatives.
+struct Registered {
+    name: &'static str,
+    build: Box<dyn Fn() -> Result<Box<dyn Nlp + Send + Sync>, ModelError> + Send + Sync>,
+}
 
-impl BenchProblem for ScalableFamily {
+impl BenchProblem for Registered {
     fn name(&self) -> String {
-        self.0.name.to_string()
+        self.name.to_string()
     }
 
     fn nlp(&self, _: &Variant) -> Result<Box<dyn Nlp>, String> {
-        let nlp = self.0.nlp_with(DerivativeMode::Exact);
+        let nlp = (self.build)();
         nlp.map(|p| p as Box<dyn Nlp>).map_err(|e| e.to_string())
     }
 }
@@ -115,15 +116,9 @@ impl BenchProblem for Gait {
     }
 
     fn nlp(&self, variant: &Variant) -> Result<Box<dyn Nlp>, String> {
-        let model = self
-            .problem
-            .model(variant.transcription)
-            .map_err(|e| e.to_string())?;
-        let start = guess(&self.problem, 0)
-            .pack(&model)
-            .map_err(|e| e.to_string())?;
-        let model = model.with_start(start).map_err(|e| e.to_string())?;
-        Ok(Box::new(OcpNlp::new(model).map_err(|e| e.to_string())?))
+        let start = guess(&self.problem, 0);
+        let nlp = gait_nlp(&self.problem, variant.transcription, &start);
+        Ok(Box::new(nlp.map_err(|e| e.to_string())?))
     }
 
     fn base_settings(&self) -> Settings {

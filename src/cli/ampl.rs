@@ -2,7 +2,7 @@
 //! (`stride stub -AMPL [key=value ...]`, `stride -=`, `stride -v`), which does not fit clap's
 //! subcommands and is recognised before clap parses the arguments.
 
-use super::{CliError, emit};
+use super::{CliError, emit, exit_code};
 use crate::ampl::driver::{Mode, run};
 use crate::ampl::options::{ENV_VAR, list_options};
 use std::process::ExitCode;
@@ -31,23 +31,15 @@ pub fn run_human(args: &Args) -> Result<ExitCode, CliError> {
     Ok(ExitCode::from(outcome.exit))
 }
 
-/// Exit 0 when `written`, or when the reader closed the pipe; 2 with a message otherwise.
-fn quietly(written: Result<(), CliError>) -> ExitCode {
-    match written {
-        Err(CliError::Output(e)) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            use std::io::Write;
-            let _ = writeln!(std::io::stderr(), "stride: error: {}", CliError::Output(e));
-            ExitCode::from(2)
-        }
-        _ => ExitCode::SUCCESS,
-    }
+fn printed(written: Result<(), CliError>) -> ExitCode {
+    exit_code(written.map(|()| ExitCode::SUCCESS))
 }
 
 /// Handles the AMPL calling conventions; `None` when `argv` is an ordinary command line.
 pub fn intercept(argv: &[String]) -> Option<ExitCode> {
     match argv {
-        [_, flag] if flag == "-=" => Some(quietly(emit(format_args!("{}", list_options())))),
-        [_, flag] if flag == "-v" => Some(quietly(emit(format_args!(
+        [_, flag] if flag == "-=" => Some(printed(emit(format_args!("{}", list_options())))),
+        [_, flag] if flag == "-v" => Some(printed(emit(format_args!(
             "stride {} (AMPL solver interface)\n",
             env!("CARGO_PKG_VERSION")
         )))),

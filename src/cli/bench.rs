@@ -1,11 +1,11 @@
 //! `stride bench`: every problem of a suite solved by every variant, checked, summarised and
 //! profiled (`stride::bench`); `--compare OLD NEW` for two earlier runs.
 
-use super::{CliError, worker_threads};
+use super::{CliError, say, worker_threads};
 use crate::bench::report::{Context, changes, write_all};
 use crate::bench::{BenchOptions, RunRecord, Suite, Variant, run_benchmark};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -129,9 +129,10 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         suite: suite_name,
         variants: &definitions,
         time_limit: args.time_limit,
+        preface: "",
     };
     write_all(&args.out, &records, &context).map_err(CliError::Failed)?;
-    print_counts(&records, &variants, &args.out);
+    print_counts(&records, &variants, &args.out)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -182,36 +183,29 @@ fn compare(old: &Path, new: &Path, out: &Path, command: &str) -> Result<ExitCode
         ("old:*".into(), old.display().to_string()),
         ("new:*".into(), new.display().to_string()),
     ];
+    let head = changes(&before, &after) + "\n";
     let context = Context {
         command,
         suite: "comparison",
         variants: &definitions,
         time_limit: f64::NAN,
+        preface: &head,
     };
     write_all(out, &merged, &context).map_err(CliError::Failed)?;
-    let summary = out.join("summary.md");
-    let text = std::fs::read_to_string(&summary).map_err(|e| CliError::Failed(e.to_string()))?;
-    let head = changes(&before, &after);
-    std::fs::write(&summary, format!("{head}\n{text}"))
-        .map_err(|e| CliError::Failed(e.to_string()))?;
-    let mut stdout = std::io::stdout().lock();
-    let _ = write!(stdout, "{head}");
-    let _ = writeln!(stdout, "files in {}", out.display());
+    say!("{head}files in {}", out.display())?;
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_counts(records: &[RunRecord], variants: &[Variant], out: &Path) {
-    let mut stdout = std::io::stdout().lock();
+fn print_counts(records: &[RunRecord], variants: &[Variant], out: &Path) -> Result<(), CliError> {
     for v in variants {
         let runs: Vec<&RunRecord> = records.iter().filter(|r| r.variant == v.name).collect();
         let solved = runs.iter().filter(|r| r.solved).count();
         let false_claims = runs.iter().filter(|r| r.claimed && !r.solved).count();
-        let _ = writeln!(
-            stdout,
+        say!(
             "{:<16} solved {solved:>4} of {:<4} false claims {false_claims}",
             v.name,
             runs.len()
-        );
+        )?;
     }
-    let _ = writeln!(stdout, "files in {}", out.display());
+    say!("files in {}", out.display())
 }

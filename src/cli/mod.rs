@@ -130,6 +130,11 @@ pub fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(&args),
         Command::Bench(args) => bench::run(&args),
     };
+    exit_code(outcome)
+}
+
+/// The exit status of a command's outcome; an error is reported on stderr with status 2.
+pub(crate) fn exit_code(outcome: Result<ExitCode, CliError>) -> ExitCode {
     match outcome {
         Ok(code) => code,
         // The reader went away (`stride solve | head`): end quietly, as Unix tools do.

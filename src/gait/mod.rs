@@ -7,6 +7,6 @@ pub use stride_core::gait::*;
 pub mod solve;
 
 pub use solve::{
-    GaitOptions, GaitResult, StartOutcome, best_of, gait_settings, solve_gait, solve_gait_with,
-    solve_guess, solve_start,
+    GaitOptions, GaitResult, StartOutcome, best_of, gait_nlp, gait_settings, solve_gait,
+    solve_gait_with, solve_guess, solve_start,
 };

@@ -249,10 +249,7 @@ fn solve_from(
     nodes: &NodeTrajectory<f64>,
     out: &mut dyn Write,
 ) -> Result<(Run, SolveReport), GaitError> {
-    let model = problem.model(options.transcription)?;
-    let start = nodes.pack(&model)?;
-    let model = model.with_start(start)?;
-    let nlp = OcpNlp::new(model)?;
+    let nlp = gait_nlp(problem, options.transcription, nodes)?;
     let (sol, report) = solve_with_output(&nlp, &options.settings, out)?;
     let nodes = NodeTrajectory::from_model(nlp.model(), &sol.x).map_err(|source| {
         GaitError::Evaluation {
@@ -267,6 +264,17 @@ fn solve_from(
         names: nlp.info().variable_names.clone(),
     };
     Ok((run, report))
+}
+
+/// The NLP of `problem` in `transcription`, starting at the node trajectory `nodes`.
+pub fn gait_nlp(
+    problem: &GaitProblem,
+    transcription: Transcription,
+    nodes: &NodeTrajectory<f64>,
+) -> Result<OcpNlp, GaitError> {
+    let model = problem.model(transcription)?;
+    let start = nodes.pack(&model)?;
+    Ok(OcpNlp::new(model.with_start(start)?)?)
 }
 
 /// Peak |Γ| of each motor, sampling every interval 8 times.

@@ -4,12 +4,12 @@
 
 use crate::ad::{EvalResult, SparsityPattern};
 use crate::nlp::{Nlp, ProblemInfo};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::time::Instant;
 
 /// Numbers of model evaluations in a solve.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct EvalCounts {
     /// Objective values.
     pub objective: usize,
@@ -21,6 +21,13 @@ pub struct EvalCounts {
     pub jacobian: usize,
     /// Lagrangian Hessians.
     pub hessian: usize,
+}
+
+impl EvalCounts {
+    /// Every call, of any kind.
+    pub fn total(&self) -> usize {
+        self.objective + self.gradient + self.constraints + self.jacobian + self.hessian
+    }
 }
 
 /// An NLP whose evaluations are counted and timed.
