@@ -26,10 +26,16 @@ pub struct FiniteDifferenceNlp<'a> {
 impl<'a> FiniteDifferenceNlp<'a> {
     /// Differences of `inner` with the scheme's default step.
     pub fn new(inner: &'a dyn Nlp, scheme: Scheme) -> Self {
+        Self::with_step(inner, scheme, scheme.default_step())
+    }
+
+    /// Differences of `inner` with relative step `h` (the step of variable i is
+    /// `h·max(1, |x_i|)`, [`crate::ad::fd::step`]).
+    pub fn with_step(inner: &'a dyn Nlp, scheme: Scheme, h: f64) -> Self {
         Self {
             inner,
             scheme,
-            h: scheme.default_step(),
+            h,
             last: RefCell::new(None),
         }
     }

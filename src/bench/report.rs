@@ -108,7 +108,7 @@ pub fn write_all(dir: &Path, records: &[RunRecord], context: &Context<'_>) -> Re
     let json = serde_json::to_string_pretty(records).map_err(|e| e.to_string())?;
     write("runs.json", &(json + "\n"))?;
     write("summary.md", &summary(records, context))?;
-    profiles(&dir.join("profiles.svg"), records).map_err(|e| e.to_string())
+    profiles(&dir.join("profiles.svg"), "stride bench", records).map_err(|e| e.to_string())
 }
 
 /// `runs.csv`: one line per run.
@@ -289,8 +289,12 @@ fn failures(out: &mut String, table: &Table<'_>) {
     }
 }
 
-/// The four profiles as one figure (SVG at `svg`, PNG beside it).
-pub fn profiles(svg: &Path, records: &[RunRecord]) -> Result<(), crate::plot::PlotError> {
+/// The four profiles as one figure titled `title` (SVG at `svg`, PNG beside it).
+pub fn profiles(
+    svg: &Path,
+    title: &str,
+    records: &[RunRecord],
+) -> Result<(), crate::plot::PlotError> {
     let table = Table::new(records);
     let series = |curves: Vec<Curve>| -> Vec<Series> {
         curves
@@ -329,7 +333,7 @@ pub fn profiles(svg: &Path, records: &[RunRecord]) -> Result<(), crate::plot::Pl
         performance("evaluations", evaluations),
         data,
     ];
-    panels(svg, "stride bench", 2, &figure)
+    panels(svg, title, 2, &figure)
 }
 
 /// Regressions and improvements from `old` to `new`, per (problem, variant) in both, for the

@@ -89,9 +89,21 @@ impl BenchProblem for Registered {
     }
 }
 
+/// A gait problem of the benchmark: the paper's NLP solved from start guess `start` of
+/// [`crate::gait::start`], in the transcription of the variant.
 struct Gait {
     name: String,
     problem: GaitProblem,
+    start: usize,
+}
+
+/// The gait problem `problem` from start guess `start` as a benchmark problem called `name`.
+pub fn gait_problem(name: String, problem: GaitProblem, start: usize) -> Box<dyn BenchProblem> {
+    Box::new(Gait {
+        name,
+        problem,
+        start,
+    })
 }
 
 fn gait_cases() -> Result<Vec<Box<dyn BenchProblem>>, String> {
@@ -103,7 +115,7 @@ fn gait_cases() -> Result<Vec<Box<dyn BenchProblem>>, String> {
                 let mut problem = GaitProblem::paper(leg, cost);
                 problem.nodes = nodes;
                 let name = format!("{}-{kind}-N{nodes}", cost.name());
-                cases.push(Box::new(Gait { name, problem }));
+                cases.push(gait_problem(name, problem, 0));
             }
         }
     }
@@ -116,7 +128,7 @@ impl BenchProblem for Gait {
     }
 
     fn nlp(&self, variant: &Variant) -> Result<Box<dyn Nlp>, String> {
-        let start = guess(&self.problem, 0);
+        let start = guess(&self.problem, self.start);
         let nlp = gait_nlp(&self.problem, variant.transcription, &start);
         Ok(Box::new(nlp.map_err(|e| e.to_string())?))
     }

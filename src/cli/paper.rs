@@ -2,6 +2,7 @@
 
 use super::{CliError, say, worker_threads};
 use crate::gait::CostKind;
+use crate::paper::fd_vs_ad::{self, FdVsAdOptions, FdVsAdProgress};
 use crate::paper::sensitivity::{Parameter, full_variations};
 use crate::paper::study::{Case, Progress, StudyOptions, Sweep, describe};
 use crate::paper::{PaperOptions, run};
@@ -14,9 +15,15 @@ use std::process::ExitCode;
 /// Arguments of `stride paper`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// A coarse study for CI: V ∈ {0.5, 0.7, 0.9}, N = 20, 2 starts, one sensitivity run.
+    /// A coarse study for CI: V ∈ {0.5, 0.7, 0.9}, N = 20, 2 starts, one sensitivity run
+    /// (with --fd-vs-ad: one problem, four variants).
     #[arg(long)]
     quick: bool,
+    /// Run the FD-vs-AD study instead: derivative accuracy, cost and solves with exact and
+    /// finite-difference derivatives, written to OUT/fd-vs-ad.md, OUT/results/fd_vs_ad.json
+    /// and OUT/figures/fd_vs_ad_*.
+    #[arg(long, conflicts_with_all = ["speeds", "nodes", "starts", "transcription", "solver"])]
+    fd_vs_ad: bool,
     /// Output folder.
     #[arg(long, default_value = "paper")]
     out: PathBuf,
@@ -36,8 +43,8 @@ pub struct Args {
     #[arg(long)]
     threads: Option<usize>,
     /// NLP solver of every case: ipm (default) or sqp (the paper's solver family).
-    #[arg(long, default_value = "ipm")]
-    solver: String,
+    #[arg(long)]
+    solver: Option<String>,
 }
 
 fn options(args: &Args) -> Result<PaperOptions, CliError> {
@@ -61,10 +68,12 @@ fn options(args: &Args) -> Result<PaperOptions, CliError> {
             message,
         })?;
     }
-    study.algorithm = args.solver.parse().map_err(|message| CliError::Invalid {
-        arg: "--solver",
-        message,
-    })?;
+    if let Some(solver) = &args.solver {
+        study.algorithm = solver.parse().map_err(|message| CliError::Invalid {
+            arg: "--solver",
+            message,
+        })?;
+    }
     study
         .validate()
         .map_err(|e| CliError::Failed(e.to_string()))?;
@@ -73,20 +82,76 @@ fn options(args: &Args) -> Result<PaperOptions, CliError> {
     } else {
         full_variations()
     };
-    let command = std::iter::once("stride".to_string())
-        .chain(std::env::args().skip(1))
-        .collect::<Vec<_>>()
-        .join(" ");
     Ok(PaperOptions {
         study,
         variations,
         out: args.out.clone(),
-        command,
+        command: command_line(),
     })
+}
+
+/// The command line as typed, quoted in the reports.
+fn command_line() -> String {
+    std::iter::once("stride".to_string())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `stride paper --fd-vs-ad`: exit 0 when the study ran (its findings are in the report,
+/// failed solves included).
+fn run_fd_vs_ad(args: &Args) -> Result<ExitCode, CliError> {
+    let mut options = if args.quick {
+        FdVsAdOptions::quick(command_line())
+    } else {
+        FdVsAdOptions::full(command_line())
+    };
+    options.threads = worker_threads(args.threads)?;
+    for dir in [args.out.join("figures"), args.out.join("results")] {
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| CliError::Failed(format!("cannot create '{}': {e}", dir.display())))?;
+    }
+    let solves: usize = options
+        .blocks
+        .iter()
+        .map(|b| b.cases.len() * b.starts * b.variants.len())
+        .sum();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let progress = |p: FdVsAdProgress| {
+        let line = match p {
+            FdVsAdProgress::Part(part) => format!("fd-vs-ad: {part}"),
+            FdVsAdProgress::Solve(r) => {
+                let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                format!(
+                    "[{k}/{solves}] {} {}: {} in {:.2} s",
+                    r.problem, r.variant, r.status, r.seconds
+                )
+            }
+        };
+        let _ = writeln!(std::io::stderr(), "{line}");
+    };
+    let (study, records) =
+        fd_vs_ad::run(&options, &progress).map_err(|e| CliError::Failed(e.to_string()))?;
+    let files = fd_vs_ad::report::write_all(&args.out, &study, &records)
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    say!(
+        "stride paper --fd-vs-ad: {} accuracy runs, {} timings, {} solves in {:.1} s; {} files \
+         in {}",
+        study.accuracy.len(),
+        study.cost.len(),
+        study.solves.len(),
+        study.seconds,
+        files.len(),
+        args.out.display()
+    )?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Runs `stride paper`: exit 0 when every case's best start converged, 1 otherwise.
 pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
+    if args.fd_vs_ad {
+        return run_fd_vs_ad(args);
+    }
     let options = options(args)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(worker_threads(args.threads)?)

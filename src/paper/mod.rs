@@ -6,6 +6,7 @@
 //! parallel job), [`sensitivity`] varies the choices the paper leaves open, [`figures`] draws the
 //! paper's figures and [`report`] writes `README.md`.
 
+pub mod fd_vs_ad;
 pub mod figures;
 pub mod report;
 pub mod sensitivity;

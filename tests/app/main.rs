@@ -10,6 +10,7 @@ mod ampl_solve;
 mod bench;
 mod cli;
 mod cli_sweep;
+mod fd_vs_ad;
 mod gait_condensed;
 mod gait_solve;
 mod paper_quick;

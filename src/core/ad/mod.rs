@@ -6,6 +6,7 @@ pub mod drivers;
 mod error;
 pub mod fd;
 mod function;
+pub mod noise;
 mod scalar;
 pub mod scalars;
 pub mod smooth;

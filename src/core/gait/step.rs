@@ -83,6 +83,16 @@ impl GaitProblem {
         let integrator = Integrator::Dop853 {
             tol: self.biped.tol,
         };
+        self.transcription_with(kind, integrator)
+    }
+
+    /// The transcription `kind` with another integrator from grid point to grid point (e.g.
+    /// fixed-step RK4, whose values are smooth functions of the variables).
+    pub fn transcription_with(
+        &self,
+        kind: Transcription,
+        integrator: Integrator,
+    ) -> ocp::Transcription {
         ocp::Transcription {
             method: match kind {
                 Transcription::Single => Method::SingleShooting(integrator),
@@ -96,8 +106,13 @@ impl GaitProblem {
     /// The step transcribed by `kind` (validated), starting from guess 0 of
     /// [`super::start`].
     pub fn model(&self, kind: Transcription) -> Result<OcpModel, GaitError> {
+        self.model_with(self.transcription(kind))
+    }
+
+    /// The step transcribed by `transcription` (validated), starting from guess 0.
+    pub fn model_with(&self, transcription: ocp::Transcription) -> Result<OcpModel, GaitError> {
         self.validate()?;
-        let model = OcpModel::new(self.clone(), self.transcription(kind))?;
+        let model = OcpModel::new(self.clone(), transcription)?;
         let start = guess(self, 0).pack(&model)?;
         Ok(model.with_start(start)?)
     }
