@@ -6,6 +6,7 @@
 use super::check::check_claim;
 use super::fd::FiniteDifferenceNlp;
 use super::record::RunRecord;
+use super::stats::median;
 use super::suite::{BenchProblem, Suite};
 use super::variant::{Derivatives, Variant};
 use crate::ad::fd::Scheme;
@@ -187,17 +188,4 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "a panic without a message".into());
     format!("panicked: {text}")
-}
-
-fn median(times: &mut [f64]) -> f64 {
-    if times.is_empty() {
-        return f64::NAN;
-    }
-    times.sort_by(f64::total_cmp);
-    let k = times.len();
-    if k % 2 == 1 {
-        times[k / 2]
-    } else {
-        0.5 * (times[k / 2 - 1] + times[k / 2])
-    }
 }

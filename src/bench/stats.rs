@@ -17,6 +17,20 @@ pub fn shifted_geometric_mean(values: &[f64], shift: f64) -> f64 {
     mean.exp() - shift
 }
 
+/// The median of `values` (sorted in place; NaN for none).
+pub fn median(values: &mut [f64]) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    values.sort_by(f64::total_cmp);
+    let k = values.len();
+    if k % 2 == 1 {
+        values[k / 2]
+    } else {
+        0.5 * (values[k / 2 - 1] + values[k / 2])
+    }
+}
+
 /// A profile's curve: for one variant, the step function's corners (x, fraction), starting at
 /// the left end of the axis and non-decreasing.
 #[derive(Debug, Clone, PartialEq)]

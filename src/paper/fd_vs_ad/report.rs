@@ -177,18 +177,10 @@ fn cost_figure(path: &Path, rows: &[CostRow]) -> Result<(), PaperError> {
     Ok(())
 }
 
+/// The median of the finite values.
 fn median(mut v: Vec<f64>) -> f64 {
     v.retain(|x| x.is_finite());
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let k = v.len();
-    if k % 2 == 1 {
-        v[k / 2]
-    } else {
-        0.5 * (v[k / 2 - 1] + v[k / 2])
-    }
+    crate::bench::stats::median(&mut v)
 }
 
 fn sci(v: f64) -> String {
@@ -565,12 +557,13 @@ fn conclusion(s: &mut String, study: &FdVsAd) {
             r.hessian / ad
         );
     }
-    for g in groups(&study.solves) {
+    let all = groups(&study.solves);
+    for g in &all {
         if g.variant == REFERENCE_VARIANT {
             continue;
         }
-        let Some(reference) = groups(&study.solves)
-            .into_iter()
+        let Some(reference) = all
+            .iter()
             .find(|r| r.label == g.label && r.variant == REFERENCE_VARIANT)
         else {
             continue;
