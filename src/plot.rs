@@ -47,13 +47,17 @@ fn ensure_font() {
     });
 }
 
-const PALETTE: [RGBColor; 6] = [
+/// Okabe–Ito's colour-blind-safe colours with black and grey in place of yellow: eight
+/// distinguishable lines, enough for every variant set `stride bench` ships.
+const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
     RGBColor(204, 121, 167),
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(140, 140, 140),
 ];
 
 /// Writes a log–log line chart with markers and a legend as SVG.
