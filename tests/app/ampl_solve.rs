@@ -342,3 +342,61 @@ fn element_decomposition_follows_the_sums() {
     assert_eq!(s.elements, 99 + 98);
     assert_eq!(s.largest, 2);
 }
+
+/// A fixture written without symbolic labels (no `.col`/`.row`).
+fn load_unlabelled(name: &str) -> AmplNlp {
+    AmplNlp::new(&read_nl(&fixture(&format!("{name}.nl"))).unwrap(), None).unwrap()
+}
+
+#[test]
+fn defined_variable_objectives_have_the_inline_structure() {
+    // Pyomo writes a named Expression objective and a pyomo.dae Integral as one defined
+    // variable with the objective a reference to it; the same models with the sum written
+    // inline (make_fixtures.py) are the reference. Split into elements, the held forms have
+    // the inline forms' Hessian structure, values and solve.
+    for (held, inline) in [
+        ("held_rosenbrock1000", "inline_rosenbrock1000"),
+        ("vdp_integral60", "vdp_inline60"),
+    ] {
+        let (a, b) = (load_unlabelled(held), load_unlabelled(inline));
+        assert_eq!(
+            a.hessian_pattern().nnz(),
+            b.hessian_pattern().nnz(),
+            "{held}"
+        );
+        assert_eq!(
+            a.element_stats().largest,
+            b.element_stats().largest,
+            "{held}"
+        );
+        let x = a.info().start.clone();
+        let (fa, fb) = (a.objective(&x).unwrap(), b.objective(&x).unwrap());
+        assert!(
+            (fa - fb).abs() <= 1e-13 * fb.abs(),
+            "{held}: f {fa} vs {fb}"
+        );
+        let (mut ga, mut gb) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+        a.gradient(&x, &mut ga).unwrap();
+        b.gradient(&x, &mut gb).unwrap();
+        for (i, (p, q)) in ga.iter().zip(&gb).enumerate() {
+            assert!(
+                (p - q).abs() <= 1e-12 * q.abs().max(1.0),
+                "{held}: ∂f/∂x{i} {p} vs {q}"
+            );
+        }
+        let (sa, ra) = solve(&a, &quiet()).unwrap();
+        let (sb, rb) = solve(&b, &quiet()).unwrap();
+        assert_eq!((ra.status, rb.status), (Status::Optimal, Status::Optimal));
+        assert!((sa.objective - sb.objective).abs() <= 1e-10 * sb.objective.abs().max(1.0));
+        let dx = sa.x.iter().zip(&sb.x).map(|(p, q)| (p - q).abs());
+        assert!(dx.fold(0.0, f64::max) < 1e-7, "{held}: optima differ");
+    }
+    // The chained Rosenbrock's Hessian is tridiagonal: n diagonal and n − 1 sub-diagonal
+    // entries in the lower triangle.
+    assert_eq!(
+        load_unlabelled("held_rosenbrock1000")
+            .hessian_pattern()
+            .nnz(),
+        1000 + 999
+    );
+}

@@ -9,7 +9,7 @@
 //! linear row), while here a linear row costs one copy of its coefficients per Jacobian.
 
 use super::error::{ErrorKind, Location, NlError};
-use super::expr::{CompileBufs, Compiler, Ins, NodeId, TapeRef};
+use super::expr::{CompileBufs, Compiler, Ins, Node, NodeId, TapeRef};
 use super::reader::NlFile;
 use crate::ad::drivers::{jacobian_into, weighted_hessian_into};
 use crate::ad::{EvalResult, Scalar, SparsityPattern, VectorFn};
@@ -147,27 +147,38 @@ impl AmplNlp {
                 }
             }
         }
-        let obj_linear: Vec<(usize, f64)> = obj
-            .map(|o| o.linear.iter().map(|&(v, c)| (v, sign * c)).collect())
-            .unwrap_or_default();
-        let mut lin_ptr = Vec::with_capacity(m + 1);
-        let mut lin_terms = Vec::new();
-        lin_ptr.push(0);
-        for c in &nl.constraints {
-            lin_terms.extend(c.linear.iter().copied().filter(|t| t.1 != 0.0));
-            lin_ptr.push(lin_terms.len());
-        }
         let Builder {
             elements,
             vars,
             code,
+            linear: split_linear,
             ..
         } = b;
+        // The linear parts by row: the file's, then those of the defined variables split
+        // into the row (duplicates are summed in the Jacobian's slots).
+        let mut by_row: Vec<Vec<(usize, f64)>> =
+            nl.constraints.iter().map(|c| c.linear.clone()).collect();
+        let mut obj_linear: Vec<(usize, f64)> = obj
+            .map(|o| o.linear.iter().map(|&(v, c)| (v, sign * c)).collect())
+            .unwrap_or_default();
+        for (row, v, a) in split_linear {
+            match row {
+                Some(i) => by_row[i].push((v, a)),
+                None => obj_linear.push((v, a)),
+            }
+        }
+        let mut lin_ptr = Vec::with_capacity(m + 1);
+        let mut lin_terms = Vec::new();
+        lin_ptr.push(0);
+        for row in &by_row {
+            lin_terms.extend(row.iter().copied().filter(|t| t.1 != 0.0));
+            lin_ptr.push(lin_terms.len());
+        }
 
         // Jacobian pattern: linear entries and element entries, sorted by column then row.
         let mut entries: Vec<(usize, usize)> = Vec::with_capacity(h.nzc + vars.len());
-        for (i, c) in nl.constraints.iter().enumerate() {
-            entries.extend(c.linear.iter().map(|&(v, _)| (v, i)));
+        for (i, row) in by_row.iter().enumerate() {
+            entries.extend(row.iter().map(|&(v, _)| (v, i)));
         }
         for e in &elements {
             if let Some(r) = e.row() {
@@ -365,6 +376,9 @@ struct Builder<'a> {
     slot: Vec<u32>,
     /// Position of each defined variable in the file (definitions precede their uses).
     rank: Vec<usize>,
+    /// Linear terms of the defined variables split into rows: row (`None`: the objective),
+    /// variable, coefficient.
+    linear: Vec<(Option<usize>, usize, f64)>,
     /// Scratch space.
     stack: Vec<NodeId>,
     defs: Vec<usize>,
@@ -388,6 +402,7 @@ impl<'a> Builder<'a> {
             local: vec![u32::MAX; nl.header.n_var],
             slot: vec![u32::MAX; nc],
             rank,
+            linear: Vec::new(),
             stack: Vec::new(),
             defs: Vec::new(),
             needed: Vec::new(),
@@ -397,12 +412,40 @@ impl<'a> Builder<'a> {
     }
 
     /// Splits `root` into terms, adds one element per term (weights times `w`) and returns
-    /// the constant part times `w`.
+    /// the constant part times `w`. A term that is a defined variable (a Pyomo `Expression`
+    /// or `Integral`, a common expression of AMPL) is itself split: its linear part joins the
+    /// row's linear part (in `linear`) and each of its terms becomes an element, so that
+    /// `min e` with `e = Σ_i t_i(x)` has the elements and the Hessian structure of
+    /// `min Σ_i t_i(x)` instead of one dense element over every variable of `e`.
     fn terms(&mut self, root: NodeId, w: f64, row: Option<usize>) -> f64 {
-        let (terms, constant) = self.nl.arena.split_terms(root);
-        // Consecutive terms whose leaves (variables and defined variables) are a subset or a
-        // superset of the group's are compiled as one element: the element size does not
-        // grow, and (1 − x)² next to 100 (y − x²)² costs one element, not two.
+        let arena = &self.nl.arena;
+        let mut constant = 0.0;
+        let mut terms = Vec::new();
+        let mut roots = vec![(w, root)];
+        while let Some((w, root)) = roots.pop() {
+            let (split, k) = arena.split_terms(root);
+            constant += w * k;
+            for (c, t) in split {
+                match (&arena.nodes[t as usize], c * w) {
+                    (Node::Def(k), cw) if self.nl.defined[*k].is_some() => {
+                        let d = self.nl.defined[*k].as_ref().expect("checked");
+                        self.linear
+                            .extend(d.linear.iter().map(|&(v, a)| (row, v, cw * a)));
+                        roots.push((cw, d.expr));
+                    }
+                    (_, cw) => terms.push((cw, t)),
+                }
+            }
+        }
+        self.group(terms, row);
+        constant
+    }
+
+    /// Compiles weighted terms into elements: consecutive terms whose leaves (variables and
+    /// defined variables) are a subset or a superset of the group's are one element — the
+    /// element size does not grow, and (1 − x)² next to 100 (y − x²)² costs one element,
+    /// not two.
+    fn group(&mut self, terms: Vec<(f64, NodeId)>, row: Option<usize>) {
         let n_var = self.nl.header.n_var;
         let mut group: Vec<(NodeId, f64)> = Vec::new();
         let mut group_set: Vec<usize> = Vec::new();
@@ -424,12 +467,11 @@ impl<'a> Builder<'a> {
             if set.len() > group_set.len() || group.is_empty() {
                 group_set.clone_from(&set);
             }
-            group.push((t, c * w));
+            group.push((t, c));
         }
         if !group.is_empty() {
             self.element(&group, row);
         }
-        w * constant
     }
 
     /// A variable-free element of constraint `row` with value `value`.

@@ -15,10 +15,11 @@ import math
 import sys
 from pathlib import Path
 
+from pyomo.dae import ContinuousSet, DerivativeVar, Integral
 from pyomo.environ import (
-    ConcreteModel, Constraint, Expr_if, Expression, Objective, Var, acos, acosh, asin,
-    asinh, atan, atanh, cos, cosh, exp, log, log10, maximize, sin, sinh, sqrt, tan, tanh,
-    value,
+    ConcreteModel, Constraint, Expr_if, Expression, Objective, TransformationFactory, Var, acos,
+    acosh, asin, asinh, atan, atanh, cos, cosh, exp, log, log10, maximize, sin, sinh, sqrt, tan,
+    tanh, value,
 )
 
 OUT = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).parent
@@ -128,6 +129,50 @@ def rosenbrock(n):
     return m
 
 
+def held_rosenbrock(n, held=True):
+    """The chained Rosenbrock objective without constraints, held in a named Expression (Pyomo
+    writes it as one defined variable, the objective a reference to it) or written inline."""
+    m = ConcreteModel()
+    m.x = Var(range(n), initialize=lambda m, i: -1.2 if i % 2 == 0 else 1.0)
+    x = m.x
+    f = sum(100 * (x[i + 1] - x[i] ** 2) ** 2 + (1 - x[i]) ** 2 for i in range(n - 1))
+    if held:
+        m.e = Expression(expr=f)
+        m.f = Objective(expr=m.e)
+    else:
+        m.f = Objective(expr=f)
+    return m
+
+
+def vdp_integral(nfe, integral=True):
+    """Van der Pol optimal control on [0, 5] by pyomo.dae (Radau collocation, 3 points per
+    element): min ∫ x1² + x2² + u² dt, x1' = (1 − x2²) x1 − x2 + u, x2' = x1, −0.3 ≤ u ≤ 1,
+    x(0) = (0, 1). The cost is a dae `Integral` (a defined variable holding Pyomo's trapezoid
+    sum over the collocation points) or that same trapezoid sum written inline."""
+    m = ConcreteModel()
+    m.t = ContinuousSet(bounds=(0, 5))
+    m.x1 = Var(m.t, initialize=0.0)
+    m.x2 = Var(m.t, initialize=1.0)
+    m.u = Var(m.t, bounds=(-0.3, 1.0), initialize=0.0)
+    m.dx1 = DerivativeVar(m.x1)
+    m.dx2 = DerivativeVar(m.x2)
+    m.ode1 = Constraint(m.t, rule=lambda m, t: m.dx1[t] == (1 - m.x2[t] ** 2) * m.x1[t] - m.x2[t]
+                        + m.u[t] if t > 0 else Constraint.Skip)
+    m.ode2 = Constraint(m.t, rule=lambda m, t: m.dx2[t] == m.x1[t] if t > 0 else Constraint.Skip)
+    m.x1[0].fix(0.0)
+    m.x2[0].fix(1.0)
+    running = lambda m, t: m.x1[t] ** 2 + m.x2[t] ** 2 + m.u[t] ** 2
+    if integral:
+        m.cost = Integral(m.t, wrt=m.t, rule=running)
+        m.obj = Objective(expr=m.cost)
+    TransformationFactory("dae.collocation").apply_to(m, nfe=nfe, ncp=3, scheme="LAGRANGE-RADAU")
+    if not integral:
+        ts = sorted(m.t)
+        m.obj = Objective(expr=sum(0.5 * (b - a) * (running(m, a) + running(m, b))
+                                   for a, b in zip(ts, ts[1:])))
+    return m
+
+
 def features():
     """Every operator Pyomo writes, a defined variable (a named Expression used twice), a
     maximised objective and range, equality and one-sided constraints."""
@@ -173,6 +218,12 @@ if __name__ == "__main__":
                         ("hs071", hs071()), ("hs076", hs076()), ("hs080", hs080()),
                         ("rosenbrock100", rosenbrock(100))]:
         write(model, name)
+    # Large fixtures without symbolic labels (no comments, no .col/.row): a third the size.
+    for name, model in [("held_rosenbrock1000", held_rosenbrock(1000)),
+                        ("inline_rosenbrock1000", held_rosenbrock(1000, held=False)),
+                        ("vdp_integral60", vdp_integral(60)),
+                        ("vdp_inline60", vdp_integral(60, integral=False))]:
+        model.write(str(OUT / f"{name}.nl"))
     m = features()
     write(m, "features")
     (OUT / "features.json").write_text(json.dumps(feature_reference(m), indent=1) + "\n")
