@@ -3,10 +3,14 @@
 //! from `stride-core` (see its module documentation); the solver's side is here:
 //!
 //! * [`sol`]: the `.sol` writer with IPOPT's `solve_result_num` codes;
-//! * [`options`] and [`driver`]: `stride stub -AMPL`, `stride_options`, `key=value`.
+//! * [`options`] and [`driver`]: `stride stub -AMPL`, `stride_options`, `key=value`;
+//! * [`ipopt_options`]: the IPOPT options the driver implements or accepts with a note.
 
 pub use stride_core::ampl::*;
 
+mod constant;
 pub mod driver;
+pub mod ipopt_options;
 pub mod options;
 pub mod sol;
+mod tee;

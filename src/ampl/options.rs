@@ -1,9 +1,11 @@
-//! Options of the AMPL driver: IPOPT's option names (every [`Settings`] field) plus the AMPL
-//! extras `wantsol`, `objno`, `option_file_name`, `halt_on_ampl_error` and the synonyms
-//! `maxit` (= `max_iter`) and `outlev` (= `print_level`). They come, in increasing
-//! precedence, from an options file (`stride.opt` in the working directory, or
-//! `option_file_name`), the `stride_options` environment variable and `key=value` arguments.
+//! Options of the AMPL driver: IPOPT's option names (every [`Settings`] field and the driver
+//! options of [`DriverOptions`], including those accepted with a note) plus the AMPL extras
+//! `wantsol`, `objno`, `option_file_name`, `halt_on_ampl_error` and the synonyms `maxit`
+//! (= `max_iter`) and `outlev` (= `print_level`). They come, in increasing precedence, from an
+//! options file (`stride.opt` in the working directory, or `option_file_name`), the
+//! `stride_options` environment variable and `key=value` arguments.
 
+use super::ipopt_options::{DriverOptions, Handled};
 use crate::ipm::{Settings, SettingsError};
 use std::path::Path;
 
@@ -22,6 +24,12 @@ pub struct AmplOptions {
     pub objno: Option<usize>,
     /// IPOPT's `halt_on_ampl_error` (accepted; evaluation errors always cut the step back).
     pub halt_on_ampl_error: bool,
+    /// The IPOPT options the driver implements.
+    pub driver: DriverOptions,
+    /// One line per IPOPT option accepted but not implemented: what stride does instead.
+    pub notes: Vec<String>,
+    /// Every option given, in order: name, value, where it came from.
+    pub given: Vec<(String, String, String)>,
 }
 
 /// The AMPL-only options with their descriptions, for `stride -=`.
@@ -44,6 +52,8 @@ pub const AMPL_EXTRAS: [(&str, &str); 7] = [
 impl AmplOptions {
     /// Applies one `key=value` pair; `origin` names where it came from in messages.
     pub fn set(&mut self, key: &str, value: &str, origin: &str) -> Result<(), SettingsError> {
+        self.given
+            .push((key.to_string(), value.to_string(), origin.to_string()));
         let invalid = |reason: &str| SettingsError::Invalid {
             origin: origin.to_string(),
             name: key.to_string(),
@@ -72,21 +82,31 @@ impl AmplOptions {
                     _ => return Err(invalid("must be 'yes' or 'no'")),
                 }
             }
-            "option_file_name" => {
-                self.settings.apply_options_file(Path::new(value))?;
-            }
-            _ => {
-                let name = match key {
-                    "maxit" => "max_iter",
-                    "outlev" => "print_level",
-                    k => k,
-                };
-                self.settings
-                    .set(name, value)
-                    .map_err(|e| crate::solve::with_origin(e, origin))?;
-            }
+            "option_file_name" => self.apply_file(Path::new(value))?,
+            _ => match self.driver.set(key, value, origin)? {
+                Handled::Applied => {}
+                Handled::Noted(note) => self.notes.push(note),
+                Handled::No => self.set_solver(key, value, origin)?,
+            },
         }
         Ok(())
+    }
+
+    /// A solver setting (or a synonym of one).
+    fn set_solver(&mut self, key: &str, value: &str, origin: &str) -> Result<(), SettingsError> {
+        let name = match key {
+            "maxit" => "max_iter",
+            "outlev" => "print_level",
+            k => k,
+        };
+        self.settings
+            .set(name, value)
+            .map_err(|e| crate::solve::with_origin(e, origin))
+    }
+
+    /// Applies an options file: `key value` lines, through [`set`](Self::set).
+    pub fn apply_file(&mut self, path: &Path) -> Result<(), SettingsError> {
+        crate::solve::read_options_file(path, |k, v, origin| self.set(k, v, origin))
     }
 
     /// Applies a list of words: `key=value` or `key value`.
@@ -125,12 +145,15 @@ impl AmplOptions {
             .any(|w| w.starts_with("option_file_name"));
         let default_file = dir.join("stride.opt");
         if !named && default_file.is_file() {
-            o.settings.apply_options_file(&default_file)?;
+            o.apply_file(&default_file)?;
         }
         if let Some(env) = env {
             o.apply_words(env.split_whitespace(), &format!("{ENV_VAR}: "))?;
         }
         o.apply_words(args.iter().map(String::as_str), "argument: ")?;
+        if let Some(t) = o.driver.max_cpu_time {
+            o.settings.max_wall_time = o.settings.max_wall_time.min(t);
+        }
         o.settings.validate()?;
         Ok(o)
     }

@@ -2,6 +2,7 @@
 //! the framework's, [`crate::solve`]).
 
 use super::problem::Problem;
+use crate::solve::format::sci;
 use crate::solve::{IterationRecord, PhaseKind, Scaling};
 use std::io::Write;
 
@@ -102,11 +103,11 @@ fn scaling(out: &mut dyn Write, d: &Scaling) {
     let smallest = scaled.iter().fold(1.0f64, |a, &c| a.min(c));
     let _ = writeln!(
         out,
-        "NLP scaling: objective factor {:.3e}; {} of {} constraints scaled (smallest factor {:.3e})\n",
-        d.objective,
+        "NLP scaling: objective factor {}; {} of {} constraints scaled (smallest factor {})\n",
+        sci(d.objective, 3),
         scaled.len(),
         d.constraints.len(),
-        smallest
+        sci(smallest, 3)
     );
 }
 
@@ -118,30 +119,29 @@ pub(crate) fn iteration(out: &mut dyn Write, r: &IterationRecord) {
             "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls"
         );
     }
+    // IPOPT's columns: "%4d%c%14.7e %7.2e %7.2e %5.1f %7.2e %5s %7.2e %7.2e%c%3d", the
+    // character after the iteration an `r` in restoration, "   - " when there is no δ_w.
     let rg = if r.regularization > 0.0 {
         format!("{:5.1}", r.regularization.log10())
     } else {
-        "    -".into()
+        "   - ".into()
     };
-    let iter = match r.phase {
-        PhaseKind::Regular => r.iter.to_string(),
-        PhaseKind::Restoration => format!("{}r", r.iter),
-    };
-    let tag = if r.tag == ' ' {
-        String::new()
-    } else {
-        r.tag.to_string()
+    let phase = match r.phase {
+        PhaseKind::Regular => ' ',
+        PhaseKind::Restoration => 'r',
     };
     let _ = writeln!(
         out,
-        "{iter:>4} {:14.7e} {:8.2e} {:8.2e} {:5.1} {:8.2e} {rg} {:8.2e} {:8.2e}{tag:1} {:3}",
-        r.objective,
-        r.inf_pr,
-        r.inf_du,
+        "{:>4}{phase}{:>14} {} {} {:5.1} {} {rg} {} {}{}{:3}",
+        r.iter,
+        sci(r.objective, 7),
+        sci(r.inf_pr, 2),
+        sci(r.inf_du, 2),
         r.mu.log10(),
-        r.step_norm,
-        r.alpha_du,
-        r.alpha_pr,
+        sci(r.step_norm, 2),
+        sci(r.alpha_du, 2),
+        sci(r.alpha_pr, 2),
+        r.tag,
         r.line_search_trials
     );
 }

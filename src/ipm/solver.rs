@@ -572,7 +572,7 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
             tag: last.tag,
             line_search_trials: last.trials,
         };
-        if self.s.print_level >= 5 {
+        if self.s.print_level >= 5 && r.iter.is_multiple_of(self.s.print_frequency_iter) {
             log::iteration(self.session.out(), &r);
         }
         self.progress.history.push(r);

@@ -22,6 +22,7 @@
 mod callback;
 mod counted;
 mod errors;
+pub(crate) mod format;
 mod multi_start;
 mod report;
 mod scaling;
@@ -39,11 +40,11 @@ pub use multi_start::{ContinuationStep, FromStart, MultiStart, Run, continuation
 pub use report::{IterationRecord, KktStats, Solution, SolveReport, Timings};
 pub use scaling::Scaling;
 pub use session::Session;
-pub(crate) use settings::with_origin;
 pub use settings::{
     AlgorithmKind, HessianApproximation, LinearSolver, MuStrategy, NlpScalingMethod, Settings,
     SettingsError, SqpGlobalization,
 };
+pub(crate) use settings::{read_options_file, with_origin};
 pub use status::Status;
 pub use warm_start::WarmStart;
 
@@ -188,7 +189,7 @@ pub fn solve_controlled(
     };
     let (solution, report) = report::assemble(outcome, counted.counts(), timings);
     if settings.print_level >= 1 {
-        summary::write(session.out(), &report);
+        summary::write(session.out(), &report, info);
     }
     Ok((solution, report))
 }

@@ -138,6 +138,8 @@ settings! {
     acceptable_compl_inf_tol: f64 = 1e-2, [0.0, f64::INFINITY];
     /// Output verbosity: 0 silent, ≥ 1 summary, ≥ 5 header and iteration log.
     print_level: usize = 5, [0, 12];
+    /// Print every k-th line of the iteration log (IPOPT's `print_frequency_iter`).
+    print_frequency_iter: usize = 1, [1, usize::MAX];
     /// Initial barrier parameter.
     mu_init: f64 = 0.1, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Lower bound for the barrier parameter.
@@ -282,6 +284,38 @@ settings! {
     /// stride's own: how the SQP method accepts steps, `filter` (the default) or `merit`;
     /// see [`SqpGlobalization`].
     sqp_globalization: SqpGlobalization = SqpGlobalization::Filter, [..];
+}
+
+/// Reads an IPOPT-style options file (`name value` per line, `#` starts a comment) and hands
+/// each pair to `set` with its origin (`file:line: `).
+pub fn read_options_file(
+    path: &std::path::Path,
+    mut set: impl FnMut(&str, &str, &str) -> Result<(), SettingsError>,
+) -> Result<(), SettingsError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SettingsError::File {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    for (k, line) in text.lines().enumerate() {
+        let origin = format!("{}:{}: ", path.display(), k + 1);
+        let content = line.split('#').next().unwrap_or("").trim();
+        if content.is_empty() {
+            continue;
+        }
+        let mut words = content.split_whitespace();
+        let (Some(name), Some(value), None) = (words.next(), words.next(), words.next()) else {
+            let reason = "expected 'name value'".to_string();
+            let (name, value) = (content.to_string(), String::new());
+            return Err(SettingsError::Invalid {
+                origin,
+                name,
+                value,
+                reason,
+            });
+        };
+        set(name, value, &origin)?;
+    }
+    Ok(())
 }
 
 /// A type an option can have: parsed from its text form.
@@ -431,30 +465,9 @@ impl Settings {
     /// Reads an IPOPT-style options file (`name value` per line, `#` starts a comment) on top
     /// of these settings; errors name the file and line.
     pub fn apply_options_file(&mut self, path: &std::path::Path) -> Result<(), SettingsError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SettingsError::File {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
-        for (k, line) in text.lines().enumerate() {
-            let origin = format!("{}:{}: ", path.display(), k + 1);
-            let content = line.split('#').next().unwrap_or("").trim();
-            if content.is_empty() {
-                continue;
-            }
-            let mut words = content.split_whitespace();
-            let (Some(name), Some(value), None) = (words.next(), words.next(), words.next()) else {
-                let reason = "expected 'name value'".to_string();
-                let (name, value) = (content.to_string(), String::new());
-                return Err(SettingsError::Invalid {
-                    origin,
-                    name,
-                    value,
-                    reason,
-                });
-            };
-            self.set(name, value).map_err(|e| with_origin(e, &origin))?;
-        }
-        Ok(())
+        read_options_file(path, |name, value, origin| {
+            self.set(name, value).map_err(|e| with_origin(e, origin))
+        })
     }
 
     /// Checks every option against its range, and the relations between options that single

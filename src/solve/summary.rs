@@ -1,10 +1,12 @@
 //! The final summary of a solve in IPOPT's layout, ending with the EXIT line.
 
+use super::format::sci;
 use super::report::SolveReport;
+use crate::nlp::ProblemInfo;
 use std::io::Write;
 
-/// The final summary and EXIT line.
-pub(crate) fn write(out: &mut dyn Write, r: &SolveReport) {
+/// The final summary and EXIT line of a solve of the problem `info` describes.
+pub(crate) fn write(out: &mut dyn Write, r: &SolveReport, info: &ProblemInfo) {
     let e = &r.errors;
     let _ = writeln!(out, "\nNumber of Iterations....: {}\n", r.iterations);
     let _ = writeln!(
@@ -12,7 +14,8 @@ pub(crate) fn write(out: &mut dyn Write, r: &SolveReport) {
         "                                   (scaled)                 (unscaled)"
     );
     let row = |out: &mut dyn Write, name: &str, scaled: f64, unscaled: f64| {
-        let _ = writeln!(out, "{name:.<24}:   {scaled:<24.16e}  {unscaled:<24.16e}");
+        let (scaled, unscaled) = (sci(scaled, 16), sci(unscaled, 16));
+        let _ = writeln!(out, "{name:.<24}:   {scaled:>23}    {unscaled:>23}");
     };
     row(out, "Objective", r.scaled_objective, r.objective);
     row(
@@ -56,15 +59,31 @@ pub(crate) fn write(out: &mut dyn Write, r: &SolveReport) {
         "Number of objective gradient evaluations             = {}",
         c.gradient
     );
+    // One evaluation of c(x) evaluates the equality and the inequality constraints together;
+    // IPOPT counts them separately.
+    let b = &info.constraint_bounds;
+    let equalities = (0..info.m()).filter(|&j| b.lower[j] == b.upper[j]).count();
+    let (eq, ineq) = (equalities > 0, equalities < info.m());
+    let per_kind = |has: bool, count: usize| if has { count } else { 0 };
     let _ = writeln!(
         out,
-        "Number of constraint evaluations                     = {}",
-        c.constraints
+        "Number of equality constraint evaluations            = {}",
+        per_kind(eq, c.constraints)
     );
     let _ = writeln!(
         out,
-        "Number of constraint Jacobian evaluations            = {}",
-        c.jacobian
+        "Number of inequality constraint evaluations          = {}",
+        per_kind(ineq, c.constraints)
+    );
+    let _ = writeln!(
+        out,
+        "Number of equality constraint Jacobian evaluations   = {}",
+        per_kind(eq, c.jacobian)
+    );
+    let _ = writeln!(
+        out,
+        "Number of inequality constraint Jacobian evaluations = {}",
+        per_kind(ineq, c.jacobian)
     );
     let _ = writeln!(
         out,
@@ -78,9 +97,10 @@ pub(crate) fn write(out: &mut dyn Write, r: &SolveReport) {
         k.factorizations, k.inertia_corrections
     );
     let t = &r.timings;
+    // IPOPT 3.14's label, so that scripts reading the solve time from the log find it.
     let _ = writeln!(
         out,
-        "Total seconds in stride                              = {:.3}",
+        "Total seconds in IPOPT                               = {:.3}",
         t.total
     );
     let _ = writeln!(

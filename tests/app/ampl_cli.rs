@@ -143,22 +143,46 @@ fn options_reach_the_solver_from_the_environment_and_the_arguments() {
 }
 
 #[test]
-fn bad_options_and_bad_files_still_write_a_sol_with_a_failure_code() {
+fn failures_are_statuses_and_only_unreadable_files_exit_non_zero() {
+    // As IPOPT's driver: a bad option or a start point that cannot be evaluated is a status in
+    // the .sol (exit 0, so Pyomo reports a termination condition), the message once on stderr.
     let dir = workdir("bad", "hs071");
     let out = stride(&dir, &["stub", "-AMPL", "bogus=1"], None);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("unknown option 'bogus'"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.contains("argument: unknown option 'bogus'"), "{err}");
     assert!(!err.contains("panicked"));
-    assert_eq!(read_sol(&dir.join("stub.sol")).code, 552);
-    let out = stride(&dir, &["stub", "-AMPL"], Some("max_iter=-3"));
-    assert_eq!(out.status.code(), Some(2));
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("bogus"));
     let sol = read_sol(&dir.join("stub.sol"));
     assert_eq!(sol.code, 552);
+    assert_eq!(sol.primals, vec![1.0, 5.0, 5.0, 1.0], "the start point");
+    let out = stride(&dir, &["stub", "-AMPL"], Some("max_iter=-3"));
+    assert_eq!(out.status.code(), Some(0));
+    let sol = read_sol(&dir.join("stub.sol"));
+    assert_eq!(sol.code, 552);
+    assert!(sol.message.contains("stride_options: "), "{}", sol.message);
     assert!(sol.message.contains("max_iter"), "{}", sol.message);
-    // A corrupt .nl: the message names the file, line and segment.
+    // An IPOPT option with a value IPOPT does not have names option, value and origin.
+    let out = stride(&dir, &["stub", "-AMPL"], Some("mu_oracle=fast"));
+    assert_eq!(read_sol(&dir.join("stub.sol")).code, 552);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("stride_options: invalid value 'fast' for option 'mu_oracle'"),
+        "{err}"
+    );
+    // log(x) at x = -1: IPOPT's "Invalid number" status, 550.
+    let nan = "g3 1 1 0\n 1 0 1 0 0\n 0 1\n 0 0\n 0 1 0\n 0 0 0 1\n 0 0 0 0 0\n 0 1\n 0 0\n \
+               0 0 0 0 0\nO0 0\no43\nv0\nx1\n0 -1\nb\n3\nk0\nG0 1\n0 0\n";
+    std::fs::write(dir.join("nan.nl"), nan).unwrap();
+    let out = stride(&dir, &["nan", "-AMPL"], None);
+    assert_eq!(out.status.code(), Some(0));
+    let sol = read_sol(&dir.join("nan.sol"));
+    assert_eq!(sol.code, 550, "{}", sol.message);
+    assert!(sol.message.contains("start point"), "{}", sol.message);
+    // A corrupt .nl: the message names the file, line and segment; no .sol, exit 2.
     let text = std::fs::read_to_string(dir.join("stub.nl")).unwrap();
     std::fs::write(dir.join("stub.nl"), text.replacen("o54", "o99", 1)).unwrap();
+    std::fs::remove_file(dir.join("stub.sol")).unwrap();
     let out = stride(&dir, &["stub", "-AMPL"], None);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
@@ -166,16 +190,113 @@ fn bad_options_and_bad_files_still_write_a_sol_with_a_failure_code() {
         err.contains("stub.nl: line 20: segment C (constraint 1): unknown opcode o99"),
         "{err}"
     );
-    let sol = read_sol(&dir.join("stub.sol"));
-    assert_eq!(sol.code, 560);
-    assert!(sol.message.contains("unknown opcode o99"));
+    assert!(!dir.join("stub.sol").exists());
     // A missing file.
     let out = stride(&dir, &["nothere", "-AMPL"], None);
     assert_eq!(out.status.code(), Some(2));
     assert!(
         String::from_utf8_lossy(&out.stderr).contains("nothere.nl: end of file: file: cannot read")
     );
-    assert_eq!(read_sol(&dir.join("nothere.sol")).code, 560);
+    assert!(!dir.join("nothere.sol").exists());
+}
+
+#[test]
+fn ipopt_options_are_accepted_and_the_implemented_ones_act() {
+    let dir = workdir("ipopt-options", "hs071");
+    let noted = [
+        "linear_solver=ma27",
+        "linear_system_scaling=mc19",
+        "dependency_detector=mumps",
+        "expect_infeasible_problem=yes",
+        "mu_oracle=quality-function",
+        "fixed_variable_treatment=make_parameter",
+        "mumps_mem_percent=500",
+        "max_cpu_time=100",
+    ];
+    let applied = [
+        "print_user_options=yes",
+        "sb=yes",
+        "print_timing_statistics=yes",
+        "print_frequency_iter=2",
+        "output_file=run.log",
+        "file_print_level=5",
+        "honor_original_bounds=yes",
+        "derivative_test=second-order",
+        "jac_c_constant=no",
+        "jac_d_constant=no",
+        "hessian_constant=no",
+        "warm_start_init_point=no",
+        "print_level=5",
+    ];
+    let args: Vec<&str> = ["stub", "-AMPL"]
+        .into_iter()
+        .chain(noted)
+        .chain(applied)
+        .collect();
+    let out = stride(&dir, &args, None);
+    let log = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{log}");
+    let sol = read_sol(&dir.join("stub.sol"));
+    assert_eq!(sol.code, 0, "{}", sol.message);
+    for option in noted {
+        let name = option.split('=').next().unwrap();
+        assert!(
+            log.contains(&format!("stride: note: {option}")),
+            "{name}: {log}"
+        );
+    }
+    assert!(log.contains("List of user-set options"), "{log}");
+    assert!(log.contains("Timing statistics"), "{log}");
+    assert!(
+        log.contains("Derivative checker detected 0 error(s)"),
+        "{log}"
+    );
+    assert!(!log.contains("(AMPL interface)"), "sb=yes: no banner");
+    // print_frequency_iter=2: only even iterations are logged (hs071 takes 8).
+    let iteration = |l: &&str| l.starts_with("   ") && l.trim_start().starts_with(char::is_numeric);
+    let lines: Vec<&str> = log.lines().filter(iteration).collect();
+    assert_eq!(lines.len(), 5, "{lines:?}");
+    // IPOPT's number format and counters.
+    assert!(log.contains("   0  1.6109693e+01 1.12e+01"), "{log}");
+    assert!(
+        log.contains("Number of inequality constraint evaluations"),
+        "{log}"
+    );
+    // The output file holds the same log.
+    let file = std::fs::read_to_string(dir.join("run.log")).unwrap();
+    assert!(file.contains("EXIT: Optimal Solution Found."), "{file}");
+    // honor_original_bounds: x0 sits on its bound 1 and comes back exactly there.
+    assert_eq!(sol.primals[0], 1.0);
+    let out = stride(&dir, &["stub", "-AMPL", "honor_original_bounds=no"], None);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(read_sol(&dir.join("stub.sol")).primals[0] < 1.0);
+    // A quiet console with a full file.
+    let out = stride(
+        &dir,
+        &["stub", "-AMPL", "print_level=0", "output_file=quiet.log"],
+        None,
+    );
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("iter    objective"));
+    let file = std::fs::read_to_string(dir.join("quiet.log")).unwrap();
+    assert!(file.contains("iter    objective"), "{file}");
+    // hs035 is a QP with a linear constraint: with its Jacobian and Hessians declared
+    // constant (evaluated once) it reaches the same point.
+    let dir = workdir("constant", "hs035");
+    let quiet = ["stub", "-AMPL", "print_level=0"];
+    assert_eq!(stride(&dir, &quiet, None).status.code(), Some(0));
+    let exact = read_sol(&dir.join("stub.sol"));
+    let constant = [
+        "jac_c_constant=yes",
+        "jac_d_constant=yes",
+        "hessian_constant=yes",
+    ];
+    let args: Vec<&str> = quiet.into_iter().chain(constant).collect();
+    assert_eq!(stride(&dir, &args, None).status.code(), Some(0));
+    let reused = read_sol(&dir.join("stub.sol"));
+    assert_eq!((exact.code, reused.code), (0, 0));
+    for (a, b) in exact.primals.iter().zip(&reused.primals) {
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
 }
 
 #[test]
@@ -243,10 +364,12 @@ fn maximisation_duals_follow_amples_convention() {
         Some(0)
     );
     assert_eq!(read_sol(&dir.join("stub.sol")).code, 0);
+    // objno=2 of a one-objective file: an invalid problem, reported in the .sol.
     assert_eq!(
         stride(&dir, &["stub", "-AMPL", "objno=2"], None)
             .status
             .code(),
-        Some(2)
+        Some(0)
     );
+    assert_eq!(read_sol(&dir.join("stub.sol")).code, 560);
 }

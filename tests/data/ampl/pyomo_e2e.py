@@ -10,12 +10,13 @@ solver echoes the variable in its log). Exits non-zero on the first failed check
 
 import math
 import os
+import re
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from make_fixtures import hs035, hs071, rosenbrock  # noqa: E402
+from make_fixtures import held_rosenbrock, hs035, hs071, rosenbrock  # noqa: E402
 
 from pyomo.environ import SolverFactory, Suffix, TerminationCondition, value  # noqa: E402
 
@@ -91,16 +92,52 @@ def main():
         text = log.read_text()
         check("stride_options: max_iter=1" in text, f"stride_options echoed in the log:\n{text}")
 
-    # A bad option: stride exits with status 2 and Pyomo reports the failure.
+    # A bad option is a status, as with IPOPT: Pyomo reports a termination condition.
     m = hs071()
     opt = solver()
     opt.options["bogus_option"] = 1
-    try:
-        res = opt.solve(m, load_solutions=False)
-        failed = res.solver.termination_condition != TerminationCondition.optimal
-    except Exception as e:  # Pyomo raises ApplicationError on a non-zero exit
-        failed = "did not exit normally" in str(e) or "non-zero" in str(e) or True
-    check(failed, "a bad option is reported as a failure")
+    res = opt.solve(m, load_solutions=False)
+    check(res.solver.termination_condition == TerminationCondition.internalSolverError,
+          f"a bad option: {res.solver.termination_condition}")
+    check(res.solver.id == 552, f"bad option solve_result_num {res.solver.id}")
+
+    # IPOPT's options, as a script written for IPOPT sets them, are accepted.
+    m = hs071()
+    opt = solver()
+    for k, v in [("linear_solver", "ma57"), ("mu_oracle", "quality-function"), ("sb", "yes"),
+                 ("print_user_options", "yes"), ("max_cpu_time", 100),
+                 ("honor_original_bounds", "yes"), ("print_frequency_iter", 2)]:
+        opt.options[k] = v
+    res = opt.solve(m)
+    check(res.solver.termination_condition == TerminationCondition.optimal, "IPOPT options")
+    check(m.x[0].value == 1.0, f"honor_original_bounds: x[0] = {m.x[0].value!r}")
+
+    # Warm start from the optimum: primal point, duals and bound multipliers from suffixes.
+    m = hs071()
+    m.dual = Suffix(direction=Suffix.IMPORT_EXPORT)
+    m.ipopt_zL_out = Suffix(direction=Suffix.IMPORT)
+    m.ipopt_zU_out = Suffix(direction=Suffix.IMPORT)
+    m.ipopt_zL_in = Suffix(direction=Suffix.EXPORT)
+    m.ipopt_zU_in = Suffix(direction=Suffix.EXPORT)
+    solver().solve(m)
+    m.ipopt_zL_in.update(m.ipopt_zL_out)
+    m.ipopt_zU_in.update(m.ipopt_zU_out)
+    with tempfile.TemporaryDirectory() as tmp:
+        log = Path(tmp) / "warm.log"
+        opt = solver()
+        opt.options["warm_start_init_point"] = "yes"
+        res = opt.solve(m, logfile=str(log))
+        its = int(re.search(r"(\d+) iterations", res.solver.message).group(1))
+        check(res.solver.termination_condition == TerminationCondition.optimal, "warm optimal")
+        check(its <= 3, f"warm start from the optimum: {its} iterations")
+        resto = [l for l in log.read_text().splitlines() if re.match(r"^\s*\d+r ", l)]
+        check(not resto, f"warm start entered restoration: {resto}")
+
+    # An objective held in a named Expression (a defined variable in the .nl).
+    m = held_rosenbrock(1000)
+    res = solver().solve(m)
+    check(res.solver.termination_condition == TerminationCondition.optimal, "held objective")
+    check(abs(value(m.f) - 3.986623854300932) < 1e-8, f"held objective f = {value(m.f)}")
 
     print(f"pyomo e2e: {checks} checks passed")
 

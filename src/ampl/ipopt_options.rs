@@ -1,0 +1,241 @@
+//! IPOPT options that are not solver [`Settings`](crate::ipm::Settings) but that a script
+//! written for IPOPT passes: the ones stride implements in its AMPL driver (warm start, output
+//! file, option echo, timing statistics, derivative test, bound projection, constant
+//! derivatives) and the ones it accepts with a one-line note saying what it does instead
+//! (a linear solver or a linear-system scaling it does not have). Names and values follow the
+//! IPOPT 3.14 option reference.
+
+use crate::ipm::SettingsError;
+use std::path::PathBuf;
+
+/// IPOPT's `derivative_test`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DerivativeTest {
+    /// No test (the default).
+    #[default]
+    None,
+    /// Gradient and Jacobian.
+    FirstOrder,
+    /// First and second derivatives.
+    SecondOrder,
+    /// Second derivatives only (stride's checker compares the first ones too).
+    OnlySecondOrder,
+}
+
+/// The IPOPT options the AMPL driver implements itself, with IPOPT's defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriverOptions {
+    /// `warm_start_init_point`: start from the `.nl` primal and dual values and the
+    /// `ipopt_zL_in` / `ipopt_zU_in` suffixes.
+    pub warm_start: bool,
+    /// `output_file`: also write the log to this file.
+    pub output_file: Option<PathBuf>,
+    /// `file_print_level` of that file (default 5).
+    pub file_print_level: usize,
+    /// `file_append`: append to the output file instead of replacing it.
+    pub file_append: bool,
+    /// `print_user_options`: list the options given, with where each came from.
+    pub print_user_options: bool,
+    /// `sb`: no banner line.
+    pub suppress_banner: bool,
+    /// `print_timing_statistics`: the time of the evaluations and of the linear solver.
+    pub print_timing_statistics: bool,
+    /// `derivative_test`: run stride's derivative checker at the start point first.
+    pub derivative_test: DerivativeTest,
+    /// `derivative_test_tol` (default 1e-4): relative error above which an entry is flagged.
+    pub derivative_test_tol: f64,
+    /// `derivative_test_perturbation` (default 1e-8): the relative FD step.
+    pub derivative_test_perturbation: f64,
+    /// `derivative_test_print_all`: print every entry, not only the flagged ones.
+    pub derivative_test_print_all: bool,
+    /// `honor_original_bounds` (IPOPT 3.14's default no): project the returned point into
+    /// the original bounds (the solver works on bounds relaxed by `bound_relax_factor`).
+    pub honor_original_bounds: bool,
+    /// `jac_c_constant`: the Jacobian of the equality constraints is evaluated once.
+    pub jac_c_constant: bool,
+    /// `jac_d_constant`: the Jacobian of the inequality constraints is evaluated once.
+    pub jac_d_constant: bool,
+    /// `hessian_constant`: every function is quadratic; the Hessian of each is evaluated once.
+    pub hessian_constant: bool,
+    /// `max_cpu_time`, applied as a wall-clock limit.
+    pub max_cpu_time: Option<f64>,
+}
+
+impl Default for DriverOptions {
+    fn default() -> Self {
+        Self {
+            warm_start: false,
+            output_file: None,
+            file_print_level: 5,
+            file_append: false,
+            print_user_options: false,
+            suppress_banner: false,
+            print_timing_statistics: false,
+            derivative_test: DerivativeTest::None,
+            derivative_test_tol: 1e-4,
+            derivative_test_perturbation: 1e-8,
+            derivative_test_print_all: false,
+            honor_original_bounds: false,
+            jac_c_constant: false,
+            jac_d_constant: false,
+            hessian_constant: false,
+            max_cpu_time: None,
+        }
+    }
+}
+
+/// IPOPT's linear solvers, none of which stride has.
+const LINEAR_SOLVERS: [&str; 10] = [
+    "mumps",
+    "ma27",
+    "ma57",
+    "ma77",
+    "ma86",
+    "ma97",
+    "pardiso",
+    "pardisomkl",
+    "spral",
+    "wsmp",
+];
+
+/// Prefixes of the options of IPOPT's linear solvers.
+const LINEAR_SOLVER_PREFIXES: [&str; 8] = [
+    "mumps_", "ma27_", "ma57_", "ma77_", "ma86_", "ma97_", "pardiso_", "spral_",
+];
+
+/// What happened to an IPOPT option.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Handled {
+    /// Not an option of this table: a solver setting, or unknown.
+    No,
+    /// Applied.
+    Applied,
+    /// Accepted; the note says what stride does instead.
+    Noted(String),
+}
+
+impl DriverOptions {
+    /// Applies IPOPT option `key` if it is one of this table's.
+    pub fn set(&mut self, key: &str, value: &str, origin: &str) -> Result<Handled, SettingsError> {
+        let invalid = |reason: &str| SettingsError::Invalid {
+            origin: origin.to_string(),
+            name: key.to_string(),
+            value: value.to_string(),
+            reason: reason.to_string(),
+        };
+        let yes_no = || match value {
+            "yes" => Ok(true),
+            "no" => Ok(false),
+            _ => Err(invalid("must be 'yes' or 'no'")),
+        };
+        let number = || -> Result<f64, SettingsError> {
+            match value.parse::<f64>() {
+                Ok(v) if v > 0.0 => Ok(v),
+                _ => Err(invalid("must be a positive number")),
+            }
+        };
+        match key {
+            "warm_start_init_point" => self.warm_start = yes_no()?,
+            "output_file" => {
+                if value.is_empty() {
+                    return Err(invalid("must be a file name"));
+                }
+                self.output_file = Some(PathBuf::from(value));
+            }
+            "file_print_level" => {
+                self.file_print_level = match value.parse::<usize>() {
+                    Ok(v) if v <= 12 => v,
+                    _ => return Err(invalid("must be an integer in [0, 12]")),
+                }
+            }
+            "file_append" => self.file_append = yes_no()?,
+            "print_user_options" => self.print_user_options = yes_no()?,
+            "sb" => self.suppress_banner = yes_no()?,
+            "print_timing_statistics" => self.print_timing_statistics = yes_no()?,
+            "derivative_test" => {
+                self.derivative_test = match value {
+                    "none" => DerivativeTest::None,
+                    "first-order" => DerivativeTest::FirstOrder,
+                    "second-order" => DerivativeTest::SecondOrder,
+                    "only-second-order" => DerivativeTest::OnlySecondOrder,
+                    _ => {
+                        return Err(invalid(
+                            "must be one of none, first-order, second-order, only-second-order",
+                        ));
+                    }
+                }
+            }
+            "derivative_test_tol" => self.derivative_test_tol = number()?,
+            "derivative_test_perturbation" => self.derivative_test_perturbation = number()?,
+            "derivative_test_print_all" => self.derivative_test_print_all = yes_no()?,
+            "honor_original_bounds" => self.honor_original_bounds = yes_no()?,
+            "jac_c_constant" => self.jac_c_constant = yes_no()?,
+            "jac_d_constant" => self.jac_d_constant = yes_no()?,
+            "hessian_constant" => self.hessian_constant = yes_no()?,
+            "max_cpu_time" => {
+                self.max_cpu_time = Some(number()?);
+                return Ok(Handled::Noted(format!(
+                    "max_cpu_time={value}: applied as a limit on wall-clock time (max_wall_time)"
+                )));
+            }
+            "fixed_variable_treatment" | "mu_oracle" => return choice(key, value, origin),
+            _ => return Ok(noted(key, value)),
+        }
+        Ok(Handled::Applied)
+    }
+}
+
+/// IPOPT's choices for `mu_oracle` and `fixed_variable_treatment`: stride's own is applied,
+/// the others noted, anything else an error listing IPOPT's values.
+fn choice(key: &str, value: &str, origin: &str) -> Result<Handled, SettingsError> {
+    let (ours, others, instead): (&str, &[&str], &str) = match key {
+        "mu_oracle" => (
+            "probing",
+            &["quality-function", "loqo"],
+            "stride's adaptive barrier update uses Mehrotra probing",
+        ),
+        _ => (
+            "relax_bounds",
+            &["make_parameter", "make_parameter_nodual", "make_constraint"],
+            "stride keeps fixed variables with relaxed bounds (relax_bounds)",
+        ),
+    };
+    if value == ours {
+        Ok(Handled::Applied)
+    } else if others.contains(&value) {
+        Ok(Handled::Noted(format!("{key}={value}: {instead}")))
+    } else {
+        Err(SettingsError::Invalid {
+            origin: origin.to_string(),
+            name: key.to_string(),
+            value: value.to_string(),
+            reason: format!("must be one of {ours}, {}", others.join(", ")),
+        })
+    }
+}
+
+/// The note for an IPOPT option stride accepts without implementing, or [`Handled::No`].
+fn noted(key: &str, value: &str) -> Handled {
+    let note = |what: &str| Handled::Noted(format!("{key}={value}: {what}"));
+    match key {
+        "linear_solver" if LINEAR_SOLVERS.contains(&value) => {
+            note("not available; stride factorises with faer's sparse LDLᵀ")
+        }
+        "linear_system_scaling" | "linear_scaling_on_demand" => {
+            note("stride does not scale the KKT matrix (faer's pivoting handles its range)")
+        }
+        "dependency_detector" | "dependency_detection_with_rhs" => {
+            note("stride has no dependency detector; dependent constraints are handled by δ_c")
+        }
+        "expect_infeasible_problem" | "expect_infeasible_problem_ctol" => {
+            note("stride's restoration phase starts on its own criteria")
+        }
+        "print_frequency_time" | "print_info_string" | "print_options_documentation" => {
+            note("not implemented; ignored")
+        }
+        _ if LINEAR_SOLVER_PREFIXES.iter().any(|p| key.starts_with(p)) => {
+            note("an option of a linear solver stride does not have; ignored")
+        }
+        _ => Handled::No,
+    }
+}
