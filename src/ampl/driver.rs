@@ -41,15 +41,6 @@ pub fn stub_paths(stub: &str) -> (PathBuf, PathBuf) {
     (nl, PathBuf::from(format!("{stub}.sol")))
 }
 
-/// The `.nl` file's primal start (0 where it gives none).
-fn start_point(nl: &NlFile) -> Vec<f64> {
-    let mut x = vec![0.0; nl.header.n_var];
-    for &(i, v) in &nl.primal_start {
-        x[i] = v;
-    }
-    x
-}
-
 /// Writes `file` to `path`: exit 0 with the `.sol` written, 2 (and the reason on stderr)
 /// when it cannot be.
 fn write_sol(file: &SolFile, path: &Path, code: i32) -> Outcome {
@@ -169,7 +160,7 @@ fn warm_start(nl: &NlFile, nlp: &AmplNlp) -> WarmStart {
         z
     };
     WarmStart {
-        x: start_point(nl),
+        x: nl.start_point(),
         lambda,
         z_lower: suffix("ipopt_zL_in", sign),
         z_upper: suffix("ipopt_zU_in", -sign),
@@ -248,7 +239,7 @@ pub fn run(
     // Any later failure is a status: the message once on stderr and, for AMPL's caller, a
     // .sol with the start point and the failure's solve_result_num (exit 0 once it is
     // written, as IPOPT's driver, so that Pyomo reports a termination condition).
-    let start = start_point(&nl);
+    let start = nl.start_point();
     let fail = |code: i32, message: String| {
         let _ = writeln!(std::io::stderr(), "stride: error: {message}");
         if mode == Mode::Human {

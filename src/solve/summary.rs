@@ -48,48 +48,27 @@ pub(crate) fn write(out: &mut dyn Write, r: &SolveReport, info: &ProblemInfo) {
         r.overall_error,
         e.unscaled_overall(),
     );
-    let c = &r.evaluations;
-    let _ = writeln!(
-        out,
-        "\nNumber of objective function evaluations             = {}",
-        c.objective
-    );
-    let _ = writeln!(
-        out,
-        "Number of objective gradient evaluations             = {}",
-        c.gradient
-    );
     // One evaluation of c(x) evaluates the equality and the inequality constraints together;
     // IPOPT counts them separately.
+    let c = &r.evaluations;
     let b = &info.constraint_bounds;
     let equalities = (0..info.m()).filter(|&j| b.lower[j] == b.upper[j]).count();
     let (eq, ineq) = (equalities > 0, equalities < info.m());
     let per_kind = |has: bool, count: usize| if has { count } else { 0 };
-    let _ = writeln!(
-        out,
-        "Number of equality constraint evaluations            = {}",
-        per_kind(eq, c.constraints)
-    );
-    let _ = writeln!(
-        out,
-        "Number of inequality constraint evaluations          = {}",
-        per_kind(ineq, c.constraints)
-    );
-    let _ = writeln!(
-        out,
-        "Number of equality constraint Jacobian evaluations   = {}",
-        per_kind(eq, c.jacobian)
-    );
-    let _ = writeln!(
-        out,
-        "Number of inequality constraint Jacobian evaluations = {}",
-        per_kind(ineq, c.jacobian)
-    );
-    let _ = writeln!(
-        out,
-        "Number of Lagrangian Hessian evaluations             = {}",
-        c.hessian
-    );
+    let counts = [
+        ("objective function", c.objective),
+        ("objective gradient", c.gradient),
+        ("equality constraint", per_kind(eq, c.constraints)),
+        ("inequality constraint", per_kind(ineq, c.constraints)),
+        ("equality constraint Jacobian", per_kind(eq, c.jacobian)),
+        ("inequality constraint Jacobian", per_kind(ineq, c.jacobian)),
+        ("Lagrangian Hessian", c.hessian),
+    ];
+    let _ = writeln!(out);
+    for (what, count) in counts {
+        let label = format!("Number of {what} evaluations");
+        let _ = writeln!(out, "{label:<52} = {count}");
+    }
     let k = &r.linear_algebra;
     let _ = writeln!(
         out,

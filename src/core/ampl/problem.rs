@@ -226,10 +226,7 @@ impl AmplNlp {
             }
         }
 
-        let mut start = vec![0.0; n];
-        for &(i, v) in &nl.primal_start {
-            start[i] = v;
-        }
+        let start = nl.start_point();
         let info = ProblemInfo {
             name: nl.name.clone(),
             variable_bounds: Bounds {

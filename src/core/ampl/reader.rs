@@ -103,6 +103,17 @@ pub struct NlFile {
     pub column_counts: Option<Vec<usize>>,
 }
 
+impl NlFile {
+    /// The primal start of the `x` segment (0 where it gives none).
+    pub fn start_point(&self) -> Vec<f64> {
+        let mut x = vec![0.0; self.header.n_var];
+        for &(i, v) in &self.primal_start {
+            x[i] = v;
+        }
+        x
+    }
+}
+
 /// Reads a `.nl` file (text or binary) from disk.
 pub fn read_nl(path: &Path) -> Result<NlFile, NlError> {
     let name = path.display().to_string();
