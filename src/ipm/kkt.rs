@@ -47,6 +47,8 @@ pub(crate) struct Kkt {
     jac_start: usize,
     slack_start: usize,
     solver: Box<dyn SymmetricSolver>,
+    /// The backend's own zero-pivot tolerance (used unchanged while δ_w = 0).
+    zero_pivot_tol: f64,
     delta_w_last: f64,
     /// Smallest δ_w of the next factorisations (raised after heavy backtracking).
     pub delta_w_floor: f64,
@@ -88,6 +90,7 @@ impl Kkt {
         solver.analyze(&pattern)?;
         let mut values = vec![0.0; pattern.nnz()];
         values[slack_start..].fill(-1.0);
+        let zero_pivot_tol = solver.zero_pivot_tol();
         Ok(Self {
             pattern,
             values,
@@ -97,6 +100,7 @@ impl Kkt {
             jac_start,
             slack_start,
             solver,
+            zero_pivot_tol,
             delta_w_last: 0.0,
             delta_w_floor: 0.0,
             delta_w: 0.0,
@@ -136,6 +140,8 @@ impl Kkt {
             *d = s + delta_w;
         }
         self.values[self.nw..self.nw + self.m].fill(-delta_c);
+        self.solver
+            .set_zero_pivot_tol(zero_pivot_tol(self.zero_pivot_tol, delta_w));
         self.stats.factorizations += 1;
         (self.delta_w, self.delta_c) = (delta_w, delta_c);
         let start = std::time::Instant::now();
@@ -296,9 +302,8 @@ impl Kkt {
     }
 
     /// Solves the last factorised sparse system for `rhs` (in place) with iterative refinement,
-    /// and judges the result by its relative residual ‖b − Kx‖∞ / (1 + ‖b‖∞).
+    /// and judges the result by its residual ratio ([`crate::linsol::residual_ratio`]).
     fn solve_sparse(&mut self, rhs: &mut [f64], s: &Settings) -> Result<SolveQuality, KktFailure> {
-        let rhs_norm = rhs.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
         let start = std::time::Instant::now();
         let refinement = solve_refined(
             self.solver.as_mut(),
@@ -312,11 +317,25 @@ impl Kkt {
         let refinement = refinement?;
         self.stats.solves += 1;
         self.stats.refinement_steps += refinement.steps;
-        let ratio = refinement.residual / (1.0 + rhs_norm);
+        let ratio = refinement.ratio;
         Ok(if ratio > s.residual_ratio_singular || !ratio.is_finite() {
             SolveQuality::Singular
         } else {
             SolveQuality::Accurate
         })
+    }
+}
+
+/// The zero-pivot tolerance for a factorisation with Hessian perturbation `delta_w`: the
+/// backend's own `base`, but below a hundredth of δ_w > 0. A pivot δ_w of a direction without
+/// curvature (a linear objective along the null space of J) is then positive, as it is in exact
+/// arithmetic, and δ_w can fall to min_hessian_perturbation (10⁻²⁰) as Algorithm IC lets it:
+/// with an absolute tolerance of 10⁻¹³ it stalled there, the steps ∝ 1/δ_w stopped growing,
+/// and an unbounded problem never reached `diverging_iterates_tol`.
+fn zero_pivot_tol(base: f64, delta_w: f64) -> f64 {
+    if delta_w > 0.0 {
+        base.min(0.01 * delta_w)
+    } else {
+        base
     }
 }

@@ -86,11 +86,18 @@ impl At<'_, '_> {
             .collect()
     }
 
-    /// max_i |Δw_i| / (1 + |w_i|) below 10 ε: the step cannot change the iterate.
+    /// max_i |Δw_i| / (1 + |w_i|) below 10 ε, at an iterate whose infeasibility θ is at most
+    /// 10⁻⁴ (IPOPT's bound): the step cannot change a nearly feasible iterate, and is taken
+    /// without a line search. A tiny step at a clearly infeasible point — a least-infeasible
+    /// point where J vanishes, so that the Newton step only moves y — goes through the line
+    /// search instead, which cannot accept it, and so to the restoration phase.
     fn is_tiny(&self, dw: &[f64]) -> bool {
-        dw.iter()
-            .zip(&self.it.w)
-            .all(|(d, w)| d.abs() <= 10.0 * f64::EPSILON * (1.0 + w.abs()))
+        const MAX_THETA: f64 = 1e-4;
+        theta(&self.ev.h) <= MAX_THETA
+            && dw
+                .iter()
+                .zip(&self.it.w)
+                .all(|(d, w)| d.abs() <= 10.0 * f64::EPSILON * (1.0 + w.abs()))
     }
 }
 

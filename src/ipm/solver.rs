@@ -307,9 +307,13 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
             return Some(status);
         }
         let n = self.p.n;
-        if self.it.w[..n]
-            .iter()
-            .any(|x| x.abs() > self.s.diverging_iterates_tol)
+        let unbounded_objective = -self.p.unscaled_objective(self.ev.f)
+            > self.s.diverging_objective_tol
+            && e0.constraint_violation <= self.s.constr_viol_tol;
+        if unbounded_objective
+            || self.it.w[..n]
+                .iter()
+                .any(|x| x.abs() > self.s.diverging_iterates_tol)
         {
             return Some(Status::Diverging);
         }

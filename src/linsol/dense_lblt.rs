@@ -109,6 +109,14 @@ impl SymmetricSolver for DenseLblt {
     fn factor_nnz(&self) -> Option<usize> {
         self.state.as_ref().map(|s| s.csc.n * (s.csc.n + 1) / 2)
     }
+
+    fn zero_pivot_tol(&self) -> f64 {
+        self.zero_pivot_tol
+    }
+
+    fn set_zero_pivot_tol(&mut self, tol: f64) {
+        self.zero_pivot_tol = tol;
+    }
 }
 
 impl DenseState {

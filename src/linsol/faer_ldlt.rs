@@ -172,6 +172,14 @@ impl SymmetricSolver for FaerLdlt {
     fn factor_nnz(&self) -> Option<usize> {
         self.state.as_ref().map(|s| s.symbolic.len_val())
     }
+
+    fn zero_pivot_tol(&self) -> f64 {
+        self.options.zero_pivot_tol
+    }
+
+    fn set_zero_pivot_tol(&mut self, tol: f64) {
+        self.options.zero_pivot_tol = tol;
+    }
 }
 
 pub(crate) fn finite_solution(x: &[f64]) -> Result<(), LinsolError> {

@@ -24,5 +24,5 @@ pub use error::LinsolError;
 pub use faer_ldlt::{FactorKind, FaerLdlt, FaerLdltOptions};
 pub use inertia::Inertia;
 pub use pattern::{SymmetricPattern, symmetric_matvec};
-pub use refine::{Refinement, solve_refined};
+pub use refine::{Refinement, residual_ratio, solve_refined};
 pub use solver::SymmetricSolver;

@@ -12,13 +12,28 @@ pub struct Refinement {
     pub residual: f64,
     /// Residual ‖b − Kx‖∞ of the first, unrefined solve.
     pub initial_residual: f64,
-    /// Whether the final residual meets `tol · (1 + ‖b‖∞)`.
+    /// Final residual ratio ‖b − Kx‖∞ / (min(‖x‖∞, 10⁶‖b‖∞) + ‖b‖∞), see [`residual_ratio`].
+    pub ratio: f64,
+    /// Whether the final residual ratio meets `tol`.
     pub converged: bool,
 }
 
+/// The residual of a solve relative to the sizes of right-hand side and solution,
+/// ‖r‖∞ / (min(‖x‖∞, 10⁶‖b‖∞) + ‖b‖∞) (IPOPT's measure, implementation paper Sec. 3.10):
+/// a huge solution of a nearly singular but consistent system (an unbounded direction) is
+/// not mistaken for an inaccurate one, and the cap 10⁶‖b‖∞ keeps a solution blown up by a
+/// singular matrix from hiding its residual. 0 for b = x = 0 (then r = 0 too).
+pub fn residual_ratio(residual: f64, x_norm: f64, b_norm: f64) -> f64 {
+    const MAX_GROWTH: f64 = 1e6;
+    if b_norm + x_norm == 0.0 {
+        residual
+    } else {
+        residual / (x_norm.min(MAX_GROWTH * b_norm) + b_norm)
+    }
+}
+
 /// Solve with iterative refinement: x = K⁻¹ b with up to `max_steps` refinement steps until
-/// ‖b − Kx‖∞ ≤ tol·(1 + ‖b‖∞); returns the number of refinement steps taken and the final
-/// residual.
+/// the [`residual_ratio`] is at most `tol`.
 ///
 /// `solver` must hold a factorisation of the matrix given by `pattern` and `values` (refinement
 /// against a slightly different matrix, e.g. the unregularised one, is allowed and is the point of
@@ -35,25 +50,27 @@ pub fn solve_refined<S: SymmetricSolver + ?Sized>(
     check_rhs(pattern.n, rhs)?;
     pattern.check_values(values)?;
     let b = rhs.to_vec();
-    let target = tol * (1.0 + norm_inf(&b));
+    let b_norm = norm_inf(&b);
     solver.solve(rhs)?;
     let mut r = vec![0.0; b.len()];
     let mut residual = residual_into(pattern, values, &b, rhs, &mut r);
     let initial_residual = residual;
+    let mut ratio = residual_ratio(residual, norm_inf(rhs), b_norm);
     let mut steps = 0;
-    while steps < max_steps && residual > target {
+    while steps < max_steps && ratio > tol {
         match correction(solver, pattern, values, &b, rhs, &mut r, residual)? {
             Some(improved) => residual = improved,
             None => break,
         }
+        ratio = residual_ratio(residual, norm_inf(rhs), b_norm);
         steps += 1;
     }
-    let converged = residual <= target;
     Ok(Refinement {
         steps,
         residual,
         initial_residual,
-        converged,
+        ratio,
+        converged: ratio <= tol,
     })
 }
 

@@ -40,6 +40,16 @@ pub trait SymmetricSolver {
     fn factor_nnz(&self) -> Option<usize> {
         None
     }
+
+    /// The magnitude up to which a pivot counts as a zero eigenvalue (0 for a backend without
+    /// such a tolerance).
+    fn zero_pivot_tol(&self) -> f64 {
+        0.0
+    }
+
+    /// Sets [`Self::zero_pivot_tol`] for the next factorisations (ignored by a backend without
+    /// such a tolerance).
+    fn set_zero_pivot_tol(&mut self, _tol: f64) {}
 }
 
 /// A boxed solver is a solver, so `&mut Box<dyn SymmetricSolver>` can be passed wherever a
@@ -71,5 +81,13 @@ impl<S: SymmetricSolver + ?Sized> SymmetricSolver for Box<S> {
 
     fn factor_nnz(&self) -> Option<usize> {
         (**self).factor_nnz()
+    }
+
+    fn zero_pivot_tol(&self) -> f64 {
+        (**self).zero_pivot_tol()
+    }
+
+    fn set_zero_pivot_tol(&mut self, tol: f64) {
+        (**self).set_zero_pivot_tol(tol)
     }
 }

@@ -240,6 +240,12 @@ settings! {
     residual_ratio_singular: f64 = 1e-5, [0.0, f64::INFINITY];
     /// The solve stops as diverging when some |x_i| exceeds this.
     diverging_iterates_tol: f64 = 1e20, [f64::MIN_POSITIVE, f64::INFINITY];
+    /// The solve also stops as diverging when the (unscaled) objective falls below −this at
+    /// an iterate whose constraint violation is within `constr_viol_tol`, as SNOPT's
+    /// "unbounded objective value" (same default): along a direction without curvature the
+    /// Newton steps grow only as 1/δ_w, and the iterates of an unbounded problem can take
+    /// thousands of iterations to reach `diverging_iterates_tol`. Infinity turns it off.
+    diverging_objective_tol: f64 = 1e15, [f64::MIN_POSITIVE, f64::INFINITY];
     /// κ_resto: restoration returns once θ ≤ κ_resto θ_R and the filter accepts the point.
     required_infeasibility_reduction: f64 = 0.9, [0.0, 1.0];
     /// ρ: weight of the elastic variables p, n in the restoration objective.

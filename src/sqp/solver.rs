@@ -387,7 +387,9 @@ pub(super) fn run(
         if s.acceptable_iter > 0 && acceptable_iterations >= s.acceptable_iter {
             break Status::Acceptable;
         }
-        if max_abs(&point.x) > s.diverging_iterates_tol {
+        let unbounded_objective =
+            -point.f > s.diverging_objective_tol && e.constraint_violation <= s.constr_viol_tol;
+        if unbounded_objective || max_abs(&point.x) > s.diverging_iterates_tol {
             break Status::Diverging;
         }
         if tiny_steps >= 2 {

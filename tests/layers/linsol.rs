@@ -4,7 +4,7 @@
 use nalgebra::{DMatrix, SymmetricEigen};
 use stride::linsol::{
     DenseLblt, FactorKind, FaerLdlt, FaerLdltOptions, Inertia, LinearSolverChoice, LinsolError,
-    SymmetricPattern, SymmetricSolver, solve_refined, symmetric_matvec,
+    SymmetricPattern, SymmetricSolver, residual_ratio, solve_refined, symmetric_matvec,
 };
 
 /// Deterministic pseudo-random numbers in [-1, 1) (xorshift64*).
@@ -222,6 +222,46 @@ fn zero_pivot_is_reported_as_zero_eigenvalue() {
     for (name, mut solver) in all_solvers() {
         assert_eq!(factor(solver.as_mut(), &t).unwrap(), expected, "{name}");
     }
+}
+
+#[test]
+fn the_zero_pivot_tolerance_can_be_lowered_for_tiny_genuine_pivots() {
+    // [[δ, 1], [1, −δc]] with δ = 1e-16: a genuine positive pivot δ below the default
+    // tolerance 1e-13, so counted as zero until the tolerance is lowered beneath it.
+    let mut t = Triplets::new(2);
+    t.push(0, 0, 1e-16);
+    t.push(1, 0, 1.0);
+    t.push(1, 1, -1e-8);
+    for (name, mut solver) in all_solvers() {
+        assert_eq!(solver.zero_pivot_tol(), 1e-13, "{name}");
+        if name.starts_with("faer") {
+            // Without pivoting the pivot is δ itself (the dense LBLᵀ pivots on a 2×2 block).
+            assert_eq!(factor(solver.as_mut(), &t).unwrap().zero, 1, "{name}");
+        }
+        solver.set_zero_pivot_tol(1e-18);
+        let inertia = factor(solver.as_mut(), &t).unwrap();
+        assert_eq!(
+            (inertia.positive, inertia.negative, inertia.zero),
+            (1, 1, 0),
+            "{name}"
+        );
+        // Without pivoting the first solve loses x₁ ≈ 1e-8 to cancellation; refinement
+        // recovers it.
+        let mut x = vec![1.0, 0.0];
+        let r = solve_refined(solver.as_mut(), &t.pattern(), &t.values, &mut x, 5, 1e-14).unwrap();
+        assert!(
+            r.converged && (x[0] - 1e-8).abs() < 1e-20,
+            "{name}: x = {x:?}"
+        );
+    }
+}
+
+#[test]
+fn the_residual_ratio_is_relative_to_the_right_hand_side_and_a_capped_solution() {
+    // ‖r‖ / (min(‖x‖, 1e6 ‖b‖) + ‖b‖): a huge solution counts up to 1e6 ‖b‖.
+    assert_eq!(residual_ratio(1e-3, 1e13, 1.0), 1e-3 / (1e6 + 1.0));
+    assert_eq!(residual_ratio(1e-3, 10.0, 1.0), 1e-3 / 11.0);
+    assert_eq!(residual_ratio(1e-3, 0.0, 0.0), 1e-3);
 }
 
 #[test]

@@ -234,9 +234,177 @@ impl Model for Unbounded {
 fn unbounded_problem_ends_as_diverging() {
     let (sol, report) = run(Unbounded);
     assert_eq!(report.status, Status::Diverging);
-    assert!(sol.x[0].abs() > 1e20);
-    // IPOPT 3.14 stops as diverging after 67 iterations.
+    // Either criterion: |x| > diverging_iterates_tol or f < −diverging_objective_tol.
+    assert!(sol.x[0].abs() > 1e20 || sol.objective < -1e15, "{sol:?}");
+    // IPOPT 3.14 stops as diverging after 67 iterations (at |x| > 1e20).
     assert!(report.iterations <= 100, "{} iterations", report.iterations);
+}
+
+/// Infeasible equality systems whose least-infeasible point has a vanishing constraint
+/// Jacobian, each started so that the regular phase reaches that point: there the Newton
+/// step leaves x unchanged (∇f + Jᵀy = 0 and J = 0) and only moves y.
+/// 0: min x² s.t. x² + 1 = 0 from x = 0 (least violation 1 at x = 0);
+/// 1: min x² + y² s.t. xy + 1 = 0, x − y = 0 from (0, 0) (least violation 1 at the origin);
+/// 2: min Σ (xᵢ − 1)² s.t. (xᵢ − xᵢ₊₁)² + 0.1 = 0, i < 3, from xᵢ = 1 (least violation 0.1
+///    wherever all xᵢ are equal).
+struct VanishingJacobian(usize);
+
+impl VanishingJacobian {
+    /// The least constraint violation (max-norm), attained at the start point.
+    fn least_violation(&self) -> f64 {
+        [1.0, 1.0, 0.1][self.0]
+    }
+}
+
+impl Model for VanishingJacobian {
+    fn num_variables(&self) -> usize {
+        [1, 2, 4][self.0]
+    }
+    fn num_constraints(&self) -> usize {
+        [1, 2, 3][self.0]
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::equal(self.num_constraints(), 0.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        match self.0 {
+            2 => vec![1.0; 4],
+            _ => vec![0.0; self.num_variables()],
+        }
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(match self.0 {
+            2 => x.iter().map(|&v| (v - 1.0) * (v - 1.0)).sum(),
+            _ => x.iter().map(|&v| v * v).sum(),
+        })
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        match self.0 {
+            0 => g[0] = x[0] * x[0] + 1.0,
+            1 => {
+                g[0] = x[0] * x[1] + 1.0;
+                g[1] = x[0] - x[1];
+            }
+            _ => {
+                for (i, gi) in g.iter_mut().enumerate() {
+                    let d = x[i] - x[i + 1];
+                    *gi = d * d + 0.1;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn a_vanishing_jacobian_at_the_least_infeasible_point_is_local_infeasibility() {
+    for instance in 0..3 {
+        let model = VanishingJacobian(instance);
+        let least = model.least_violation();
+        let (_, report) = run(model);
+        assert_eq!(
+            report.status,
+            Status::LocalInfeasibility,
+            "instance {instance}"
+        );
+        assert!(report.restoration_iterations > 0, "instance {instance}");
+        assert!(
+            report.iterations <= 50,
+            "instance {instance}: {} iterations",
+            report.iterations
+        );
+        let violation = report.errors.constraint_violation;
+        assert!(
+            (violation - least).abs() < 1e-6,
+            "instance {instance}: violation {violation}"
+        );
+    }
+}
+
+/// Unbounded objectives over feasible sets cut out by linear constraints:
+/// 0: min −x₁ − x₂ s.t. x₁ − x₂ = 0, x₂ + x₃ = 1 (no curvature at all);
+/// 1: min ln(1 + x₁²) − x₂ s.t. x₂ − 2x₃ = 1, x₁ + x₃ ≤ 5;
+/// 2: min −Σxᵢ + 0.1 (x₁ − x₂)² s.t. x₁ + x₂ − x₃ − x₄ = 0, x ≥ 0;
+/// 3: min −x₁x₂ s.t. x₁ − x₂ = 0, x ≥ 0 (concave along the feasible ray).
+struct UnboundedOverLinear(usize);
+
+impl Model for UnboundedOverLinear {
+    fn num_variables(&self) -> usize {
+        [3, 3, 4, 2][self.0]
+    }
+    fn num_constraints(&self) -> usize {
+        [2, 2, 1, 1][self.0]
+    }
+    fn variable_bounds(&self) -> Bounds {
+        let n = self.num_variables();
+        let lower = if self.0 >= 2 { 0.0 } else { f64::NEG_INFINITY };
+        Bounds {
+            lower: vec![lower; n],
+            upper: vec![f64::INFINITY; n],
+        }
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        match self.0 {
+            0 => Bounds {
+                lower: vec![0.0, 1.0],
+                upper: vec![0.0, 1.0],
+            },
+            1 => Bounds {
+                lower: vec![1.0, f64::NEG_INFINITY],
+                upper: vec![1.0, 5.0],
+            },
+            _ => Bounds::equal(1, 0.0),
+        }
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![[0.0, 1.0, 0.5, 1.0][self.0]; self.num_variables()]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(match self.0 {
+            0 => -x[0] - x[1],
+            1 => (x[0] * x[0] + 1.0).ln() - x[1],
+            2 => {
+                let d = x[0] - x[1];
+                d * d * 0.1 - x.iter().copied().sum::<D>()
+            }
+            _ => -x[0] * x[1],
+        })
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        match self.0 {
+            0 => {
+                g[0] = x[0] - x[1];
+                g[1] = x[1] + x[2];
+            }
+            1 => {
+                g[0] = x[1] - x[2] * 2.0;
+                g[1] = x[0] + x[2];
+            }
+            2 => g[0] = x[0] + x[1] - x[2] - x[3],
+            _ => g[0] = x[0] - x[1],
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn unbounded_problems_with_linear_constraints_end_as_diverging() {
+    for instance in 0..4 {
+        let (sol, report) = run(UnboundedOverLinear(instance));
+        assert_eq!(report.status, Status::Diverging, "instance {instance}");
+        assert!(
+            report.iterations <= 50,
+            "instance {instance}: {} iterations",
+            report.iterations
+        );
+        // Stopped at a feasible point with f below −diverging_objective_tol, not at a wild one.
+        assert!(sol.objective < -1e15, "instance {instance}: {sol:?}");
+        assert!(
+            report.errors.constraint_violation <= 1e-4,
+            "instance {instance}: {:?}",
+            report.errors
+        );
+    }
 }
 
 /// f(x) = x ln x − x (min at x = 1, f = −1), or f(x) = x − 2√x (min at x = 1, f = −1); the
