@@ -5,7 +5,10 @@ use super::solve::settings_from;
 use super::{CliError, worker_threads};
 use crate::gait::{CostKind, GaitOptions, LegKind, Transcription};
 use crate::solve::AlgorithmKind;
-use crate::sweep::{Progress, ResultsFile, Shard, SweepSpec, merge, parse_grid, run_sweep};
+use crate::sweep::{
+    Outcome, Prefer, Progress, ResultsFile, Resume, Shard, SweepPlan, SweepSpec, merge, parse_grid,
+    run_sweep,
+};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -53,9 +56,20 @@ pub struct Args {
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    /// Solve again the cases the results hold as failures (an error, or no converged start).
+    #[arg(long)]
+    retry_failed: bool,
+    /// Solve again the cases the results hold with other `--starts` or `--option` values
+    /// (without it they are an error); the new lines supersede the old ones.
+    #[arg(long)]
+    resolve_changed: bool,
     /// Merge the result files given as arguments into `--out` instead of solving.
     #[arg(long)]
     merge: bool,
+    /// With `--merge`: which input wins when inputs hold different results for a case
+    /// (`first` or `last` in argument order); without it such conflicts are an error listing them.
+    #[arg(long, value_name = "first|last")]
+    prefer: Option<String>,
     /// The files to merge (with `--merge`).
     inputs: Vec<PathBuf>,
 }
@@ -89,7 +103,19 @@ fn spec(args: &Args) -> Result<SweepSpec, CliError> {
     })
 }
 
-/// Runs `stride sweep`: exit 0 when every case of the shard converged, 1 otherwise.
+/// The settings recorded with each line: those that change a result beyond its case key.
+fn sweep_settings(args: &Args) -> serde_json::Value {
+    let mut options: Vec<String> = args
+        .options
+        .iter()
+        .map(|o| o.split_whitespace().collect::<String>())
+        .collect();
+    options.sort();
+    serde_json::json!({ "starts": args.starts, "options": options })
+}
+
+/// Runs `stride sweep`: exit 0 when every case of the shard converged, 1 when some failed
+/// (solved now or held as failures).
 pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     if args.merge {
         return run_merge(args);
@@ -98,6 +124,9 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         return Err(invalid("FILES")(
             "input files are only read with --merge".into(),
         ));
+    }
+    if args.prefer.is_some() {
+        return Err(invalid("--prefer")("only used with --merge".into()));
     }
     let cases = spec(args)?
         .cases()
@@ -132,61 +161,100 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             args.out.display()
         );
     }
-    let mut report = |p: &Progress<'_>| {
-        let c = &p.case.problem;
-        let what = format!(
-            "{} r = {} V = {} D = {} {}",
-            c.leg_kind().name(),
-            c.biped.leg.ratio(),
-            c.speed,
-            c.step,
-            c.biped.cost.name()
-        );
-        let mut err = std::io::stderr();
-        let _ = match p.result {
-            None => writeln!(err, "[{}/{}] {what}: already in the results", p.done, p.of),
-            Some(r) => writeln!(
-                err,
-                "[{}/{}] {what}: cost {:.6e}, {:?}, {} iterations, {:.2} s",
-                p.done, p.of, r.cost, r.status, r.iterations, r.solve_seconds
-            ),
-        };
+    let plan = SweepPlan {
+        cases: &cases,
+        options: &options,
+        settings: sweep_settings(args),
+        resume: Resume {
+            retry_failed: args.retry_failed,
+            resolve_changed: args.resolve_changed,
+        },
+        shard,
+        batch: 2 * pool.current_num_threads(),
     };
     let summary = pool
-        .install(|| {
-            let batch = 2 * rayon::current_num_threads();
-            run_sweep(&cases, &options, shard, &mut file, batch, &mut report)
-        })
+        .install(|| run_sweep(&plan, &mut file, &mut report))
         .map_err(|e| CliError::Failed(e.to_string()))?;
     let _ = writeln!(
         std::io::stderr(),
-        "stride sweep: {} of {} cases in this shard; {} solved now ({} did not converge), {} were already in {}",
+        "stride sweep: {} of {} cases in this shard; {} solved now ({} failed), {} were already in {} ({} of them failed){}",
         summary.in_shard,
         summary.total,
         summary.solved,
         summary.failed,
         summary.skipped,
-        args.out.display()
+        args.out.display(),
+        summary.skipped_failed,
+        if summary.skipped_failed > 0 && !args.retry_failed {
+            "; --retry-failed solves those again"
+        } else {
+            ""
+        }
     );
-    Ok(if summary.failed == 0 {
+    Ok(if summary.failures() == 0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
 }
 
+/// One progress line per case on stderr; a progress stream that cannot be written never
+/// stops the sweep.
+fn report(p: &Progress<'_>) {
+    let c = &p.case.problem;
+    let what = format!(
+        "{} r = {} V = {} D = {} {}",
+        c.leg_kind().name(),
+        c.biped.leg.ratio(),
+        c.speed,
+        c.step,
+        c.biped.cost.name()
+    );
+    let mut err = std::io::stderr();
+    let _ = match p.outcome {
+        Outcome::Held(held) if held.failed => writeln!(
+            err,
+            "[{}/{}] {what}: already in the results, failed ({})",
+            p.done,
+            p.of,
+            held.outcome()
+        ),
+        Outcome::Held(_) => writeln!(err, "[{}/{}] {what}: already in the results", p.done, p.of),
+        Outcome::Solved(r) => writeln!(
+            err,
+            "[{}/{}] {what}: cost {:.6e}, {:?}, {} iterations, {:.2} s",
+            p.done, p.of, r.cost, r.status, r.iterations, r.solve_seconds
+        ),
+        Outcome::Error(message) => {
+            writeln!(err, "[{}/{}] {what}: failed: {message}", p.done, p.of)
+        }
+    };
+}
+
 fn run_merge(args: &Args) -> Result<ExitCode, CliError> {
     if args.inputs.is_empty() {
         return Err(invalid("--merge")("give the result files to merge".into()));
     }
-    let summary = merge(&args.inputs, &args.out).map_err(|e| CliError::Failed(e.to_string()))?;
+    let prefer = match args.prefer.as_deref() {
+        None => Prefer::Neither,
+        Some("first") => Prefer::First,
+        Some("last") => Prefer::Last,
+        Some(other) => {
+            return Err(invalid("--prefer")(format!(
+                "'{other}' is not first or last"
+            )));
+        }
+    };
+    let summary =
+        merge(&args.inputs, &args.out, prefer).map_err(|e| CliError::Failed(e.to_string()))?;
     let _ = writeln!(
         std::io::stderr(),
-        "stride sweep --merge: {} cases from {} files into {} ({} duplicate lines dropped)",
+        "stride sweep --merge: {} cases from {} files into {} ({} duplicate lines dropped, {} conflicts resolved by --prefer)",
         summary.cases,
         args.inputs.len(),
         args.out.display(),
-        summary.duplicates
+        summary.duplicates,
+        summary.conflicts
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -1,9 +1,9 @@
 //! How a solve ended, with IPOPT's EXIT messages and a hint at the likely cause.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The outcome of a solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
     /// The optimality error fell below `tol` (and the unscaled tolerances hold).

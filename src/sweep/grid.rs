@@ -2,6 +2,7 @@
 //! order, and the deterministic slice of it one shard runs.
 
 use crate::gait::{CostKind, GaitError, GaitProblem, Leg, LegKind};
+use crate::solve::format::short;
 
 /// What a sweep solves: every combination of the lists, at one N and L_min.
 #[derive(Debug, Clone)]
@@ -64,9 +65,12 @@ impl SweepSpec {
                             problem.lmin = self.lmin;
                             problem.validate().map_err(|e| {
                                 e.context(format!(
-                                    "case {} (leg {}, r = {ratio}, V = {speed}, D = {step}, {})",
+                                    "case {} (leg {}, r = {}, V = {}, D = {}, {})",
                                     cases.len(),
                                     kind.name(),
+                                    short(ratio),
+                                    short(speed),
+                                    short(step),
                                     cost.name(),
                                 ))
                             })?;

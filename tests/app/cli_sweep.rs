@@ -1,6 +1,7 @@
 //! `stride sweep`: JSON lines with the `stride solve --json` fields, resumable (also after a
-//! cut-off last line), shards that merge to the unsharded result, the same lines whatever the
-//! thread count, and clear errors for bad input.
+//! cut-off last line) only with the settings the file was solved with, failed cases recorded
+//! and retryable, one writer per file, shards that merge to the unsharded result (conflicts
+//! listed), the same lines whatever the thread count, and clear errors for bad input.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -191,5 +192,218 @@ fn bad_input_is_named_and_leaves_the_results_alone() {
     std::fs::write(&out, garbage).unwrap();
     expect(&["sweep", "--out", out_s, "--nodes", "10"], "r.jsonl:1");
     assert_eq!(std::fs::read_to_string(&out).unwrap(), garbage);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn run_in(out: &Path, extra: &[&str]) -> Output {
+    let mut args: Vec<&str> = STUDY.to_vec();
+    args.extend(["--out", out.to_str().unwrap()]);
+    args.extend(extra);
+    stride(&args)
+}
+
+#[test]
+fn resuming_with_other_settings_is_refused_unless_asked_to_solve_again() {
+    let dir = scratch("settings");
+    let out = dir.join("s.jsonl");
+    sweep(&out, &[]);
+    let before = std::fs::read(&out).unwrap();
+    let starts_2: Vec<&str> = STUDY
+        .iter()
+        .map(|a| if *a == "1" { "2" } else { a })
+        .chain(["--out", out.to_str().unwrap()])
+        .collect();
+    let run = stride(&starts_2);
+    assert_eq!(run.status.code(), Some(2), "--starts 2: {}", stderr(&run));
+    assert!(stderr(&run).contains("\"starts\":1"), "{}", stderr(&run));
+    for changed in [
+        &["--option", "mu_strategy=adaptive"][..],
+        &["--option", "tol=1e-7"][..],
+    ] {
+        let run = run_in(&out, changed);
+        assert_eq!(run.status.code(), Some(2), "{changed:?}: {}", stderr(&run));
+        let text = stderr(&run);
+        assert!(
+            text.contains("4 of these cases solved with other settings")
+                && text.contains("--resolve-changed"),
+            "{changed:?}: {text}"
+        );
+        assert_eq!(std::fs::read(&out).unwrap(), before, "{changed:?}");
+    }
+    // Asked to, the run solves the four again; the new lines supersede the old ones.
+    let adaptive = ["--option", "mu_strategy=adaptive"];
+    let run = run_in(&out, &[&adaptive[..], &["--resolve-changed"]].concat());
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(stderr(&run).contains("4 solved now"), "{}", stderr(&run));
+    assert_eq!(lines(&out).len(), 8);
+    let again = run_in(&out, &adaptive);
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert!(
+        stderr(&again).contains("0 solved now"),
+        "{}",
+        stderr(&again)
+    );
+    // and now the old settings are the changed ones.
+    assert_eq!(run_in(&out, &[]).status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn failed_cases_are_recorded_counted_and_retried() {
+    let dir = scratch("failed");
+    let out = dir.join("f.jsonl");
+    let capped = ["--option", "max_iter=3"];
+    let run = run_in(&out, &capped);
+    assert_eq!(run.status.code(), Some(1), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains("4 solved now (4 failed)"),
+        "{}",
+        stderr(&run)
+    );
+    for v in lines(&out) {
+        assert_eq!(v["status"], "max_iterations", "{v}");
+    }
+    // A rerun does not hide them: they are held as failures, and the exit code says so.
+    let rerun = run_in(&out, &capped);
+    assert_eq!(rerun.status.code(), Some(1), "{}", stderr(&rerun));
+    let text = stderr(&rerun);
+    assert!(
+        text.contains("4 were already in") && text.contains("(4 of them failed)"),
+        "{text}"
+    );
+    assert!(text.contains("--retry-failed"), "{text}");
+    // --retry-failed solves them again (with the same cap they fail again).
+    let retry = run_in(&out, &[&capped[..], &["--retry-failed"]].concat());
+    assert_eq!(retry.status.code(), Some(1), "{}", stderr(&retry));
+    assert!(
+        stderr(&retry).contains("4 solved now (4 failed)"),
+        "{}",
+        stderr(&retry)
+    );
+    assert_eq!(lines(&out).len(), 8);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_second_writer_and_non_files_are_refused_before_any_work() {
+    let dir = scratch("lock");
+    let out = dir.join("l.jsonl");
+    let held = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&out)
+        .unwrap();
+    held.lock().unwrap();
+    let run = run_in(&out, &[]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains("in use by another stride sweep"),
+        "{}",
+        stderr(&run)
+    );
+    assert_eq!(std::fs::read(&out).unwrap(), b"");
+    held.unlock().unwrap();
+    drop(held);
+    assert!(run_in(&out, &[]).status.success());
+    for device in ["/dev/null", "/dev/full"] {
+        let run = run_in(Path::new(device), &[]);
+        assert_eq!(run.status.code(), Some(2), "{device}: {}", stderr(&run));
+        assert!(
+            stderr(&run).contains("not a regular file"),
+            "{device}: {}",
+            stderr(&run)
+        );
+    }
+    // A pipe as --out (here /dev/stdout, captured by the test) is refused too, at once.
+    let run = run_in(Path::new("/dev/stdout"), &[]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(run.stdout.is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn merging_shards_with_different_results_lists_the_conflicts() {
+    let dir = scratch("conflicts");
+    let (a, b) = (dir.join("a.jsonl"), dir.join("b.jsonl"));
+    sweep(&a, &[]);
+    let capped = run_in(&b, &["--option", "max_iter=3"]);
+    assert_eq!(capped.status.code(), Some(1));
+    let merged = dir.join("m.jsonl");
+    let merge = |extra: &[&str]| {
+        let mut args = vec!["sweep", "--merge", "--out", merged.to_str().unwrap()];
+        args.extend(extra);
+        args.extend([a.to_str().unwrap(), b.to_str().unwrap()]);
+        stride(&args)
+    };
+    let run = merge(&[]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    let text = stderr(&run);
+    assert!(text.contains("different results for 4 cases"), "{text}");
+    assert!(
+        text.contains("(optimal) in") && text.contains("(max_iterations) in"),
+        "{text}"
+    );
+    assert!(!merged.exists());
+    for (prefer, status) in [("first", "optimal"), ("last", "max_iterations")] {
+        let run = merge(&["--prefer", prefer]);
+        assert!(run.status.success(), "{prefer}: {}", stderr(&run));
+        assert!(
+            stderr(&run).contains("4 conflicts resolved"),
+            "{}",
+            stderr(&run)
+        );
+        for v in lines(&merged) {
+            assert_eq!(v["status"], status, "{prefer}: {v}");
+        }
+        std::fs::remove_file(&merged).unwrap();
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn only_complete_valid_results_count_as_solved() {
+    let dir = scratch("valid");
+    let out = dir.join("v.jsonl");
+    sweep(&out, &[]);
+    let good = std::fs::read_to_string(&out).unwrap();
+    let first = good.lines().next().unwrap();
+    let mut v: Value = serde_json::from_str(first).unwrap();
+    v["cost"] = "abc".into();
+    let key_only: Value = [
+        "leg",
+        "ratio",
+        "speed",
+        "step",
+        "cost_kind",
+        "nodes",
+        "lmin",
+        "transcription",
+    ]
+    .iter()
+    .map(|k| (k.to_string(), v[*k].clone()))
+    .collect::<serde_json::Map<_, _>>()
+    .into();
+    for (bad, needle) in [
+        (v.to_string(), "'cost'"),
+        (key_only.to_string(), "'status'"),
+    ] {
+        let text = format!("{good}{bad}\n");
+        std::fs::write(&out, &text).unwrap();
+        let run = run_in(&out, &[]);
+        assert_eq!(run.status.code(), Some(2), "{bad}: {}", stderr(&run));
+        assert!(
+            stderr(&run).contains("v.jsonl:5") && stderr(&run).contains(needle),
+            "{}",
+            stderr(&run)
+        );
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), text);
+    }
+    // A last line without its newline that is not the beginning of a result is not deleted.
+    let text = format!("{good}not a result");
+    std::fs::write(&out, &text).unwrap();
+    let run = run_in(&out, &[]);
+    assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
+    assert!(stderr(&run).contains("v.jsonl:5"), "{}", stderr(&run));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), text);
     std::fs::remove_dir_all(&dir).unwrap();
 }
