@@ -7,6 +7,7 @@
 mod ampl;
 mod bench;
 mod gradcheck;
+mod interrupt;
 mod paper;
 mod solve;
 mod sweep;
@@ -122,6 +123,12 @@ pub fn main() -> ExitCode {
             };
         }
     };
+    if matches!(
+        cli.command,
+        Command::Solve(_) | Command::Sweep(_) | Command::Paper(_)
+    ) {
+        interrupt::install();
+    }
     let outcome = match cli.command {
         Command::Gradcheck(args) => gradcheck::run(&args),
         Command::Solve(args) => solve::run(&args),

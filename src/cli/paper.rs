@@ -5,7 +5,7 @@ use crate::gait::CostKind;
 use crate::paper::fd_vs_ad::{self, FdVsAdOptions, FdVsAdProgress};
 use crate::paper::sensitivity::{Parameter, full_variations};
 use crate::paper::study::{Case, Progress, StudyOptions, Sweep, describe};
-use crate::paper::{PaperOptions, run};
+use crate::paper::{PaperError, PaperOptions, run};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::io::Write;
@@ -187,12 +187,18 @@ pub fn run_paper(args: &Args) -> Result<ExitCode, CliError> {
             }
         }
     };
-    let outcome = pool
-        .install(|| run(&options, &on_progress))
-        .map_err(|e| CliError::Failed(e.to_string()))?;
+    let outcome = pool.install(|| run(&options, &on_progress));
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
+    let outcome = match outcome {
+        Err(PaperError::Interrupted) => {
+            return Ok(super::interrupt::report(
+                "no results were written (the folders this run created were removed)",
+            ));
+        }
+        other => other.map_err(|e| CliError::Failed(e.to_string()))?,
+    };
     let failed = outcome
         .cases
         .iter()

@@ -131,6 +131,11 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     } else {
         print_summary(&result)?;
     }
+    if super::interrupt::interrupted() {
+        return Ok(super::interrupt::report(
+            "the result above is the best point found so far",
+        ));
+    }
     Ok(
         if matches!(
             result.status,

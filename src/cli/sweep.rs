@@ -191,6 +191,12 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             ""
         }
     );
+    if summary.interrupted {
+        return Ok(super::interrupt::report(&format!(
+            "the {} cases written are kept; the same command resumes the sweep",
+            summary.solved
+        )));
+    }
     Ok(if summary.failures() == 0 {
         ExitCode::SUCCESS
     } else {

@@ -35,6 +35,10 @@ pub enum PaperError {
     /// A figure could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// A stop was requested ([`crate::solve::interrupt`]) during the study: nothing was
+    /// written, and the folders this run created were removed.
+    #[error("interrupted: no results written")]
+    Interrupted,
 }
 
 /// Everything a paper run needs.
@@ -75,6 +79,27 @@ fn write(path: &Path, text: &str) -> Result<PathBuf, PaperError> {
     Ok(path.to_path_buf())
 }
 
+/// Creates the output folders (returning those that did not exist, in creation order) and
+/// checks that each is writable, before any solve: a study of minutes must not end on a
+/// folder it cannot write.
+fn prepare_folders(dirs: &[&PathBuf]) -> Result<Vec<PathBuf>, PaperError> {
+    let mut created = Vec::new();
+    for dir in dirs {
+        let mut missing: Vec<PathBuf> = dir
+            .ancestors()
+            .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+            .map(Path::to_path_buf)
+            .collect();
+        std::fs::create_dir_all(dir).map_err(io(dir))?;
+        missing.reverse();
+        created.extend(missing);
+        let probe = dir.join(format!(".stride-write-check-{}", std::process::id()));
+        std::fs::write(&probe, b"").map_err(io(dir))?;
+        std::fs::remove_file(&probe).map_err(io(&probe))?;
+    }
+    Ok(created)
+}
+
 /// Runs the study and writes its outputs; `on_progress` reports the study's progress.
 pub fn run(
     options: &PaperOptions,
@@ -83,11 +108,16 @@ pub fn run(
     let started = std::time::Instant::now();
     options.study.validate()?;
     let (figures_dir, results_dir) = (options.out.join("figures"), options.out.join("results"));
-    for dir in [&figures_dir, &results_dir] {
-        std::fs::create_dir_all(dir).map_err(io(dir))?;
-    }
+    let created = prepare_folders(&[&options.out, &figures_dir, &results_dir])?;
     let cases = study::run_sweeps(&options.study, on_progress)?;
     let sens = sensitivity::run(&options.study, &cases, &options.variations)?;
+    if crate::solve::interrupt::stop_requested() {
+        // Remove only what this run created and left empty, deepest first.
+        for dir in created.iter().rev() {
+            let _ = std::fs::remove_dir(dir);
+        }
+        return Err(PaperError::Interrupted);
+    }
     let solves = cases.iter().map(|c| c.result.starts).sum::<usize>()
         + sens.iter().map(|s| s.solves).sum::<usize>();
     let mut files = figures::write_all(&figures_dir, &options.study, &cases)?;

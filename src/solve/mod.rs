@@ -23,6 +23,7 @@ mod callback;
 mod counted;
 mod errors;
 pub(crate) mod format;
+pub mod interrupt;
 mod multi_start;
 mod report;
 mod scaling;

@@ -63,9 +63,12 @@ impl<'c> Session<'c> {
         self.started.elapsed().as_secs_f64()
     }
 
-    /// The status a limit imposes after `iterations` iterations (all phases counted), if any.
+    /// The status a limit imposes after `iterations` iterations (all phases counted), if any;
+    /// a stop requested through [`super::interrupt`] ends the solve as a user stop.
     pub fn limit(&self, iterations: usize) -> Option<Status> {
-        if iterations >= self.max_iter {
+        if super::interrupt::stop_requested() {
+            Some(Status::UserStop)
+        } else if iterations >= self.max_iter {
             Some(Status::MaxIterations)
         } else if self.elapsed() > self.max_wall_time {
             Some(Status::TimeLimit)

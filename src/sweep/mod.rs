@@ -75,6 +75,9 @@ pub struct SweepSummary {
     /// Of those, cases that failed: an error, or a best start that did not converge (their
     /// lines are written too).
     pub failed: usize,
+    /// A stop was requested ([`crate::solve::interrupt`]): the batch then running was
+    /// dropped, and the cases after it were not started.
+    pub interrupted: bool,
 }
 
 impl SweepSummary {
@@ -157,6 +160,11 @@ pub fn run_sweep(
                     .map_err(|e| e.to_string())
             })
             .collect();
+        if crate::solve::interrupt::stop_requested() {
+            // Solves of this batch may have been cut short: none of its lines is written.
+            summary.interrupted = true;
+            break;
+        }
         for (case, result) in chunk.iter().zip(results) {
             let line = result_line(&key(case), &result, &plan.settings);
             out.append(key(case), &line)?;

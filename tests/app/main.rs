@@ -13,4 +13,5 @@ mod cli_sweep;
 mod fd_vs_ad;
 mod gait_condensed;
 mod gait_solve;
+mod interrupt;
 mod paper_quick;
