@@ -5,11 +5,11 @@
 //! A sweep is resumable: cases already in the output file with the same settings are skipped
 //! (failed ones too, unless `--retry-failed`), a case that cannot be solved is recorded as a
 //! failure line and the sweep goes on, and a line cut off by an interrupted run is removed
-//! before appending. The output is locked while a sweep writes it. `Shard` k/n runs the cases whose index is
-//! k − 1 modulo n, so a scheduler (Slurm job arrays, GNU parallel) can spread a study over
-//! machines; [`merge`] combines the shards' files. Cases run in parallel on the current rayon
-//! pool, in batches whose lines are written in case order, so a file's content does not depend
-//! on the thread count (apart from the `solve_seconds` timings).
+//! before appending. The output is locked while a sweep writes it. `Shard` k/n runs the cases
+//! whose index is k − 1 modulo n, so a scheduler (Slurm job arrays, GNU parallel) can spread a
+//! study over machines; [`merge`] combines the shards' files. Cases run in parallel on the
+//! current rayon pool, in batches whose lines are written in case order, so a file's content
+//! does not depend on the thread count (apart from the `solve_seconds` timings).
 
 mod grid;
 mod results;
