@@ -303,7 +303,7 @@ pub fn run(
     }
     // The solve's log goes to the console and the output file; the driver's own report
     // after it to the console only.
-    let (mut solution, report) = {
+    let (solution, report) = {
         let mut sinks: Vec<(&mut dyn Write, usize)> = vec![(&mut *out, console_level)];
         if let Some(f) = file.as_mut() {
             sinks.push((f, d.file_print_level));
@@ -352,12 +352,6 @@ pub fn run(
         }
         solved
     };
-    if d.honor_original_bounds {
-        let b = &nlp.info().variable_bounds;
-        for ((x, &lo), &hi) in solution.x.iter_mut().zip(&b.lower).zip(&b.upper) {
-            *x = x.clamp(lo, hi.max(lo));
-        }
-    }
     let (code, text) = solve_result(report.status);
     let sign = nlp.sign();
     let objective = sign * solution.objective;

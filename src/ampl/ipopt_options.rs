@@ -48,9 +48,6 @@ pub struct DriverOptions {
     pub derivative_test_perturbation: f64,
     /// `derivative_test_print_all`: print every entry, not only the flagged ones.
     pub derivative_test_print_all: bool,
-    /// `honor_original_bounds` (IPOPT 3.14's default no): project the returned point into
-    /// the original bounds (the solver works on bounds relaxed by `bound_relax_factor`).
-    pub honor_original_bounds: bool,
     /// `jac_c_constant`: the Jacobian of the equality constraints is evaluated once.
     pub jac_c_constant: bool,
     /// `jac_d_constant`: the Jacobian of the inequality constraints is evaluated once.
@@ -75,7 +72,6 @@ impl Default for DriverOptions {
             derivative_test_tol: 1e-4,
             derivative_test_perturbation: 1e-8,
             derivative_test_print_all: false,
-            honor_original_bounds: false,
             jac_c_constant: false,
             jac_d_constant: false,
             hessian_constant: false,
@@ -168,7 +164,6 @@ impl DriverOptions {
             "derivative_test_tol" => self.derivative_test_tol = number()?,
             "derivative_test_perturbation" => self.derivative_test_perturbation = number()?,
             "derivative_test_print_all" => self.derivative_test_print_all = yes_no()?,
-            "honor_original_bounds" => self.honor_original_bounds = yes_no()?,
             "jac_c_constant" => self.jac_c_constant = yes_no()?,
             "jac_d_constant" => self.jac_d_constant = yes_no()?,
             "hessian_constant" => self.hessian_constant = yes_no()?,

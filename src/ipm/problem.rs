@@ -88,9 +88,9 @@ impl<'a> Problem<'a> {
             .iter()
             .copied()
             .chain(slack_rows.iter().map(|&j| gu[j]));
-        // Variable bounds are relaxed (and x is projected back at the end, IPOPT's
-        // honor_original_bounds); slack bounds are not, so a solution satisfies the original
-        // constraint bounds to the feasibility tolerance.
+        // Variable bounds are relaxed (the framework puts fixed variables back at their value,
+        // and projects x with honor_original_bounds); slack bounds are not, so a solution
+        // satisfies the original constraint bounds to the feasibility tolerance.
         let factor = |i: usize| if i < n { relax_factor } else { 0.0 };
         let lower: Vec<f64> = lower_raw
             .enumerate()

@@ -43,7 +43,7 @@ pub use scaling::Scaling;
 pub use session::Session;
 pub use settings::{
     AlgorithmKind, HessianApproximation, LinearSolver, MuStrategy, NlpScalingMethod, Settings,
-    SettingsError, SqpGlobalization,
+    SettingsError, SqpGlobalization, YesNo,
 };
 pub(crate) use settings::{read_options_file, with_origin};
 pub use status::Status;
@@ -188,9 +188,25 @@ pub fn solve_controlled(
         evaluation: counted.seconds(),
         linear_solver: outcome.linear_solver_seconds,
     };
-    let (solution, report) = report::assemble(outcome, counted.counts(), timings);
+    let (mut solution, report) = report::assemble(outcome, counted.counts(), timings);
+    honor_bounds(
+        &mut solution.x,
+        &info.variable_bounds,
+        settings.honor_original_bounds == YesNo::Yes,
+    );
     if settings.print_level >= 1 {
         summary::write(session.out(), &report, info);
     }
     Ok((solution, report))
+}
+
+/// Fixed variables (lower = upper) exactly at their value, and with `all` every variable
+/// projected into its original bounds: the algorithms work on bounds relaxed by
+/// `bound_relax_factor`, so their iterates may lie outside by that much.
+fn honor_bounds(x: &mut [f64], bounds: &crate::nlp::Bounds, all: bool) {
+    for ((x, &lo), &hi) in x.iter_mut().zip(&bounds.lower).zip(&bounds.upper) {
+        if lo == hi || (all && lo <= hi) {
+            *x = x.clamp(lo, hi);
+        }
+    }
 }

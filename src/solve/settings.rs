@@ -176,6 +176,10 @@ settings! {
     slack_bound_frac: f64 = 1e-2, [f64::MIN_POSITIVE, 0.5];
     /// Relative relaxation of every bound before solving.
     bound_relax_factor: f64 = 1e-8, [0.0, f64::INFINITY];
+    /// Project the returned x into the original (unrelaxed) variable bounds (IPOPT 3.14's
+    /// default `no`: the point may then lie outside by about `bound_relax_factor`). Fixed
+    /// variables (lower = upper) come back exactly at their value either way.
+    honor_original_bounds: YesNo = YesNo::No, [..];
     /// Initial value of the bound multipliers.
     bound_mult_init_val: f64 = 1.0, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Least-squares constraint multipliers larger than this (max-norm) are discarded.
@@ -403,6 +407,16 @@ macro_rules! choice {
             }
         }
     };
+}
+
+choice! {
+    /// A switch, named as IPOPT names its values.
+    YesNo {
+        /// Off.
+        No = "no",
+        /// On.
+        Yes = "yes",
+    }
 }
 
 choice! {

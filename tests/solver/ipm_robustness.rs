@@ -594,3 +594,58 @@ fn adaptive_barrier_update_goes_through_restoration_too() {
     let (_, report) = solve(&ModelNlp::exact(SquarePlusOne).unwrap(), &settings).unwrap();
     assert_eq!(report.status, Status::LocalInfeasibility);
 }
+
+/// min (x₁ − 2)² + (x₂ − 3)² with x₁ fixed at 0.3 (lower = upper) and x₂ ≤ 1: the optimum
+/// (0.3, 1) has x₂ at its bound.
+struct FixedAndActive;
+
+impl Model for FixedAndActive {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn variable_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![0.3, 0.0],
+            upper: vec![0.3, 1.0],
+        }
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![0.3, 0.5]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok((x[0] - 2.0) * (x[0] - 2.0) + (x[1] - 3.0) * (x[1] - 3.0))
+    }
+}
+
+#[test]
+fn fixed_variables_come_back_exactly_and_honor_original_bounds_projects() {
+    use stride::solve::{AlgorithmKind, YesNo};
+    let nlp = ModelNlp::exact(FixedAndActive).unwrap();
+    for algorithm in [AlgorithmKind::Ipm, AlgorithmKind::Sqp] {
+        for honor in [YesNo::No, YesNo::Yes] {
+            let settings = Settings {
+                algorithm,
+                honor_original_bounds: honor,
+                ..quiet()
+            };
+            let (sol, report) = solve(&nlp, &settings).unwrap();
+            assert!(
+                report.status.is_success(),
+                "{algorithm:?}: {:?}",
+                report.status
+            );
+            assert_eq!(
+                sol.x[0], 0.3,
+                "{algorithm:?} {honor:?}: the fixed variable moved"
+            );
+            assert!(
+                (sol.x[1] - 1.0).abs() < 1e-7,
+                "{algorithm:?}: x = {:?}",
+                sol.x
+            );
+            if honor == YesNo::Yes {
+                assert!(sol.x[1] <= 1.0, "{algorithm:?}: x₂ = {} > 1", sol.x[1]);
+            }
+        }
+    }
+}
