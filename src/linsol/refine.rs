@@ -19,7 +19,7 @@ pub struct Refinement {
 }
 
 /// The residual of a solve relative to the sizes of right-hand side and solution,
-/// ‖r‖∞ / (min(‖x‖∞, 10⁶‖b‖∞) + ‖b‖∞) (IPOPT's measure, implementation paper Sec. 3.10):
+/// ‖r‖∞ / (min(‖x‖∞, 10⁶‖b‖∞) + ‖b‖∞) (the measure of IPOPT's iterative refinement):
 /// a huge solution of a nearly singular but consistent system (an unbounded direction) is
 /// not mistaken for an inaccurate one, and the cap 10⁶‖b‖∞ keeps a solution blown up by a
 /// singular matrix from hiding its residual. 0 for b = x = 0 (then r = 0 too).

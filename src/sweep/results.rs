@@ -108,7 +108,8 @@ impl CaseKey {
         m
     }
 
-    /// A short description for messages: `serial r = 2 V = 0.7 D = 0.5 tcot N = 40`.
+    /// A short description for messages:
+    /// `serial r = 2 V = 0.7 D = 0.5 tcot N = 40 L_min = 0.8 multiple`.
     pub fn describe(&self) -> String {
         let [ratio, speed, step, lmin] = self.numbers.map(|b| short(f64::from_bits(b)));
         format!(
