@@ -24,11 +24,6 @@ pub fn install() {
     }
 }
 
-/// Whether Ctrl-C was pressed.
-pub fn interrupted() -> bool {
-    crate::solve::interrupt::stop_requested()
-}
-
 /// Says on stderr that the command stopped on Ctrl-C and what it kept.
 pub fn report(what_was_kept: &str) -> std::process::ExitCode {
     use std::io::Write;

@@ -131,7 +131,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     } else {
         print_summary(&result)?;
     }
-    if super::interrupt::interrupted() {
+    if crate::solve::interrupt::stop_requested() {
         return Ok(super::interrupt::report(
             "the result above is the best point found so far",
         ));

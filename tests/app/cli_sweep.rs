@@ -38,12 +38,10 @@ const STUDY: &[&str] = &[
     "1",
 ];
 
+/// The study into `out`, which must succeed.
 fn sweep(out: &Path, extra: &[&str]) -> Output {
-    let mut args: Vec<&str> = STUDY.to_vec();
-    args.extend(["--out", out.to_str().unwrap()]);
-    args.extend(extra);
-    let run = stride(&args);
-    assert!(run.status.success(), "{args:?} failed: {}", stderr(&run));
+    let run = run_in(out, extra);
+    assert!(run.status.success(), "{extra:?} failed: {}", stderr(&run));
     run
 }
 
@@ -195,6 +193,7 @@ fn bad_input_is_named_and_leaves_the_results_alone() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The study into `out`, whatever its outcome.
 fn run_in(out: &Path, extra: &[&str]) -> Output {
     let mut args: Vec<&str> = STUDY.to_vec();
     args.extend(["--out", out.to_str().unwrap()]);
