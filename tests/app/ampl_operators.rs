@@ -137,3 +137,114 @@ fn every_operator_has_derivatives_that_match_finite_differences() {
         }
     }
 }
+
+/// Repetitions of each case in [`repeated_operators_nl`]: one full run of lanes and a part.
+const REPEATS: usize = 11;
+
+/// The point of repetition `r`.
+fn repeat_point(r: usize) -> (f64, f64) {
+    (0.3 + 0.04 * r as f64, 0.7 - 0.02 * r as f64)
+}
+
+/// Every case [`REPEATS`] times as consecutive constraints, repetition `r` over its own
+/// variables `(2r, 2r + 1)`: runs of elements with the same code, which the evaluator takes
+/// in lanes.
+fn repeated_operators_nl() -> String {
+    let (m, n) = (CASES.len() * REPEATS, 2 * REPEATS);
+    let mut s = format!(
+        "g3 1 1 0\t# operators repeated\n {n} {m} 1 0 0\n {m} 0 0 0 0 0\n 0 0\n {n} 0 0\n \
+         0 0 0 1\n 0 0 0 0 0\n {nz} 0\n 0 0\n 0 0 0 0 0\n",
+        nz = 2 * m
+    );
+    for (i, (expr, _)) in CASES.iter().enumerate() {
+        for r in 0..REPEATS {
+            let body: String = expr
+                .lines()
+                .map(|l| match l {
+                    "v0" => format!("v{}\n", 2 * r),
+                    "v1" => format!("v{}\n", 2 * r + 1),
+                    _ => format!("{l}\n"),
+                })
+                .collect();
+            s += &format!("C{}\n{body}", i * REPEATS + r);
+        }
+    }
+    s += &format!("O0 0\nn0\nx{n}\n");
+    for r in 0..REPEATS {
+        let (x, y) = repeat_point(r);
+        s += &format!("{} {x}\n{} {y}\n", 2 * r, 2 * r + 1);
+    }
+    s += "r\n";
+    s += &"3\n".repeat(m);
+    s += "b\n";
+    s += &"3\n".repeat(n);
+    s += &format!("k{}\n", n - 1);
+    for k in 0..n - 1 {
+        s += &format!("{}\n", (k + 1) * CASES.len());
+    }
+    for i in 0..CASES.len() {
+        for r in 0..REPEATS {
+            s += &format!("J{} 2\n{} 0\n{} 0\n", i * REPEATS + r, 2 * r, 2 * r + 1);
+        }
+    }
+    s
+}
+
+#[test]
+fn operators_evaluated_in_lanes_match_each_element_alone() {
+    // Reference: the one-constraint-per-case file, whose elements all differ and so are
+    // evaluated one by one, at repetition r's point.
+    let single = AmplNlp::new(
+        &parse_nl(operators_nl().as_bytes(), "operators.nl").unwrap(),
+        None,
+    )
+    .unwrap();
+    let nlp = AmplNlp::new(
+        &parse_nl(repeated_operators_nl().as_bytes(), "repeated.nl").unwrap(),
+        None,
+    )
+    .unwrap();
+    let (m1, m) = (CASES.len(), CASES.len() * REPEATS);
+    let x = nlp.info().start.clone();
+    let lambda: Vec<f64> = (0..m).map(|j| 1.0 + 0.1 * (j / REPEATS) as f64).collect();
+    let mut c = vec![0.0; m];
+    nlp.constraints(&x, &mut c).unwrap();
+    let mut jac = vec![0.0; nlp.jacobian_pattern().nnz()];
+    nlp.jacobian(&x, &mut jac).unwrap();
+    let mut hess = vec![0.0; nlp.hessian_pattern().nnz()];
+    nlp.hessian(&x, 0.0, &lambda, &mut hess).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1.0);
+    for r in 0..REPEATS {
+        let (px, py) = repeat_point(r);
+        let p = [px, py];
+        let mut c1 = vec![0.0; m1];
+        single.constraints(&p, &mut c1).unwrap();
+        let mut jac1 = vec![0.0; single.jacobian_pattern().nnz()];
+        single.jacobian(&p, &mut jac1).unwrap();
+        let lambda1: Vec<f64> = (0..m1).map(|i| lambda[i * REPEATS]).collect();
+        let mut hess1 = vec![0.0; single.hessian_pattern().nnz()];
+        single.hessian(&p, 0.0, &lambda1, &mut hess1).unwrap();
+        for (i, (expr, _)) in CASES.iter().enumerate() {
+            let j = i * REPEATS + r;
+            assert!(
+                close(c[j], c1[i]),
+                "c, case {i} rep {r}: {} vs {}\n{expr}",
+                c[j],
+                c1[i]
+            );
+            for v in 0..2 {
+                let got = jac[nlp.jacobian_pattern().find(j, 2 * r + v).unwrap()];
+                let want = jac1[single.jacobian_pattern().find(i, v).unwrap()];
+                assert!(
+                    close(got, want),
+                    "∂c/∂x{v}, case {i} rep {r}: {got} vs {want}\n{expr}"
+                );
+            }
+        }
+        for (a, b) in [(0, 0), (1, 0), (1, 1)] {
+            let got = hess[nlp.hessian_pattern().find(2 * r + a, 2 * r + b).unwrap()];
+            let want = hess1[single.hessian_pattern().find(a, b).unwrap()];
+            assert!(close(got, want), "H({a}, {b}), rep {r}: {got} vs {want}");
+        }
+    }
+}

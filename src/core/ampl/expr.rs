@@ -1004,7 +1004,17 @@ impl TapeRef<'_> {
     /// Evaluates the tape at local variables `x` with constants of piecewise-linear terms
     /// `consts`.
     pub fn eval<D: Scalar>(&self, x: &[D], consts: &[f64]) -> D {
-        let zero = D::from(0.0);
+        let (x, _) = x.as_chunks::<1>();
+        self.eval_lanes(x, consts)[0]
+    }
+
+    /// Evaluates the tape at `L` points at once, lane `l` of `x[i]` being local variable `i`
+    /// of point `l`: one pass over the code serves `L` elements of the same code, so the
+    /// instruction dispatch is paid once per `L` values. Only for tapes without jumps
+    /// ([`TapeRef::is_branch_free`]) when `L > 1`: a jump takes lane 0's branch.
+    pub fn eval_lanes<D: Scalar, const L: usize>(&self, x: &[[D; L]], consts: &[f64]) -> [D; L] {
+        debug_assert!(L == 1 || self.is_branch_free());
+        let zero = [D::from(0.0); L];
         let need = self.depth + self.slots;
         if need <= INLINE {
             let mut buf = [zero; INLINE];
@@ -1015,9 +1025,24 @@ impl TapeRef<'_> {
         }
     }
 
-    /// Evaluates with `mem` (at least `depth + slots` long) as slots followed by the stack.
-    fn run<D: Scalar>(&self, x: &[D], consts: &[f64], mem: &mut [D]) -> D {
-        let zero = D::from(0.0);
+    /// Whether the code has no jumps (conditional expressions), so that every point takes
+    /// the same path through it.
+    pub fn is_branch_free(&self) -> bool {
+        !self
+            .code
+            .iter()
+            .any(|i| matches!(i, Ins::Jump(_) | Ins::JumpIfFalse(_)))
+    }
+
+    /// Evaluates with `mem` (at least `depth + slots` long) as slots followed by the stack,
+    /// each entry holding `L` lanes.
+    fn run<D: Scalar, const L: usize>(
+        &self,
+        x: &[[D; L]],
+        consts: &[f64],
+        mem: &mut [[D; L]],
+    ) -> [D; L] {
+        let zero = [D::from(0.0); L];
         let (slots, stack) = mem.split_at_mut(self.slots);
         slots.fill(zero);
         // `sp` is the number of values on the stack; the top is `stack[sp - 1]`.
@@ -1028,7 +1053,7 @@ impl TapeRef<'_> {
         while pc < code.len() {
             match code[pc] {
                 Ins::Const(v) => {
-                    stack[sp] = D::from(v);
+                    stack[sp] = [D::from(v); L];
                     sp += 1;
                 }
                 Ins::Var(i) => {
@@ -1043,71 +1068,76 @@ impl TapeRef<'_> {
                     sp -= 1;
                     slots[k as usize] = stack[sp];
                 }
-                Ins::Unary(u) => stack[sp - 1] = unary(u, stack[sp - 1]),
+                Ins::Unary(u) => unary(u, &mut stack[sp - 1]),
                 Ins::Binary(b) => {
                     sp -= 1;
-                    stack[sp - 1] = binary(b, stack[sp - 1], stack[sp]);
+                    let (lhs, rhs) = stack.split_at_mut(sp);
+                    binary(b, &mut lhs[sp - 1], &rhs[0]);
                 }
-                Ins::PowI(p) => {
-                    let t = stack[sp - 1];
-                    stack[sp - 1] = match p {
-                        0 => D::from(1.0),
-                        1 => t,
-                        2 => t * t,
-                        _ => t.powi(p),
-                    };
-                }
-                Ins::PowF(p) => stack[sp - 1] = stack[sp - 1].powf(p),
-                Ins::ExpLn(lc) => stack[sp - 1] = (stack[sp - 1] * lc).exp(),
-                Ins::Scale(c) => stack[sp - 1] *= c,
+                Ins::PowI(p) => match p {
+                    0 => stack[sp - 1] = [D::from(1.0); L],
+                    1 => {}
+                    2 => each(&mut stack[sp - 1], |t| t * t),
+                    _ => each(&mut stack[sp - 1], |t| t.powi(p)),
+                },
+                Ins::PowF(p) => each(&mut stack[sp - 1], |t| t.powf(p)),
+                Ins::ExpLn(lc) => each(&mut stack[sp - 1], |t| (t * lc).exp()),
+                Ins::Scale(c) => each(&mut stack[sp - 1], |t| t * c),
                 Ins::Sum(n) => {
                     let start = sp - n as usize;
-                    let mut acc = stack[start];
-                    for v in &stack[start + 1..sp] {
-                        acc += *v;
+                    let (acc, rest) = stack[start..sp].split_first_mut().expect("n ≥ 1");
+                    for v in rest.iter() {
+                        for (a, t) in acc.iter_mut().zip(v) {
+                            *a += *t;
+                        }
                     }
-                    stack[start] = acc;
                     sp = start + 1;
                 }
                 Ins::Min(n) | Ins::Max(n) => {
                     let is_min = matches!(code[pc], Ins::Min(_));
                     let start = sp - n as usize;
-                    let mut best = stack[start];
-                    for v in &stack[start + 1..sp] {
-                        if (is_min && v.re() < best.re()) || (!is_min && v.re() > best.re()) {
-                            best = *v;
+                    let (best, rest) = stack[start..sp].split_first_mut().expect("n ≥ 1");
+                    for v in rest.iter() {
+                        for (b, t) in best.iter_mut().zip(v) {
+                            if (is_min && t.re() < b.re()) || (!is_min && t.re() > b.re()) {
+                                *b = *t;
+                            }
                         }
                     }
-                    stack[start] = best;
                     sp = start + 1;
                 }
                 Ins::Rel(r) => {
                     sp -= 1;
-                    let (a, b) = (stack[sp - 1].re(), stack[sp].re());
-                    stack[sp - 1] = truth(match r {
-                        Rel::Lt => a < b,
-                        Rel::Le => a <= b,
-                        Rel::Eq => a == b,
-                        Rel::Ge => a >= b,
-                        Rel::Gt => a > b,
-                        Rel::Ne => a != b,
-                    });
+                    let rhs = stack[sp];
+                    for (a, b) in stack[sp - 1].iter_mut().zip(rhs) {
+                        let (a_re, b_re) = (a.re(), b.re());
+                        *a = truth(match r {
+                            Rel::Lt => a_re < b_re,
+                            Rel::Le => a_re <= b_re,
+                            Rel::Eq => a_re == b_re,
+                            Rel::Ge => a_re >= b_re,
+                            Rel::Gt => a_re > b_re,
+                            Rel::Ne => a_re != b_re,
+                        });
+                    }
                 }
-                Ins::Not => stack[sp - 1] = truth(stack[sp - 1].re() == 0.0),
+                Ins::Not => each(&mut stack[sp - 1], |t| truth(t.re() == 0.0)),
                 Ins::Logic(and, n) => {
                     let start = sp - n as usize;
-                    let is_true = |v: &D| v.re() != 0.0;
-                    let v = if and {
-                        stack[start..sp].iter().all(is_true)
-                    } else {
-                        stack[start..sp].iter().any(is_true)
-                    };
-                    stack[start] = truth(v);
+                    for l in 0..L {
+                        let mut lanes = stack[start..sp].iter().map(|v| v[l].re() != 0.0);
+                        let v = if and {
+                            lanes.all(|t| t)
+                        } else {
+                            lanes.any(|t| t)
+                        };
+                        stack[start][l] = truth(v);
+                    }
                     sp = start + 1;
                 }
                 Ins::JumpIfFalse(target) => {
                     sp -= 1;
-                    if stack[sp].re() == 0.0 {
+                    if stack[sp][0].re() == 0.0 {
                         pc = target as usize;
                         continue;
                     }
@@ -1121,9 +1151,10 @@ impl TapeRef<'_> {
                     let slopes = &consts[start..start + n];
                     let breaks = &consts[start + n..start + 2 * n - 1];
                     let icpt = &consts[start + 2 * n - 1..start + 3 * n - 1];
-                    let t = stack[sp - 1];
-                    let piece = breaks.iter().filter(|&&b| b < t.re()).count();
-                    stack[sp - 1] = t * slopes[piece] + icpt[piece];
+                    each(&mut stack[sp - 1], |t| {
+                        let piece = breaks.iter().filter(|&&b| b < t.re()).count();
+                        t * slopes[piece] + icpt[piece]
+                    });
                 }
             }
             pc += 1;
@@ -1133,58 +1164,71 @@ impl TapeRef<'_> {
     }
 }
 
-fn unary<D: Scalar>(u: Unary, a: D) -> D {
-    match u {
-        Unary::Floor => D::from(a.re().floor()),
-        Unary::Ceil => D::from(a.re().ceil()),
-        Unary::Abs => {
-            if a.re() < 0.0 {
-                -a
-            } else {
-                a
-            }
-        }
-        Unary::Neg => -a,
-        Unary::Tanh => a.tanh(),
-        Unary::Tan => a.tan(),
-        Unary::Sqrt => a.sqrt(),
-        Unary::Sinh => a.sinh(),
-        Unary::Sin => a.sin(),
-        Unary::Log10 => a.log10(),
-        Unary::Log => a.ln(),
-        Unary::Exp => a.exp(),
-        Unary::Cosh => a.cosh(),
-        Unary::Cos => a.cos(),
-        Unary::Atanh => a.atanh(),
-        Unary::Atan => a.atan(),
-        Unary::Asinh => a.asinh(),
-        Unary::Asin => a.asin(),
-        Unary::Acosh => a.acosh(),
-        Unary::Acos => a.acos(),
-        Unary::Sqr => a * a,
+/// `f` applied to every lane of `a` (one loop per operator, so the operator's `match` is
+/// taken once per instruction, not once per lane).
+#[inline(always)]
+fn each<D: Scalar, const L: usize>(a: &mut [D; L], f: impl Fn(D) -> D) {
+    for t in a {
+        *t = f(*t);
     }
 }
 
-fn binary<D: Scalar>(op: Binary, a: D, b: D) -> D {
+/// `f(a, b)` into every lane of `a`.
+#[inline(always)]
+fn each2<D: Scalar, const L: usize>(a: &mut [D; L], b: &[D; L], f: impl Fn(D, D) -> D) {
+    for (t, &r) in a.iter_mut().zip(b) {
+        *t = f(*t, r);
+    }
+}
+
+/// Unary operator `u` on every lane of `a`.
+fn unary<D: Scalar, const L: usize>(u: Unary, a: &mut [D; L]) {
+    match u {
+        Unary::Floor => each(a, |t| D::from(t.re().floor())),
+        Unary::Ceil => each(a, |t| D::from(t.re().ceil())),
+        Unary::Abs => each(a, |t| if t.re() < 0.0 { -t } else { t }),
+        Unary::Neg => each(a, |t| -t),
+        Unary::Tanh => each(a, |t| t.tanh()),
+        Unary::Tan => each(a, |t| t.tan()),
+        Unary::Sqrt => each(a, |t| t.sqrt()),
+        Unary::Sinh => each(a, |t| t.sinh()),
+        Unary::Sin => each(a, |t| t.sin()),
+        Unary::Log10 => each(a, |t| t.log10()),
+        Unary::Log => each(a, |t| t.ln()),
+        Unary::Exp => each(a, |t| t.exp()),
+        Unary::Cosh => each(a, |t| t.cosh()),
+        Unary::Cos => each(a, |t| t.cos()),
+        Unary::Atanh => each(a, |t| t.atanh()),
+        Unary::Atan => each(a, |t| t.atan()),
+        Unary::Asinh => each(a, |t| t.asinh()),
+        Unary::Asin => each(a, |t| t.asin()),
+        Unary::Acosh => each(a, |t| t.acosh()),
+        Unary::Acos => each(a, |t| t.acos()),
+        Unary::Sqr => each(a, |t| t * t),
+    }
+}
+
+/// Binary operator `op` on every lane: `a ← a op b`.
+fn binary<D: Scalar, const L: usize>(op: Binary, a: &mut [D; L], b: &[D; L]) {
     match op {
-        Binary::Add => a + b,
-        Binary::Sub => a - b,
-        Binary::Mul => a * b,
-        Binary::Div => a / b,
-        Binary::Rem => a - b * (a.re() / b.re()).trunc(),
-        Binary::Pow => {
-            if a.re() > 0.0 {
-                a.powd(b)
-            } else if b.re().fract() == 0.0 && b.re().abs() <= i32::MAX as f64 {
-                a.powi(b.re() as i32)
+        Binary::Add => each2(a, b, |p, q| p + q),
+        Binary::Sub => each2(a, b, |p, q| p - q),
+        Binary::Mul => each2(a, b, |p, q| p * q),
+        Binary::Div => each2(a, b, |p, q| p / q),
+        Binary::Rem => each2(a, b, |p, q| p - q * (p.re() / q.re()).trunc()),
+        Binary::Pow => each2(a, b, |p, q| {
+            if p.re() > 0.0 {
+                p.powd(q)
+            } else if q.re().fract() == 0.0 && q.re().abs() <= i32::MAX as f64 {
+                p.powi(q.re() as i32)
             } else {
-                D::from(a.re().powf(b.re()))
+                D::from(p.re().powf(q.re()))
             }
-        }
-        Binary::Less => {
-            let d = a - b;
+        }),
+        Binary::Less => each2(a, b, |p, q| {
+            let d = p - q;
             if d.re() > 0.0 { d } else { D::from(0.0) }
-        }
-        Binary::Atan2 => a.atan2(b),
+        }),
+        Binary::Atan2 => each2(a, b, |p, q| p.atan2(q)),
     }
 }

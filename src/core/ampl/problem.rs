@@ -12,6 +12,7 @@ use super::error::{ErrorKind, Location, NlError};
 use super::expr::{CompileBufs, Compiler, Ins, Node, NodeId, TapeRef};
 use super::reader::NlFile;
 use crate::ad::drivers::{jacobian_into, weighted_hessian_into};
+use crate::ad::sym_dual2::{SymDual2Width, Width};
 use crate::ad::{EvalResult, Scalar, SparsityPattern, VectorFn};
 use crate::nlp::{Bounds, Nlp, ProblemInfo};
 
@@ -44,6 +45,64 @@ impl Element {
     fn vars(self) -> std::ops::Range<usize> {
         self.var_start as usize..(self.var_start + self.nvars) as usize
     }
+}
+
+/// Elements evaluated together by one pass over their common code
+/// ([`TapeRef::eval_lanes`]).
+const LANES: usize = 8;
+
+/// The most variables of an element evaluated in lanes (the [`SymDual2`](crate::ad::SymDual2)
+/// widths compiled for lanes; larger elements are rare and go one by one).
+const MAX_LANE_VARS: usize = 4;
+
+/// A run of consecutive elements (`start..start + len` of [`AmplNlp::elements`]) of one kind
+/// (objective or constraint) with the same code: Pyomo writes an indexed constraint or a
+/// sum over an index set as such runs, so evaluating a run in lanes pays the interpreter's
+/// dispatch once per [`LANES`] elements. A run of one is evaluated alone, by the drivers.
+#[derive(Debug, Clone, Copy)]
+struct Batch {
+    start: u32,
+    len: u32,
+}
+
+impl Batch {
+    fn range(self) -> std::ops::Range<usize> {
+        self.start as usize..(self.start + self.len) as usize
+    }
+}
+
+/// The runs of `elements` (in order, covering all): an element joins the run before it when
+/// both are of the same kind and have the same code, 1 to [`MAX_LANE_VARS`] variables and no
+/// jumps.
+fn batches(elements: &[Element], code: &[Ins]) -> Vec<Batch> {
+    let code_of = |e: &Element| &code[e.code_start as usize..(e.code_start + e.code_len) as usize];
+    let in_lanes = |e: &Element| {
+        let tape = TapeRef {
+            code: code_of(e),
+            depth: e.depth as usize,
+            slots: e.slots as usize,
+        };
+        (1..=MAX_LANE_VARS as u32).contains(&e.nvars) && tape.is_branch_free()
+    };
+    let mut out: Vec<Batch> = Vec::new();
+    for (i, e) in elements.iter().enumerate() {
+        if let Some(b) = out.last_mut() {
+            let first = &elements[b.start as usize];
+            if in_lanes(e)
+                && first.row().is_none() == e.row().is_none()
+                && (first.nvars, first.depth, first.slots) == (e.nvars, e.depth, e.slots)
+                && code_of(first) == code_of(e)
+            {
+                b.len += 1;
+                continue;
+            }
+        }
+        out.push(Batch {
+            start: i as u32,
+            len: 1,
+        });
+    }
+    out
 }
 
 /// An element seen as a one-output [`VectorFn`] for the derivative drivers.
@@ -100,6 +159,10 @@ pub struct AmplNlp {
     jac: SparsityPattern,
     hess: SparsityPattern,
     objective: Option<usize>,
+    /// The runs of `elements`, the objective's first.
+    batches: Vec<Batch>,
+    /// How many of `batches` are the objective's.
+    objective_batches: usize,
 }
 
 impl AmplNlp {
@@ -226,6 +289,11 @@ impl AmplNlp {
             }
         }
 
+        let batches = batches(&elements, &code);
+        let objective_batches = batches
+            .iter()
+            .take_while(|b| elements[b.start as usize].row().is_none())
+            .count();
         let start = nl.start_point();
         let info = ProblemInfo {
             name: nl.name.clone(),
@@ -258,6 +326,8 @@ impl AmplNlp {
             jac,
             hess,
             objective,
+            batches,
+            objective_batches,
         })
     }
 
@@ -320,6 +390,132 @@ impl AmplNlp {
         View {
             tape: self.tape(e),
             consts: &self.consts,
+        }
+    }
+
+    /// The objective's runs and the constraints' runs.
+    fn split_batches(&self) -> (&[Batch], &[Batch]) {
+        self.batches.split_at(self.objective_batches)
+    }
+
+    /// The outputs of the elements of `chunk` (at most [`LANES`] of one run) in one pass,
+    /// local variable `i` of value `v` seeded as `seed(v, i)`; lanes past the chunk repeat
+    /// its last element.
+    fn eval_chunk<D: Scalar>(
+        &self,
+        chunk: &[Element],
+        x: &[f64],
+        seed: impl Fn(f64, usize) -> D,
+    ) -> [D; LANES] {
+        let k = chunk[0].nvars as usize;
+        let mut xs = [[D::from(0.0); LANES]; MAX_LANE_VARS];
+        for l in 0..LANES {
+            let e = &chunk[l.min(chunk.len() - 1)];
+            for (i, &v) in self.vars[e.vars()].iter().enumerate() {
+                xs[i][l] = seed(x[v as usize], i);
+            }
+        }
+        self.tape(&chunk[0]).eval_lanes(&xs[..k], &self.consts)
+    }
+
+    /// Calls `add(e, value)` for every element `e` of `batches`, in order.
+    fn for_each_value(&self, batches: &[Batch], x: &[f64], mut add: impl FnMut(&Element, f64)) {
+        let mut buf = Vec::new();
+        for b in batches {
+            let elements = &self.elements[b.range()];
+            if b.len == 1 {
+                let e = &elements[0];
+                self.local(e, x, &mut buf);
+                add(e, self.tape(e).eval(&buf, &self.consts));
+                continue;
+            }
+            for chunk in elements.chunks(LANES) {
+                let y = self.eval_chunk(chunk, x, |v, _| v);
+                for (e, y) in chunk.iter().zip(y) {
+                    add(e, y);
+                }
+            }
+        }
+    }
+
+    /// Adds the gradient of every element of `batches` into `out` at the element's `first`
+    /// slots (gradient entries for objective elements, Jacobian slots for constraint ones).
+    fn add_first_derivatives(
+        &self,
+        batches: &[Batch],
+        x: &[f64],
+        out: &mut [f64],
+    ) -> EvalResult<()> {
+        let (mut buf, mut jac) = (Vec::new(), Vec::new());
+        for b in batches {
+            let elements = &self.elements[b.range()];
+            if b.len > 1 {
+                match elements[0].nvars {
+                    1 => self.first_in_lanes::<1>(elements, x, out),
+                    2 => self.first_in_lanes::<2>(elements, x, out),
+                    3 => self.first_in_lanes::<3>(elements, x, out),
+                    _ => self.first_in_lanes::<4>(elements, x, out),
+                }
+                continue;
+            }
+            let e = &elements[0];
+            if e.nvars == 0 {
+                continue;
+            }
+            self.local(e, x, &mut buf);
+            jac.clear();
+            jac.resize(buf.len(), 0.0);
+            jacobian_into(&self.view(e), &buf, &mut [0.0], &mut jac)?;
+            for (&s, d) in self.first[e.vars()].iter().zip(&jac) {
+                out[s as usize] += d;
+            }
+        }
+        Ok(())
+    }
+
+    fn first_in_lanes<const K: usize>(&self, elements: &[Element], x: &[f64], out: &mut [f64])
+    where
+        Width<K>: SymDual2Width,
+    {
+        for chunk in elements.chunks(LANES) {
+            let y = self.eval_chunk(chunk, x, <Width<K>>::variable);
+            for (e, y) in chunk.iter().zip(&y) {
+                for (i, &s) in self.first[e.vars()].iter().enumerate() {
+                    out[s as usize] += <Width<K>>::gradient(y, i);
+                }
+            }
+        }
+    }
+
+    /// Adds `weight(e)` times the Hessian of each element of a run in lanes to `values`.
+    fn hessian_in_lanes<const K: usize>(
+        &self,
+        elements: &[Element],
+        x: &[f64],
+        weight: impl Fn(&Element) -> f64,
+        values: &mut [f64],
+    ) where
+        Width<K>: SymDual2Width,
+    {
+        for chunk in elements.chunks(LANES) {
+            if chunk.iter().all(|e| weight(e) == 0.0) {
+                continue;
+            }
+            let y = self.eval_chunk(chunk, x, <Width<K>>::variable);
+            for (e, y) in chunk.iter().zip(&y) {
+                let w = weight(e);
+                if w == 0.0 {
+                    continue;
+                }
+                let slots = &self.second[e.second_start as usize..];
+                let mut p = 0;
+                for a in 0..K {
+                    for b in 0..=a {
+                        values[slots[p] as usize] += w * <Width<K>>::hessian(y, a, b);
+                        p += 1;
+                    }
+                }
+            }
         }
     }
 }
@@ -573,11 +769,7 @@ impl Nlp for AmplNlp {
         for &(v, c) in &self.obj_linear {
             f += c * x[v];
         }
-        let mut buf = Vec::new();
-        for e in self.elements.iter().take_while(|e| e.row().is_none()) {
-            self.local(e, x, &mut buf);
-            f += self.tape(e).eval(&buf, &self.consts);
-        }
+        self.for_each_value(self.split_batches().0, x, |_, v| f += v);
         Ok(f)
     }
 
@@ -586,17 +778,7 @@ impl Nlp for AmplNlp {
         for &(v, c) in &self.obj_linear {
             g[v] += c;
         }
-        let (mut buf, mut jac) = (Vec::new(), Vec::new());
-        for e in self.elements.iter().take_while(|e| e.row().is_none()) {
-            self.local(e, x, &mut buf);
-            jac.clear();
-            jac.resize(buf.len(), 0.0);
-            jacobian_into(&self.view(e), &buf, &mut [0.0], &mut jac)?;
-            for (&v, d) in self.first[e.vars()].iter().zip(&jac) {
-                g[v as usize] += d;
-            }
-        }
-        Ok(())
+        self.add_first_derivatives(self.split_batches().0, x, g)
     }
 
     fn constraints(&self, x: &[f64], c: &mut [f64]) -> EvalResult<()> {
@@ -606,13 +788,9 @@ impl Nlp for AmplNlp {
                 .map(|&(v, a)| a * x[v])
                 .sum();
         }
-        let mut buf = Vec::new();
-        for e in &self.elements {
-            if let Some(r) = e.row() {
-                self.local(e, x, &mut buf);
-                c[r] += self.tape(e).eval(&buf, &self.consts);
-            }
-        }
+        self.for_each_value(self.split_batches().1, x, |e, v| {
+            c[e.row as usize] += v;
+        });
         Ok(())
     }
 
@@ -625,20 +803,7 @@ impl Nlp for AmplNlp {
         for &(s, a) in &self.jac_linear {
             values[s] += a;
         }
-        let (mut buf, mut jac) = (Vec::new(), Vec::new());
-        for e in &self.elements {
-            if e.row().is_none() || e.nvars == 0 {
-                continue;
-            }
-            self.local(e, x, &mut buf);
-            jac.clear();
-            jac.resize(buf.len(), 0.0);
-            jacobian_into(&self.view(e), &buf, &mut [0.0], &mut jac)?;
-            for (&s, d) in self.first[e.vars()].iter().zip(&jac) {
-                values[s as usize] += d;
-            }
-        }
-        Ok(())
+        self.add_first_derivatives(self.split_batches().1, x, values)
     }
 
     fn hessian_pattern(&self) -> &SparsityPattern {
@@ -647,12 +812,24 @@ impl Nlp for AmplNlp {
 
     fn hessian(&self, x: &[f64], sigma: f64, lambda: &[f64], values: &mut [f64]) -> EvalResult<()> {
         values.fill(0.0);
+        let weight = |e: &Element| match e.row() {
+            None => sigma,
+            Some(r) => lambda[r],
+        };
         let (mut buf, mut grad, mut hess) = (Vec::new(), Vec::new(), Vec::new());
-        for e in &self.elements {
-            let w = match e.row() {
-                None => sigma,
-                Some(r) => lambda[r],
-            };
+        for b in &self.batches {
+            let elements = &self.elements[b.range()];
+            if b.len > 1 {
+                match elements[0].nvars {
+                    1 => self.hessian_in_lanes::<1>(elements, x, weight, values),
+                    2 => self.hessian_in_lanes::<2>(elements, x, weight, values),
+                    3 => self.hessian_in_lanes::<3>(elements, x, weight, values),
+                    _ => self.hessian_in_lanes::<4>(elements, x, weight, values),
+                }
+                continue;
+            }
+            let e = &elements[0];
+            let w = weight(e);
             if w == 0.0 || e.nvars == 0 {
                 continue;
             }
