@@ -1,6 +1,7 @@
 //! Solver settings: IPOPT's option names and defaults, validation, and IPOPT-style
 //! `key value` option files.
 
+use super::format::short;
 use thiserror::Error;
 
 /// An option name or value is invalid.
@@ -515,8 +516,8 @@ impl Settings {
                 return Err(SettingsError::Invalid {
                     origin: String::new(),
                     name: big.to_string(),
-                    value: format!("{bv:?}"),
-                    reason: format!("must not be smaller than {small} = {sv:?}"),
+                    value: short(bv),
+                    reason: format!("must not be smaller than {small} = {}", short(sv)),
                 });
             }
         }
