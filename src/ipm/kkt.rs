@@ -176,13 +176,7 @@ impl Kkt {
         } else {
             first_c
         };
-        let mut delta_w = if self.delta_w_last == 0.0 {
-            s.first_hessian_perturbation
-        } else {
-            s.min_hessian_perturbation
-                .max(s.perturb_dec_fact * self.delta_w_last)
-        }
-        .max(self.delta_w_floor);
+        let mut delta_w = self.first_trial_delta_w(s);
         loop {
             self.stats.inertia_corrections += 1;
             let inertia = self.factor_with(sigma, delta_w, delta_c)?;
@@ -199,6 +193,18 @@ impl Kkt {
                 return Err(KktFailure::PerturbationTooLarge);
             }
         }
+    }
+
+    /// The first δ_w > 0 Algorithm IC tries: δ_w⁰ after a factorisation that needed none,
+    /// otherwise the last one decreased by κ_w⁻ (not below δ_w^min or the floor).
+    fn first_trial_delta_w(&self, s: &Settings) -> f64 {
+        if self.delta_w_last == 0.0 {
+            s.first_hessian_perturbation
+        } else {
+            s.min_hessian_perturbation
+                .max(s.perturb_dec_fact * self.delta_w_last)
+        }
+        .max(self.delta_w_floor)
     }
 
     /// Seconds spent factorising and solving.
@@ -246,7 +252,7 @@ impl Kkt {
             0.0
         };
         let mut delta_w = if self.delta_w == 0.0 {
-            self.delta_w_last.max(s.first_hessian_perturbation)
+            self.first_trial_delta_w(s)
         } else {
             self.delta_w * s.perturb_inc_fact
         };
@@ -304,6 +310,12 @@ impl Kkt {
     /// Solves the last factorised sparse system for `rhs` (in place) with iterative refinement,
     /// and judges the result by its residual ratio ([`crate::linsol::residual_ratio`]).
     fn solve_sparse(&mut self, rhs: &mut [f64], s: &Settings) -> Result<SolveQuality, KktFailure> {
+        // A factor with regularised pivots is one of a perturbed matrix K + E: refine until
+        // the residual stops falling (at most max_refinement_steps), and unless that reaches
+        // residual_ratio_max, K is taken as singular — the solution of K + E is then not one
+        // of K, and the pivots were zero eigenvalues, not an artefact of the elimination order.
+        let perturbed = self.solver.regularized_pivots() > 0;
+        let tol = if perturbed { 0.0 } else { s.residual_ratio_max };
         let start = std::time::Instant::now();
         let refinement = solve_refined(
             self.solver.as_mut(),
@@ -311,14 +323,19 @@ impl Kkt {
             &self.values,
             rhs,
             s.max_refinement_steps,
-            s.residual_ratio_max,
+            tol,
         );
         self.seconds += start.elapsed().as_secs_f64();
         let refinement = refinement?;
         self.stats.solves += 1;
         self.stats.refinement_steps += refinement.steps;
         let ratio = refinement.ratio;
-        Ok(if ratio > s.residual_ratio_singular || !ratio.is_finite() {
+        let singular = if perturbed {
+            s.residual_ratio_max
+        } else {
+            s.residual_ratio_singular
+        };
+        Ok(if ratio > singular || !ratio.is_finite() {
             SolveQuality::Singular
         } else {
             SolveQuality::Accurate

@@ -32,13 +32,13 @@ pub enum FactorKind {
 pub struct FaerLdltOptions {
     /// Supernodal or simplicial layout.
     pub kind: FactorKind,
-    /// A pivot with |d| ≤ `zero_pivot_tol` counts as a zero eigenvalue. Absolute, not relative to
-    /// ‖K‖: the genuine pivots −δc of a regularised constraint block must never be mistaken for
-    /// zeros, whatever the scale of the Hessian (IPOPT's δc = 1e-8·μ^¼ stays above ~5e-11).
+    /// A pivot with |d| ≤ `zero_pivot_tol` is replaced by ±`regularization` (faer's dynamic
+    /// regularisation). Absolute, not relative to ‖K‖: the genuine pivots −δc of a regularised
+    /// constraint block must never be replaced, whatever the scale of the Hessian (IPOPT's
+    /// δc = 1e-8·μ^¼ stays above ~5e-11).
     pub zero_pivot_tol: f64,
-    /// Such a pivot is replaced by ±`regularization` so that the factor stays usable (dynamic
-    /// regularisation safety net). The default 2⁻²⁷ ≈ 7.45e-9 is deliberately not a round
-    /// number: replaced pivots are recognised by being exactly equal to it.
+    /// The replacement of a (near-)zero pivot. The default 2⁻²⁷ ≈ 7.45e-9 is deliberately
+    /// not a round number: replaced pivots are recognised by being exactly ±it.
     pub regularization: f64,
 }
 
@@ -56,14 +56,15 @@ impl Default for FaerLdltOptions {
 /// quasi-definite KKT matrix `[[H + δw I, Aᵀ], [A, −δc I]]`.
 ///
 /// The inertia comes from the signs of D. Pivots that are zero up to
-/// [`FaerLdltOptions::zero_pivot_tol`] are replaced by a tiny ±δ so that solves stay finite, and
-/// are reported as zero eigenvalues (the IPM should then regularise, e.g. raise δc).
-/// Without pivoting, a matrix that is not quasi-definite (for example δc = 0) may produce such
-/// zero pivots even when it is non-singular: AMD tends to eliminate a constraint row before its
-/// primal unknowns, and its pivot is then an exact zero. Whenever `zero > 0` the positive and
-/// negative counts are those of the regularised factor and only the flag "not the wanted
-/// inertia" is reliable. On a quasi-definite matrix (δc > 0) the inertia is exact by Sylvester's
-/// law: LDLᵀ without pivoting is a congruence.
+/// [`FaerLdltOptions::zero_pivot_tol`] are replaced by a tiny ±δ and counted with that sign
+/// (see [`SymmetricSolver::regularized_pivots`]): without pivoting, a variable with a zero
+/// diagonal (linear and unbounded, as a collocation model's derivative variables) that AMD
+/// eliminates before its constraints gives an exact zero pivot whatever the true inertia, and
+/// counting it as a zero eigenvalue would make the IPM perturb a Hessian that needs no
+/// perturbation. The factor is then one of K + E (|E| = δ on those pivots), with K's inertia
+/// unless K is nearly singular, which the refined solve's residual reveals. On a
+/// quasi-definite matrix (δc > 0 and H + δw I positive definite) every pivot is away from zero
+/// and the inertia is exact by Sylvester's law: LDLᵀ without pivoting is a congruence.
 pub struct FaerLdlt {
     options: FaerLdltOptions,
     state: Option<Analysis>,
@@ -77,6 +78,8 @@ struct Analysis {
     l_values: Vec<f64>,
     mem: MemBuffer,
     factored: bool,
+    /// Pivots of the last factor replaced by ±`regularization`.
+    regularized: usize,
 }
 
 impl FaerLdlt {
@@ -135,6 +138,7 @@ impl SymmetricSolver for FaerLdlt {
             l_values,
             mem,
             factored,
+            regularized: 0,
         });
         Ok(())
     }
@@ -147,7 +151,8 @@ impl SymmetricSolver for FaerLdlt {
         let eps = self.options.zero_pivot_tol;
         let delta = self.options.regularization;
         numeric_factor(state, eps, delta)?;
-        let inertia = pivot_inertia(&state.symbolic, &state.l_values, delta);
+        let (inertia, regularized) = pivot_inertia(&state.symbolic, &state.l_values, delta);
+        state.regularized = regularized;
         state.factored = true;
         Ok(inertia)
     }
@@ -171,6 +176,10 @@ impl SymmetricSolver for FaerLdlt {
 
     fn factor_nnz(&self) -> Option<usize> {
         self.state.as_ref().map(|s| s.symbolic.len_val())
+    }
+
+    fn regularized_pivots(&self) -> usize {
+        self.state.as_ref().map_or(0, |s| s.regularized)
     }
 
     fn zero_pivot_tol(&self) -> f64 {
@@ -246,17 +255,25 @@ fn numeric_factor(state: &mut Analysis, eps: f64, delta: f64) -> Result<(), Lins
     }
 }
 
-/// Inertia from the signs of D; pivots exactly equal to ±`delta` were regularised zeros.
-fn pivot_inertia(symbolic: &SymbolicCholesky<usize>, l_values: &[f64], delta: f64) -> Inertia {
+/// Inertia from the signs of D, and how many pivots are regularised (exactly ±`delta`).
+///
+/// A regularised pivot counts with its sign: the factor is then one of K + E, E diagonal with
+/// |E| = δ at those pivots, whose inertia is K's when K has no eigenvalue in (−δ, δ) — and
+/// such pivots are what an LDLᵀ without pivoting meets structurally (a variable with a zero
+/// diagonal eliminated before its constraints), not only on singular matrices. A singular or
+/// nearly singular K shows instead in the refined solve's residual.
+fn pivot_inertia(
+    symbolic: &SymbolicCholesky<usize>,
+    l_values: &[f64],
+    delta: f64,
+) -> (Inertia, usize) {
     let mut inertia = Inertia::default();
+    let mut regularized = 0;
     for d in pivots(symbolic, l_values) {
-        if d.abs() == delta {
-            inertia.zero += 1;
-        } else {
-            inertia.count(d, 0.0);
-        }
+        regularized += usize::from(d.abs() == delta);
+        inertia.count(d, 0.0);
     }
-    inertia
+    (inertia, regularized)
 }
 
 /// The diagonal D of the factor, in the permuted order (irrelevant for counting signs).

@@ -50,6 +50,13 @@ pub trait SymmetricSolver {
     /// Sets [`Self::zero_pivot_tol`] for the next factorisations (ignored by a backend without
     /// such a tolerance).
     fn set_zero_pivot_tol(&mut self, _tol: f64) {}
+
+    /// How many pivots the last factorisation replaced by a small ±δ (a backend without
+    /// pivoting): the factor is then one of a perturbed matrix, and solves with it need
+    /// refinement against the true one to full accuracy.
+    fn regularized_pivots(&self) -> usize {
+        0
+    }
 }
 
 /// A boxed solver is a solver, so `&mut Box<dyn SymmetricSolver>` can be passed wherever a
@@ -89,5 +96,9 @@ impl<S: SymmetricSolver + ?Sized> SymmetricSolver for Box<S> {
 
     fn set_zero_pivot_tol(&mut self, tol: f64) {
         (**self).set_zero_pivot_tol(tol)
+    }
+
+    fn regularized_pivots(&self) -> usize {
+        (**self).regularized_pivots()
     }
 }

@@ -189,11 +189,14 @@ pub fn solve_controlled(
         linear_solver: outcome.linear_solver_seconds,
     };
     let (mut solution, report) = report::assemble(outcome, counted.counts(), timings);
-    honor_bounds(
+    let moved = honor_bounds(
         &mut solution.x,
         &info.variable_bounds,
         settings.honor_original_bounds == YesNo::Yes,
     );
+    if moved {
+        reevaluate(nlp, &mut solution);
+    }
     if settings.print_level >= 1 {
         summary::write(session.out(), &report, info);
     }
@@ -203,10 +206,30 @@ pub fn solve_controlled(
 /// Fixed variables (lower = upper) exactly at their value, and with `all` every variable
 /// projected into its original bounds: the algorithms work on bounds relaxed by
 /// `bound_relax_factor`, so their iterates may lie outside by that much.
-fn honor_bounds(x: &mut [f64], bounds: &crate::nlp::Bounds, all: bool) {
+/// Returns whether any variable moved.
+fn honor_bounds(x: &mut [f64], bounds: &crate::nlp::Bounds, all: bool) -> bool {
+    let mut moved = false;
     for ((x, &lo), &hi) in x.iter_mut().zip(&bounds.lower).zip(&bounds.upper) {
         if lo == hi || (all && lo <= hi) {
-            *x = x.clamp(lo, hi);
+            let clamped = x.clamp(lo, hi);
+            moved |= clamped != *x;
+            *x = clamped;
         }
+    }
+    moved
+}
+
+/// The objective and constraint values at the solution's (projected) x, so that they are
+/// those of the point returned: a fixed variable sits up to `bound_relax_factor` off its
+/// value during the solve, which can move f by more than the tolerance when f is sensitive
+/// to it (an ODE's initial state). Kept as they were if x cannot be evaluated.
+fn reevaluate(nlp: &dyn Nlp, solution: &mut Solution) {
+    let mut c = vec![0.0; solution.constraints.len()];
+    if let (Ok(f), Ok(())) = (
+        nlp.objective(&solution.x),
+        nlp.constraints(&solution.x, &mut c),
+    ) {
+        solution.objective = f;
+        solution.constraints = c;
     }
 }

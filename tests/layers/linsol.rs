@@ -208,19 +208,37 @@ fn exact_zero_block_dense_matches_and_faer_never_lies_silently() {
     }
 }
 
+/// Whether a refined solve of `t x = b` (b from seed 5) leaves a residual ratio above 1e-10,
+/// the accuracy the IPM asks of a factor with regularised pivots: how a backend without
+/// pivoting reveals a singular matrix.
+fn solve_reveals_singularity(solver: &mut dyn SymmetricSolver, t: &Triplets) -> bool {
+    let mut x = rhs(t.n, 5);
+    let r = solve_refined(solver, &t.pattern(), &t.values, &mut x, 10, 0.0).unwrap();
+    r.ratio > 1e-10
+}
+
 #[test]
-fn zero_pivot_is_reported_as_zero_eigenvalue() {
+fn a_zero_pivot_is_a_zero_eigenvalue_or_a_regularised_pivot_and_the_solve_shows_it() {
     let mut t = Triplets::new(3);
     t.push(0, 0, 1.0);
     t.push(1, 1, 0.0);
     t.push(2, 2, -2.0);
-    let expected = Inertia {
-        positive: 1,
-        negative: 1,
-        zero: 1,
-    };
     for (name, mut solver) in all_solvers() {
-        assert_eq!(factor(solver.as_mut(), &t).unwrap(), expected, "{name}");
+        let inertia = factor(solver.as_mut(), &t).unwrap();
+        if name.starts_with("faer") {
+            // Replaced by +δ and counted so: the factor is one of K + δ e₂e₂ᵀ.
+            assert_eq!(
+                (inertia.positive, inertia.negative, inertia.zero),
+                (2, 1, 0)
+            );
+            assert_eq!(solver.regularized_pivots(), 1, "{name}");
+            assert!(solve_reveals_singularity(solver.as_mut(), &t), "{name}");
+        } else {
+            assert_eq!(
+                (inertia.positive, inertia.negative, inertia.zero),
+                (1, 1, 1)
+            );
+        }
     }
 }
 
@@ -236,10 +254,12 @@ fn the_zero_pivot_tolerance_can_be_lowered_for_tiny_genuine_pivots() {
         assert_eq!(solver.zero_pivot_tol(), 1e-13, "{name}");
         if name.starts_with("faer") {
             // Without pivoting the pivot is δ itself (the dense LBLᵀ pivots on a 2×2 block).
-            assert_eq!(factor(solver.as_mut(), &t).unwrap().zero, 1, "{name}");
+            factor(solver.as_mut(), &t).unwrap();
+            assert_eq!(solver.regularized_pivots(), 1, "{name}");
         }
         solver.set_zero_pivot_tol(1e-18);
         let inertia = factor(solver.as_mut(), &t).unwrap();
+        assert_eq!(solver.regularized_pivots(), 0, "{name}");
         assert_eq!(
             (inertia.positive, inertia.negative, inertia.zero),
             (1, 1, 0),
@@ -285,8 +305,12 @@ fn singular_kkt_reports_zero_eigenvalues_or_errors_never_nan() {
         let mut x = rhs(t.n, 9);
         match factor(solver.as_mut(), &t) {
             Ok(inertia) => {
+                // Dense: a zero eigenvalue; faer: a regularised pivot and a residual that
+                // refinement cannot remove.
                 assert!(
-                    inertia.zero >= 1,
+                    inertia.zero >= 1
+                        || (solver.regularized_pivots() >= 1
+                            && solve_reveals_singularity(solver.as_mut(), &t)),
                     "{name}: singular matrix reported as {inertia:?}"
                 );
                 match solver.solve(&mut x) {
@@ -300,22 +324,27 @@ fn singular_kkt_reports_zero_eigenvalues_or_errors_never_nan() {
 }
 
 #[test]
-fn zero_matrix_has_only_zero_eigenvalues() {
+fn zero_matrix_has_only_zero_eigenvalues_or_only_regularised_pivots() {
     let mut t = Triplets::new(4);
     for i in 0..4 {
         t.push(i, i, 0.0);
     }
     for (name, mut solver) in all_solvers() {
         let inertia = factor(solver.as_mut(), &t).unwrap();
-        assert_eq!(
-            inertia,
-            Inertia {
-                positive: 0,
-                negative: 0,
-                zero: 4
-            },
-            "{name}"
-        );
+        if name.starts_with("faer") {
+            assert_eq!(solver.regularized_pivots(), 4, "{name}");
+            assert!(solve_reveals_singularity(solver.as_mut(), &t), "{name}");
+        } else {
+            assert_eq!(
+                inertia,
+                Inertia {
+                    positive: 0,
+                    negative: 0,
+                    zero: 4
+                },
+                "{name}"
+            );
+        }
     }
 }
 

@@ -619,6 +619,7 @@ impl Model for FixedAndActive {
 
 #[test]
 fn fixed_variables_come_back_exactly_and_honor_original_bounds_projects() {
+    use stride::nlp::Nlp;
     use stride::solve::{AlgorithmKind, YesNo};
     let nlp = ModelNlp::exact(FixedAndActive).unwrap();
     for algorithm in [AlgorithmKind::Ipm, AlgorithmKind::Sqp] {
@@ -646,6 +647,76 @@ fn fixed_variables_come_back_exactly_and_honor_original_bounds_projects() {
             if honor == YesNo::Yes {
                 assert!(sol.x[1] <= 1.0, "{algorithm:?}: x₂ = {} > 1", sol.x[1]);
             }
+            // The reported objective is the one of the returned point, not of the iterate
+            // whose fixed variable sat inside its relaxed bounds.
+            assert_eq!(
+                sol.objective,
+                nlp.objective(&sol.x).unwrap(),
+                "{algorithm:?} {honor:?}"
+            );
+        }
+    }
+}
+
+/// min Σ (xᵢ − 1)² + xᵢ⁴/10 over x₀ … x₁₉ with free, linear "derivative" variables
+/// vᵢ = xᵢ₊₁ − xᵢ (the shape of a collocation model's state derivatives): the Hessian is zero
+/// on the v block and nothing bounds v, so the KKT matrix has zero diagonal entries that a
+/// factorisation without pivoting meets as exact zero pivots when it eliminates a vᵢ before
+/// its constraint. The KKT matrix is nonsingular with the right inertia at every iterate.
+struct LinearDerivatives;
+
+impl Model for LinearDerivatives {
+    fn num_variables(&self) -> usize {
+        39
+    }
+    fn num_constraints(&self) -> usize {
+        19
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::equal(19, 0.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        (0..39)
+            .map(|i| if i < 20 { -0.5 + 0.1 * i as f64 } else { 0.0 })
+            .collect()
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        let mut f = D::from(0.0);
+        for &xi in &x[..20] {
+            f += (xi - 1.0) * (xi - 1.0) + xi.powi(4) * 0.1;
+        }
+        Ok(f)
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        for i in 0..19 {
+            g[i] = x[20 + i] - (x[i + 1] - x[i]);
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn zero_pivots_of_linear_free_variables_need_no_inertia_correction() {
+    use stride::solve::LinearSolver;
+    // The convex objective makes the reduced Hessian positive definite everywhere: the dense
+    // LBLᵀ (with pivoting) never perturbs, and neither may the sparse factor without pivoting.
+    let nlp = ModelNlp::exact(LinearDerivatives).unwrap();
+    for linear_solver in [LinearSolver::Dense, LinearSolver::Faer] {
+        let settings = Settings {
+            linear_solver,
+            ..quiet()
+        };
+        let (sol, report) = solve(&nlp, &settings).unwrap();
+        assert_eq!(report.status, Status::Optimal, "{linear_solver:?}");
+        assert_eq!(
+            report.linear_algebra.inertia_corrections, 0,
+            "{linear_solver:?}: {} iterations",
+            report.iterations
+        );
+        // The optimum: every xᵢ solves 2(x − 1) + 0.4x³ = 0 (the constraints only define v).
+        let x_star = 0.868_830_020_341_474_9;
+        for (i, xi) in sol.x[..20].iter().enumerate() {
+            assert!((xi - x_star).abs() < 1e-7, "{linear_solver:?}: x{i} = {xi}");
         }
     }
 }
