@@ -300,8 +300,10 @@ impl Convexifier {
         for (v, &e) in self.values[b..].iter_mut().zip(&self.extra) {
             *v = delta + e;
         }
+        // A pivot the factor had to regularise is a zero eigenvalue here: B + δI is then
+        // singular, not definite.
         match self.solver.factor(&self.values) {
-            Ok(inertia) => inertia.is(self.n, 0),
+            Ok(inertia) => inertia.is(self.n, 0) && self.solver.regularized_pivots() == 0,
             Err(_) => false,
         }
     }
