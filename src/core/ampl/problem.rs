@@ -75,14 +75,9 @@ impl Batch {
 /// both are of the same kind and have the same code, 1 to [`MAX_LANE_VARS`] variables and no
 /// jumps.
 fn batches(elements: &[Element], code: &[Ins]) -> Vec<Batch> {
-    let code_of = |e: &Element| &code[e.code_start as usize..(e.code_start + e.code_len) as usize];
+    let code_of = |e: &Element| tape_of(code, e).code;
     let in_lanes = |e: &Element| {
-        let tape = TapeRef {
-            code: code_of(e),
-            depth: e.depth as usize,
-            slots: e.slots as usize,
-        };
-        (1..=MAX_LANE_VARS as u32).contains(&e.nvars) && tape.is_branch_free()
+        (1..=MAX_LANE_VARS as u32).contains(&e.nvars) && tape_of(code, e).is_branch_free()
     };
     let mut out: Vec<Batch> = Vec::new();
     for (i, e) in elements.iter().enumerate() {
@@ -103,6 +98,15 @@ fn batches(elements: &[Element], code: &[Ins]) -> Vec<Batch> {
         });
     }
     out
+}
+
+/// The tape of element `e`, whose code is a slice of `code` (all elements' code).
+fn tape_of<'a>(code: &'a [Ins], e: &Element) -> TapeRef<'a> {
+    TapeRef {
+        code: &code[e.code_start as usize..(e.code_start + e.code_len) as usize],
+        depth: e.depth as usize,
+        slots: e.slots as usize,
+    }
 }
 
 /// An element seen as a one-output [`VectorFn`] for the derivative drivers.
@@ -379,11 +383,7 @@ impl AmplNlp {
     }
 
     fn tape(&self, e: &Element) -> TapeRef<'_> {
-        TapeRef {
-            code: &self.code[e.code_start as usize..(e.code_start + e.code_len) as usize],
-            depth: e.depth as usize,
-            slots: e.slots as usize,
-        }
+        tape_of(&self.code, e)
     }
 
     fn view(&self, e: &Element) -> View<'_> {
