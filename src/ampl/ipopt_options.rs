@@ -80,6 +80,62 @@ impl Default for DriverOptions {
     }
 }
 
+/// The options of [`DriverOptions`] with their defaults, for `stride -=`.
+pub const DRIVER_OPTIONS: [(&str, &str); 16] = [
+    (
+        "warm_start_init_point",
+        "yes|no; default no: start from the .nl primal/dual values",
+    ),
+    ("output_file", "file name; also write the log there"),
+    (
+        "file_print_level",
+        "0 .. 12; default 5: print level of output_file",
+    ),
+    ("file_append", "yes|no; default no: append to output_file"),
+    (
+        "print_user_options",
+        "yes|no; default no: list the options given and their origin",
+    ),
+    ("sb", "yes|no; default no: no banner"),
+    (
+        "print_timing_statistics",
+        "yes|no; default no: evaluation and linear-solver times",
+    ),
+    (
+        "derivative_test",
+        "none|first-order|second-order|only-second-order; default none",
+    ),
+    (
+        "derivative_test_tol",
+        "default 1e-4: relative error that flags an entry",
+    ),
+    (
+        "derivative_test_perturbation",
+        "default 1e-8: relative finite-difference step",
+    ),
+    (
+        "derivative_test_print_all",
+        "yes|no; default no: print every entry",
+    ),
+    (
+        "jac_c_constant",
+        "yes|no; default no: equality Jacobian evaluated once",
+    ),
+    (
+        "jac_d_constant",
+        "yes|no; default no: inequality Jacobian evaluated once",
+    ),
+    (
+        "hessian_constant",
+        "yes|no; default no: Hessian evaluated once",
+    ),
+    ("max_cpu_time", "seconds; applied as a wall-clock limit"),
+    (
+        "mu_oracle",
+        "probing (quality-function and loqo accepted with a note)",
+    ),
+];
+
 /// IPOPT's linear solvers, none of which stride has.
 const LINEAR_SOLVERS: [&str; 10] = [
     "mumps",
@@ -173,38 +229,29 @@ impl DriverOptions {
                     "max_cpu_time={value}: applied as a limit on wall-clock time (max_wall_time)"
                 )));
             }
-            "fixed_variable_treatment" | "mu_oracle" => return choice(key, value, origin),
+            "mu_oracle" => return mu_oracle(value, origin),
             _ => return Ok(noted(key, value)),
         }
         Ok(Handled::Applied)
     }
 }
 
-/// IPOPT's choices for `mu_oracle` and `fixed_variable_treatment`: stride's own is applied,
-/// the others noted, anything else an error listing IPOPT's values.
-fn choice(key: &str, value: &str, origin: &str) -> Result<Handled, SettingsError> {
-    let (ours, others, instead): (&str, &[&str], &str) = match key {
-        "mu_oracle" => (
-            "probing",
-            &["quality-function", "loqo"],
-            "stride's adaptive barrier update uses Mehrotra probing",
-        ),
-        _ => (
-            "relax_bounds",
-            &["make_parameter", "make_parameter_nodual", "make_constraint"],
-            "stride keeps fixed variables with relaxed bounds (relax_bounds)",
-        ),
-    };
-    if value == ours {
+/// IPOPT's choices for `mu_oracle`: stride's own (`probing`) is applied, the others noted,
+/// anything else an error listing IPOPT's values.
+fn mu_oracle(value: &str, origin: &str) -> Result<Handled, SettingsError> {
+    const OTHERS: [&str; 2] = ["quality-function", "loqo"];
+    if value == "probing" {
         Ok(Handled::Applied)
-    } else if others.contains(&value) {
-        Ok(Handled::Noted(format!("{key}={value}: {instead}")))
+    } else if OTHERS.contains(&value) {
+        Ok(Handled::Noted(format!(
+            "mu_oracle={value}: stride's adaptive barrier update uses Mehrotra probing"
+        )))
     } else {
         Err(SettingsError::Invalid {
             origin: origin.to_string(),
-            name: key.to_string(),
+            name: "mu_oracle".to_string(),
             value: value.to_string(),
-            reason: format!("must be one of {ours}, {}", others.join(", ")),
+            reason: format!("must be one of probing, {}", OTHERS.join(", ")),
         })
     }
 }
@@ -225,6 +272,9 @@ fn noted(key: &str, value: &str) -> Handled {
         "expect_infeasible_problem" | "expect_infeasible_problem_ctol" => {
             note("stride's restoration phase starts on its own criteria")
         }
+        "fixed_variable_treatment" if value == "make_constraint" => {
+            note("stride removes fixed variables from the problem instead (make_parameter)")
+        }
         "print_frequency_time" | "print_info_string" | "print_options_documentation" => {
             note("not implemented; ignored")
         }
@@ -232,5 +282,25 @@ fn noted(key: &str, value: &str) -> Handled {
             note("an option of a linear solver stride does not have; ignored")
         }
         _ => Handled::No,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every option `stride -=` lists as the driver's is one the driver handles (a value it
+    /// rejects still names it), and a solver setting is not.
+    #[test]
+    fn listed_driver_options_are_the_handled_ones() {
+        for (name, _) in DRIVER_OPTIONS {
+            let handled = DriverOptions::default().set(name, "bogus", "");
+            assert!(
+                !matches!(handled, Ok(Handled::No)),
+                "{name} is listed but not handled"
+            );
+        }
+        let setting = DriverOptions::default().set("tol", "1e-6", "");
+        assert_eq!(setting, Ok(Handled::No));
     }
 }

@@ -172,6 +172,10 @@ pub fn list_options() -> String {
             d.get(name).unwrap_or_default()
         ));
     }
+    s.push_str("\nIPOPT options the AMPL driver applies:\n");
+    for (name, doc) in super::ipopt_options::DRIVER_OPTIONS {
+        s.push_str(&format!("  {name:<36} {doc}\n"));
+    }
     s.push_str("\nAMPL options:\n");
     for (name, doc) in AMPL_EXTRAS {
         s.push_str(&format!("  {name:<36} {doc}\n"));

@@ -22,6 +22,7 @@
 mod callback;
 mod counted;
 mod errors;
+mod fixed;
 pub(crate) mod format;
 pub mod interrupt;
 mod multi_start;
@@ -42,8 +43,8 @@ pub use report::{IterationRecord, KktStats, Solution, SolveReport, Timings};
 pub use scaling::Scaling;
 pub use session::Session;
 pub use settings::{
-    AlgorithmKind, HessianApproximation, LinearSolver, MuStrategy, NlpScalingMethod, Settings,
-    SettingsError, SqpGlobalization, YesNo,
+    AlgorithmKind, FixedVariableTreatment, HessianApproximation, LinearSolver, MuStrategy,
+    NlpScalingMethod, Settings, SettingsError, SqpGlobalization, YesNo,
 };
 pub(crate) use settings::{read_options_file, with_origin};
 pub use status::Status;
@@ -167,7 +168,8 @@ pub fn solve_with_output(
 
 /// Solves `nlp` with the algorithm `settings.algorithm` names, with the log destination,
 /// callback and warm start of `control`: validates the settings, the problem and the warm
-/// start, runs the algorithm on the counted problem, and builds the report.
+/// start, takes fixed variables out of the problem (per `fixed_variable_treatment`), runs the
+/// algorithm on the counted problem, and builds the report.
 pub fn solve_controlled(
     nlp: &dyn Nlp,
     settings: &Settings,
@@ -180,15 +182,14 @@ pub fn solve_controlled(
         warm.check(&info.variable_names, info.m())
             .map_err(SolveError::Problem)?;
     }
-    let counted = Counted::new(nlp);
-    let mut session = Session::new(settings, control.out, control.callback, control.warm_start);
-    let outcome = algorithm(settings.algorithm).run(&counted, settings, &mut session)?;
-    let timings = Timings {
-        total: session.elapsed(),
-        evaluation: counted.seconds(),
-        linear_solver: outcome.linear_solver_seconds,
+    let reduced = match settings.fixed_variable_treatment {
+        FixedVariableTreatment::RelaxBounds => None,
+        _ => fixed::WithoutFixed::new(nlp),
     };
-    let (mut solution, report) = report::assemble(outcome, counted.counts(), timings);
+    let (mut solution, report) = match &reduced {
+        None => run(nlp, info, settings, control)?,
+        Some(reduced) => solve_reduced(reduced, info, settings, control)?,
+    };
     let moved = honor_bounds(
         &mut solution.x,
         &info.variable_bounds,
@@ -197,6 +198,52 @@ pub fn solve_controlled(
     if moved {
         reevaluate(nlp, &mut solution);
     }
+    Ok((solution, report))
+}
+
+/// Solves the problem without its fixed variables: the warm start restricted to the free
+/// ones, the callback's snapshots and the solution expanded to the full problem.
+fn solve_reduced(
+    reduced: &fixed::WithoutFixed<'_>,
+    info: &crate::nlp::ProblemInfo,
+    settings: &Settings,
+    control: SolveControl<'_>,
+) -> Result<(Solution, SolveReport), SolveError> {
+    let warm = control.warm_start.map(|w| reduced.reduce_warm_start(w));
+    let has_callback = control.callback.is_some();
+    let mut user = control.callback;
+    let mut expanding = |s: &Snapshot<'_>| match user.as_deref_mut() {
+        Some(callback) => reduced.expanded(s, callback),
+        None => Flow::Continue,
+    };
+    let out = control.out.map(|out| -> &mut dyn Write { out });
+    let control = SolveControl {
+        out,
+        callback: has_callback.then_some(&mut expanding as &mut Callback<'_>),
+        warm_start: warm.as_ref(),
+    };
+    let (solution, report) = run(reduced, info, settings, control)?;
+    let duals = settings.fixed_variable_treatment == FixedVariableTreatment::MakeParameter;
+    Ok((reduced.expand_solution(solution, duals), report))
+}
+
+/// Runs the algorithm on the counted `nlp` and builds the report; prints the final summary
+/// for the problem `info` describes.
+fn run(
+    nlp: &dyn Nlp,
+    info: &crate::nlp::ProblemInfo,
+    settings: &Settings,
+    control: SolveControl<'_>,
+) -> Result<(Solution, SolveReport), SolveError> {
+    let counted = Counted::new(nlp);
+    let mut session = Session::new(settings, control.out, control.callback, control.warm_start);
+    let outcome = algorithm(settings.algorithm).run(&counted, settings, &mut session)?;
+    let timings = Timings {
+        total: session.elapsed(),
+        evaluation: counted.seconds(),
+        linear_solver: outcome.linear_solver_seconds,
+    };
+    let (solution, report) = report::assemble(outcome, counted.counts(), timings);
     if settings.print_level >= 1 {
         summary::write(session.out(), &report, info);
     }

@@ -181,6 +181,10 @@ settings! {
     /// default `no`: the point may then lie outside by about `bound_relax_factor`). Fixed
     /// variables (lower = upper) come back exactly at their value either way.
     honor_original_bounds: YesNo = YesNo::No, [..];
+    /// Fixed variables (lower = upper): taken out of the problem (`make_parameter`, IPOPT's
+    /// default), likewise without their bound multipliers (`make_parameter_nodual`), or kept
+    /// with relaxed bounds (`relax_bounds`); see [`FixedVariableTreatment`].
+    fixed_variable_treatment: FixedVariableTreatment = FixedVariableTreatment::MakeParameter, [..];
     /// Initial value of the bound multipliers.
     bound_mult_init_val: f64 = 1.0, [f64::MIN_POSITIVE, f64::INFINITY];
     /// Least-squares constraint multipliers larger than this (max-norm) are discarded.
@@ -417,6 +421,18 @@ choice! {
         No = "no",
         /// On.
         Yes = "yes",
+    }
+}
+
+choice! {
+    /// What the solve does with fixed variables (`fixed_variable_treatment`).
+    FixedVariableTreatment {
+        /// Removed from the problem; their bound multipliers recovered from ∇f + Jᵀλ.
+        MakeParameter = "make_parameter",
+        /// Removed from the problem; their bound multipliers 0.
+        MakeParameterNodual = "make_parameter_nodual",
+        /// Kept as variables whose bounds are relaxed by `bound_relax_factor`.
+        RelaxBounds = "relax_bounds",
     }
 }
 

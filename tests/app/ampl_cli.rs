@@ -209,7 +209,7 @@ fn ipopt_options_are_accepted_and_the_implemented_ones_act() {
         "dependency_detector=mumps",
         "expect_infeasible_problem=yes",
         "mu_oracle=quality-function",
-        "fixed_variable_treatment=make_parameter",
+        "fixed_variable_treatment=make_constraint",
         "mumps_mem_percent=500",
         "max_cpu_time=100",
     ];
@@ -221,6 +221,7 @@ fn ipopt_options_are_accepted_and_the_implemented_ones_act() {
         "output_file=run.log",
         "file_print_level=5",
         "honor_original_bounds=yes",
+        "fixed_variable_treatment=make_parameter",
         "derivative_test=second-order",
         "jac_c_constant=no",
         "jac_d_constant=no",
@@ -306,7 +307,18 @@ fn option_listing_and_version() {
     let s = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0));
     for name in [
-        "max_iter", "tol", "mu_init", "wantsol", "maxit", "outlev", "objno",
+        "max_iter",
+        "tol",
+        "mu_init",
+        "wantsol",
+        "maxit",
+        "outlev",
+        "objno",
+        "fixed_variable_treatment",
+        "warm_start_init_point",
+        "output_file",
+        "derivative_test",
+        "jac_c_constant",
     ] {
         assert!(s.contains(name), "{name} in {s}");
     }
@@ -372,4 +384,49 @@ fn maximisation_duals_follow_amples_convention() {
         Some(0)
     );
     assert_eq!(read_sol(&dir.join("stub.sol")).code, 560);
+}
+
+/// min x₀² + x₁² + x₂ s.t. x₀ + x₁ + x₂ = 1 with x₂'s bounds 0.5 ≤ x₂ ≤ 0.5 (not fixed by the
+/// modeller, so the `.nl` holds it as a variable): x* = (0.25, 0.25, 0.5), λ = −0.5, and x₂'s
+/// bound multiplier z_L = ∂f/∂x₂ + λ = 0.5.
+const FIXED_IN_CONSTRAINT: &str = "g3 1 1 0\n 3 1 1 0 1\n 0 1\n 0 0\n 0 2 0\n 0 0 0 1\n \
+     0 0 0 0 0\n 3 3\n 0 0\n 0 0 0 0 0\nC0\nn0\nO0 0\no0\no5\nv0\nn2\no5\nv1\nn2\n\
+     x3\n0 2\n1 -1\n2 0\nr\n4 1\nb\n0 -10 10\n3\n4 0.5\nk2\n1\n2\nJ0 3\n0 1\n1 1\n2 1\n\
+     G0 3\n0 0\n1 0\n2 1\n";
+
+#[test]
+fn fixed_variables_are_removed_unless_told_to_relax_their_bounds() {
+    let dir = workdir("fixed", "hs071");
+    std::fs::write(dir.join("stub.nl"), FIXED_IN_CONSTRAINT).unwrap();
+    let count = |log: &str| {
+        log.lines()
+            .find(|l| l.starts_with("Total number of variables"))
+            .and_then(|l| l.rsplit(' ').next()?.parse::<usize>().ok())
+    };
+    // With relaxed bounds both of x₂'s multipliers are positive at the end (z_L − z_U = 0.5
+    // holds to the tolerance, z_L alone only roughly).
+    for (option, variables, z_tol) in [
+        ("fixed_variable_treatment=make_parameter", 2, 1e-8),
+        ("fixed_variable_treatment=relax_bounds", 3, 1e-2),
+    ] {
+        let out = stride(&dir, &["stub", "-AMPL", option], None);
+        let log = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{log}");
+        assert_eq!(count(&log), Some(variables), "{option}: {log}");
+        let sol = read_sol(&dir.join("stub.sol"));
+        assert_eq!(sol.code, 0, "{option}");
+        assert_eq!(sol.primals[2], 0.5, "{option}: the fixed variable moved");
+        for (x, want) in sol.primals.iter().zip([0.25, 0.25]) {
+            assert!((x - want).abs() < 1e-8, "{option}: {:?}", sol.primals);
+        }
+        // ipopt_zL_out of x₂: its multiplier recovered from stationarity.
+        let lines = &sol.suffix_lines;
+        let start = lines.iter().position(|l| l == "ipopt_zL_out").unwrap() + 1;
+        let z = lines[start..]
+            .iter()
+            .take_while(|l| !l.starts_with("suffix"))
+            .find_map(|l| l.strip_prefix("2 ")?.trim().parse::<f64>().ok())
+            .unwrap_or_else(|| panic!("{option}: no z_L of x₂ in {lines:?}"));
+        assert!((z - 0.5).abs() < z_tol, "{option}: z_L = {z}");
+    }
 }

@@ -620,13 +620,21 @@ impl Model for FixedAndActive {
 #[test]
 fn fixed_variables_come_back_exactly_and_honor_original_bounds_projects() {
     use stride::nlp::Nlp;
-    use stride::solve::{AlgorithmKind, YesNo};
+    use stride::solve::{AlgorithmKind, FixedVariableTreatment, YesNo};
     let nlp = ModelNlp::exact(FixedAndActive).unwrap();
-    for algorithm in [AlgorithmKind::Ipm, AlgorithmKind::Sqp] {
+    let treatments = [
+        FixedVariableTreatment::MakeParameter,
+        FixedVariableTreatment::RelaxBounds,
+    ];
+    for (algorithm, treatment) in [AlgorithmKind::Ipm, AlgorithmKind::Sqp]
+        .into_iter()
+        .flat_map(|a| treatments.map(|t| (a, t)))
+    {
         for honor in [YesNo::No, YesNo::Yes] {
             let settings = Settings {
                 algorithm,
                 honor_original_bounds: honor,
+                fixed_variable_treatment: treatment,
                 ..quiet()
             };
             let (sol, report) = solve(&nlp, &settings).unwrap();
@@ -637,7 +645,7 @@ fn fixed_variables_come_back_exactly_and_honor_original_bounds_projects() {
             );
             assert_eq!(
                 sol.x[0], 0.3,
-                "{algorithm:?} {honor:?}: the fixed variable moved"
+                "{algorithm:?} {treatment:?} {honor:?}: the fixed variable moved"
             );
             assert!(
                 (sol.x[1] - 1.0).abs() < 1e-7,
@@ -653,6 +661,111 @@ fn fixed_variables_come_back_exactly_and_honor_original_bounds_projects() {
                 sol.objective,
                 nlp.objective(&sol.x).unwrap(),
                 "{algorithm:?} {honor:?}"
+            );
+        }
+    }
+}
+
+/// min x₁² + x₂² + x₃ s.t. x₁ + x₂ + x₃ = 1 with x₃ fixed at 0.5: x* = (0.25, 0.25, 0.5),
+/// λ* = −0.5 from 2x₁ + λ = 0, and the fixed variable's bound multiplier from its
+/// stationarity component, z_L − z_U = ∂f/∂x₃ + λ = 0.5.
+struct FixedInConstraint;
+
+impl Model for FixedInConstraint {
+    fn num_variables(&self) -> usize {
+        3
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn variable_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![-10.0, f64::NEG_INFINITY, 0.5],
+            upper: vec![10.0, f64::INFINITY, 0.5],
+        }
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::equal(1, 1.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![2.0, -1.0, 0.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x[0] * x[0] + x[1] * x[1] + x[2])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0] + x[1] + x[2];
+        Ok(())
+    }
+}
+
+#[test]
+fn make_parameter_removes_fixed_variables_and_recovers_their_multipliers() {
+    use stride::solve::{
+        AlgorithmKind, FixedVariableTreatment as T, Flow, Snapshot, SolveControl, WarmStart,
+        solve_controlled,
+    };
+    let nlp = ModelNlp::exact(FixedInConstraint).unwrap();
+    for algorithm in [AlgorithmKind::Ipm, AlgorithmKind::Sqp] {
+        for treatment in [T::MakeParameter, T::MakeParameterNodual, T::RelaxBounds] {
+            let settings = Settings {
+                algorithm,
+                fixed_variable_treatment: treatment,
+                ..quiet()
+            };
+            let case = format!("{algorithm:?} {treatment:?}");
+            let mut iterates = Vec::new();
+            let mut callback = |s: &Snapshot<'_>| {
+                iterates.push((s.x.to_vec(), s.z_lower.len(), s.z_upper.len()));
+                Flow::Continue
+            };
+            let control = SolveControl {
+                callback: Some(&mut callback),
+                ..SolveControl::default()
+            };
+            let (sol, report) = solve_controlled(&nlp, &settings, control).unwrap();
+            assert_eq!(report.status, Status::Optimal, "{case}");
+            for (x, want) in sol.x.iter().zip([0.25, 0.25, 0.5]) {
+                assert!((x - want).abs() < 1e-8, "{case}: x = {:?}", sol.x);
+            }
+            assert!(
+                (sol.lambda[0] + 0.5).abs() < 1e-8,
+                "{case}: λ = {:?}",
+                sol.lambda
+            );
+            let z = sol.z_lower[2] - sol.z_upper[2];
+            let want = if treatment == T::MakeParameterNodual {
+                0.0
+            } else {
+                0.5
+            };
+            assert!((z - want).abs() < 1e-6, "{case}: z_L − z_U = {z}");
+            // The callback sees the model's three variables; a removed variable never moves.
+            assert!(
+                iterates
+                    .iter()
+                    .all(|(x, zl, zu)| x.len() == 3 && *zl == 3 && *zu == 3)
+            );
+            if treatment != T::RelaxBounds {
+                assert!(iterates.iter().all(|(x, _, _)| x[2] == 0.5), "{case}");
+            }
+            // A warm start from the solution, given in the model's variables.
+            let warm = WarmStart::from_solution(&sol);
+            let control = SolveControl {
+                warm_start: Some(&warm),
+                ..SolveControl::default()
+            };
+            let (again, report) = solve_controlled(&nlp, &settings, control).unwrap();
+            assert_eq!(report.status, Status::Optimal, "{case} warm");
+            assert!(
+                report.iterations <= 3,
+                "{case} warm: {} iterations",
+                report.iterations
+            );
+            assert!(
+                (again.x[0] - 0.25).abs() < 1e-8,
+                "{case} warm: {:?}",
+                again.x
             );
         }
     }
