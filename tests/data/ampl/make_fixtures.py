@@ -17,8 +17,8 @@ from pathlib import Path
 
 from pyomo.dae import ContinuousSet, DerivativeVar, Integral
 from pyomo.environ import (
-    ConcreteModel, Constraint, Expr_if, Expression, Objective, TransformationFactory, Var, acos,
-    acosh, asin, asinh, atan, atanh, cos, cosh, exp, log, log10, maximize, sin, sinh, sqrt, tan,
+    ConcreteModel, Constraint, Expr_if, Expression, Objective, RangeSet, TransformationFactory, Var,
+    acos, acosh, asin, asinh, atan, atanh, cos, cosh, exp, log, log10, maximize, sin, sinh, sqrt, tan,
     tanh, value,
 )
 
@@ -170,6 +170,71 @@ def vdp_integral(nfe, integral=True):
         ts = sorted(m.t)
         m.obj = Objective(expr=sum(0.5 * (b - a) * (running(m, a) + running(m, b))
                                    for a, b in zip(ts, ts[1:])))
+    return m
+
+
+def distillation(nfe):
+    """Dynamic binary distillation (32 stages: condenser 1, trays 2..31 with the feed at 17,
+    reboiler 32; relative volatility 1.6) on t ∈ [1, 52] by pyomo.dae (Radau collocation, 3
+    points per element), driven by the reflux ratio u ∈ [1, 5] to a distillate purity target:
+    min ∫ 1000 (y₁ − 0.895814)² + (u − 2)² dt from an S-shaped initial composition profile.
+    Stage holdups 0.5 (condenser), 0.25 (trays), 1.0 (reboiler); feed 0.4 at x = 0.5."""
+    stages, feed_stage, volatility = 32, 17, 1.6
+    feed, x_feed = 24.0 / 60.0, 0.5
+    distillate = x_feed * feed
+    holdup = {1: 0.5, stages: 1.0}
+    x0 = {n: 0.064 + 0.871 / (1 + math.exp((n - feed_stage) / 3.5)) for n in range(1, stages + 1)}
+    m = ConcreteModel()
+    m.S = RangeSet(1, stages)
+    m.t = ContinuousSet(bounds=(1, 52))
+    m.x = Var(m.S, m.t, initialize=lambda m, n, t: x0[n], bounds=(0, 1))
+    m.y = Var(m.S, m.t, initialize=0.5)
+    m.dx = DerivativeVar(m.x, wrt=m.t)
+    m.u = Var(m.t, initialize=3.0, bounds=(1, 5))
+    m.L = Var(m.t, initialize=0.6)
+    m.V = Var(m.t, initialize=0.75)
+    m.FL = Var(m.t, initialize=1.0)
+
+    def balance(m, n, t):
+        if t == m.t.first():
+            return Constraint.Skip
+        L, V, FL, x, y = m.L[t], m.V[t], m.FL[t], m.x, m.y
+        if n == 1:
+            flow = V * (y[2, t] - x[1, t])
+        elif n == stages:
+            flow = FL * x[n - 1, t] - (feed - distillate) * x[n, t] - V * y[n, t]
+        else:
+            inflow = (FL if n > feed_stage else L) * x[n - 1, t]
+            if n == feed_stage:
+                inflow += feed * x_feed
+            outflow = (FL if n >= feed_stage else L) * x[n, t]
+            flow = inflow - outflow - V * (y[n, t] - y[n + 1, t])
+        return m.dx[n, t] == flow / holdup.get(n, 0.25)
+
+    m.balance = Constraint(m.S, m.t, rule=balance)
+    m.start = Constraint(m.S, rule=lambda m, n: m.x[n, 1] == x0[n])
+    m.reflux = Constraint(m.t, rule=lambda m, t: m.L[t] == m.u[t] * distillate)
+    m.vapour = Constraint(m.t, rule=lambda m, t: m.V[t] == m.L[t] + distillate)
+    m.liquid = Constraint(m.t, rule=lambda m, t: m.FL[t] == feed + m.L[t])
+    m.equilibrium = Constraint(m.S, m.t, rule=lambda m, n, t: m.y[n, t] * (
+        1 + (volatility - 1) * m.x[n, t]) == volatility * m.x[n, t])
+    m.cost = Integral(m.t, wrt=m.t,
+                      rule=lambda m, t: 1000 * (m.y[1, t] - 0.895814) ** 2 + (m.u[t] - 2) ** 2)
+    m.obj = Objective(expr=m.cost)
+    TransformationFactory("dae.collocation").apply_to(m, nfe=nfe, ncp=3, scheme="LAGRANGE-RADAU")
+    return m
+
+
+def fixed_in_constraint():
+    """min x1² + x2² + x3 s.t. x1 + x2 + x3 = 1 with 0.5 ≤ x3 ≤ 0.5 (equal bounds, not
+    fixed, so the .nl holds x3 as a variable): x* = (0.25, 0.25, 0.5), and x3's bound
+    multiplier z_L = ∂f/∂x3 + λ = 1 − 0.5 = 0.5."""
+    m = ConcreteModel()
+    m.x1 = Var(initialize=2.0)
+    m.x2 = Var(initialize=-1.0)
+    m.x3 = Var(initialize=0.5, bounds=(0.5, 0.5))
+    m.sum = Constraint(expr=m.x1 + m.x2 + m.x3 == 1)
+    m.f = Objective(expr=m.x1 ** 2 + m.x2 ** 2 + m.x3)
     return m
 
 

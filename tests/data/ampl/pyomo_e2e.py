@@ -16,7 +16,9 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from make_fixtures import held_rosenbrock, hs035, hs071, rosenbrock  # noqa: E402
+from make_fixtures import (  # noqa: E402
+    distillation, fixed_in_constraint, held_rosenbrock, hs035, hs071, rosenbrock,
+)
 
 from pyomo.environ import SolverFactory, Suffix, TerminationCondition, value  # noqa: E402
 
@@ -138,6 +140,26 @@ def main():
     res = solver().solve(m)
     check(res.solver.termination_condition == TerminationCondition.optimal, "held objective")
     check(abs(value(m.f) - 3.986623854300932) < 1e-8, f"held objective f = {value(m.f)}")
+
+    # A variable with equal bounds (not fixed by the modeller) is taken out of the problem
+    # (fixed_variable_treatment=make_parameter): exactly at its value, with its bound
+    # multiplier from stationarity, z_L = ∂f/∂x3 + λ = 0.5.
+    m = fixed_in_constraint()
+    m.ipopt_zL_out = Suffix(direction=Suffix.IMPORT)
+    res = solver().solve(m)
+    check(res.solver.termination_condition == TerminationCondition.optimal, "equal bounds")
+    check(m.x3.value == 0.5, f"equal bounds: x3 = {m.x3.value!r}")
+    check(abs(m.x1.value - 0.25) < 1e-8, f"equal bounds: x1 = {m.x1.value}")
+    check(abs(m.ipopt_zL_out[m.x3] - 0.5) < 1e-8, f"equal bounds: z_L = {m.ipopt_zL_out[m.x3]}")
+
+    # A dynamic distillation column from pyomo.dae (n = 15 219): IPOPT 3.11.9 takes 19
+    # iterations to f = 101.85497935766 (on stride's own .nl evaluator).
+    m = distillation(50)
+    res = solver().solve(m)
+    its = int(re.search(r"(\d+) iterations", res.solver.message).group(1))
+    check(res.solver.termination_condition == TerminationCondition.optimal, "distillation")
+    check(its <= 25, f"distillation: {its} iterations")
+    check(abs(value(m.obj) - 101.85497935766) < 1e-7, f"distillation f = {value(m.obj)}")
 
     print(f"pyomo e2e: {checks} checks passed")
 
