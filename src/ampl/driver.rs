@@ -129,12 +129,9 @@ fn derivative_test(out: &mut dyn Write, nlp: &dyn Nlp, d: &DriverOptions) {
             } else {
                 report.flagged
             };
+            let errors = report.flagged - report.explained;
             let _ = report.write_text(out, top);
-            let _ = writeln!(
-                out,
-                "\nDerivative checker detected {} error(s).\n",
-                report.flagged
-            );
+            let _ = writeln!(out, "\nDerivative checker detected {errors} error(s).\n");
         }
         Err(e) => {
             let _ = writeln!(out, "Derivative checker could not run: {e}\n");

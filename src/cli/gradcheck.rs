@@ -7,7 +7,10 @@ use crate::models::{
     self, Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, Hs071, MinimalSurface,
     OdeChain,
 };
-use crate::nlp::check::{CheckOptions, CheckPoint, CheckReport, SweepRow, check_derivatives};
+use crate::nlp::check::{
+    CheckOptions, CheckPoint, CheckReport, EntryCheck, SweepRow, check_derivatives,
+};
+use crate::nlp::step_study::FdVerdict;
 use crate::nlp::{Model, ModelNlp};
 use crate::ocp::OcpNlp;
 use std::io::Write;
@@ -175,11 +178,10 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
             } else {
                 Transcription::Single
             };
-            let nlp = gait_problem(n)
-                .and_then(|p| Ok(OcpNlp::new(p.model(kind)?)?))
-                .map_err(failed)?;
-            check_derivatives(&nlp, options)
-                .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
+            let problem = gait_problem(n).map_err(failed)?;
+            let mut report = check_gait(&problem, kind, options)?;
+            tolerance_study(&mut report, &problem, kind, options)?;
+            Ok(report)
         }
         path if path.ends_with(".nl") => {
             let nl = crate::ampl::read_nl(std::path::Path::new(path))
@@ -198,9 +200,9 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
 }
 
 /// The paper's NLP in both transcriptions. Not part of `all`: checked at the default
-/// perturbation (radius 0.1, which over-extends the leg), the single-shooting gradient differs
-/// from central differences by ~1e-6 absolute whatever the step — DOP853 controls the error of
-/// the states, not of their dual tangents — and the check reports it.
+/// perturbation (radius 0.1, which over-extends the leg), one gradient entry of each differs
+/// from the settled central differences by O(DOP853 tolerance) — the tangents are derivatives
+/// on the frozen step sequence — which [`tolerance_study`] shows and explains.
 const GAIT_NAMES: [&str; 2] = ["gait", "gait-single"];
 
 /// Central-difference step for the gait models when `--step` is not given. Near full extension
@@ -216,6 +218,77 @@ fn model_options(name: &str, args: &Args, options: &CheckOptions) -> CheckOption
         options.step = GAIT_STEP;
     }
     options
+}
+
+fn check_gait(
+    problem: &GaitProblem,
+    kind: Transcription,
+    options: &CheckOptions,
+) -> Result<CheckReport, CliError> {
+    let nlp = problem
+        .model(kind)
+        .and_then(|model| Ok(OcpNlp::new(model)?))
+        .map_err(failed)?;
+    check_derivatives(&nlp, options)
+        .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
+}
+
+/// For a gait entry on which FD settles away from AD: its exact value again at the same point
+/// with the DOP853 tolerance divided by 10 and by 100. DOP853's tangents are the derivatives of
+/// the discrete solution on the frozen step sequence (internal differentiation), while FD also
+/// follows the step sizes' dependence on x; the two agree to O(tol). When the exact value
+/// approaches the settled FD value by at least a factor of 10 as the tolerance tightens a
+/// hundredfold, the discrepancy is that effect, not an AD defect.
+fn tolerance_study(
+    report: &mut CheckReport,
+    problem: &GaitProblem,
+    kind: Transcription,
+    options: &CheckOptions,
+) -> Result<(), CliError> {
+    let settled = |e: &EntryCheck| match e.study.as_ref()?.verdict {
+        FdVerdict::Disagrees { fd } => Some(fd),
+        _ => None,
+    };
+    let suspects: Vec<(usize, f64)> = (0..report.entries.len())
+        .filter(|&i| report.entries[i].is_defect())
+        .filter_map(|i| Some((i, settled(&report.entries[i])?)))
+        .collect();
+    if suspects.is_empty() {
+        return Ok(());
+    }
+    let at_point = CheckOptions {
+        point: CheckPoint::Given(report.x.clone()),
+        sweep: false,
+        ..options.clone()
+    };
+    let tol = problem.biped.tol;
+    let mut tighter = Vec::new();
+    for factor in [0.1, 0.01] {
+        let mut p = problem.clone();
+        p.biped.tol = tol * factor;
+        tighter.push((p.biped.tol, check_gait(&p, kind, &at_point)?));
+    }
+    for (i, fd) in suspects {
+        let entry = &report.entries[i];
+        let exact: Vec<(f64, f64)> = std::iter::once((tol, entry.ad))
+            .chain(tighter.iter().filter_map(|(t, r)| {
+                Some((*t, r.entries.iter().find(|e| e.name == entry.name)?.ad))
+            }))
+            .collect();
+        let gap = |ad: f64| (ad - fd).abs();
+        if exact.len() == 3 && gap(exact[2].1) * 10.0 <= gap(exact[0].1) {
+            let trend: Vec<String> = exact
+                .iter()
+                .map(|(t, ad)| format!("{ad:.9e} at tol {t:.0e}"))
+                .collect();
+            let reason = format!(
+                "the exact value approaches it as the DOP853 tolerance tightens ({}): the tangents are the derivatives on the frozen step sequence, exact to O(tol) — an integrator effect, not an AD defect",
+                trend.join(", ")
+            );
+            report.explain(i, reason);
+        }
+    }
+    Ok(())
 }
 
 fn failed(e: GaitError) -> CliError {

@@ -233,3 +233,25 @@ fn a_closed_pipe_ends_quietly_and_a_full_disk_is_an_error() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+/// The paper's own NLP at the checker's defaults: each transcription has one gradient entry on
+/// which central differences settle away from the exact value (2e-4 and 6e-4 relative); the
+/// checker finds the exact value approaching the FD value as the DOP853 tolerance tightens
+/// and says so, and the check passes.
+#[test]
+fn gradcheck_explains_the_gait_models_integrator_effect() {
+    for model in ["gait", "gait-single"] {
+        let out = stride(&["gradcheck", "--model", model, "--no-sweep"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{model}: {text}");
+        assert!(text.contains("FD settles on"), "{model}: {text}");
+        assert!(
+            text.contains("an integrator effect, not an AD defect"),
+            "{model}: {text}"
+        );
+        assert!(
+            text.contains("PASSED (1 of the flagged entries explained above)"),
+            "{model}: {text}"
+        );
+    }
+}

@@ -132,6 +132,19 @@ fn planted_wrong_jacobian_entry_is_caught_and_ranked_first() {
         "rel error {}",
         worst.rel_error
     );
+    // The step study finds FD settling on the true value, 1/1.001 of the planted one.
+    use stride::nlp::step_study::FdVerdict;
+    let study = worst.study.as_ref().expect("the flagged entry is studied");
+    match study.verdict {
+        FdVerdict::Disagrees { fd } => assert!(
+            (fd * 1.001 / worst.ad - 1.0).abs() < 1e-6,
+            "settled FD {fd} vs planted {}",
+            worst.ad
+        ),
+        ref other => panic!("{other:?}"),
+    }
+    assert_eq!(report.explained, 0);
+    assert!(!report.passed());
 }
 
 #[test]

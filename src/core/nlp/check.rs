@@ -8,6 +8,8 @@
 //! against the exact value.
 
 use super::Nlp;
+use super::problem::stacked_values;
+use super::step_study::{FdVerdict, StepStudy};
 use crate::ad::fd::{self, Scheme};
 use crate::ad::{EvalError, EvalResult};
 use nalgebra::DMatrix;
@@ -104,6 +106,21 @@ pub struct EntryCheck {
     pub in_pattern: bool,
     /// Flagged: relative error above tol, or FD non-zero outside the pattern.
     pub flagged: bool,
+    /// For a flagged first derivative in the pattern: what its FD values do as the step
+    /// shrinks (see [`super::step_study`]).
+    pub study: Option<StepStudy>,
+    /// Why a flagged entry is not a defect, from a study of the model the checker cannot run
+    /// itself (see [`CheckReport::explain`]).
+    pub explanation: Option<String>,
+}
+
+impl EntryCheck {
+    /// Whether the entry is flagged and neither its step study nor an explanation clears it.
+    pub fn is_defect(&self) -> bool {
+        let cleared = self.explanation.is_some()
+            || self.study.as_ref().is_some_and(|s| !s.verdict.is_defect());
+        self.flagged && !cleared
+    }
 }
 
 /// FD error at one step, maximised over all first-derivative entries.
@@ -132,6 +149,9 @@ pub struct CheckReport {
     pub entries: Vec<EntryCheck>,
     /// Number of flagged entries.
     pub flagged: usize,
+    /// Flagged entries the step study clears: FD settles on the exact value at another step,
+    /// or never settles (the function is not smooth at the steps' scale; FD cannot check it).
+    pub explained: usize,
     /// Number of entries FD found non-zero outside the declared pattern.
     pub missing_from_pattern: usize,
     /// Largest absolute error.
@@ -162,9 +182,10 @@ pub struct CheckFailure {
 }
 
 impl CheckReport {
-    /// True when no entry is flagged and every difference could be evaluated.
+    /// True when every flagged entry is explained by its step study and every difference
+    /// could be evaluated.
     pub fn passed(&self) -> bool {
-        self.flagged == 0 && self.failures.is_empty()
+        self.flagged == self.explained && self.failures.is_empty()
     }
 }
 
@@ -207,15 +228,21 @@ pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<Ch
             .total_cmp(&a.rel_error)
             .then(a.name.cmp(&b.name))
     });
+    study_flagged(nlp, &x, &mut entries, options.tol)?;
     let sweep = if options.sweep {
         step_sweep(nlp, &x, &exact)?
     } else {
         Vec::new()
     };
+    let explained = entries
+        .iter()
+        .filter(|e| e.flagged && !e.is_defect())
+        .count();
     Ok(CheckReport {
         problem: nlp.info().name.clone(),
         options: options.clone(),
         flagged: entries.iter().filter(|e| e.flagged).count(),
+        explained,
         missing_from_pattern: entries
             .iter()
             .filter(|e| !e.in_pattern && e.flagged)
@@ -227,6 +254,28 @@ pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<Ch
         sweep,
         failures,
     })
+}
+
+/// Flagged first derivatives the step study examines, at most (the worst ones).
+const MAX_STUDIED: usize = 20;
+
+/// Runs the step study on the worst flagged first-derivative entries of the pattern.
+fn study_flagged(nlp: &dyn Nlp, x: &[f64], entries: &mut [EntryCheck], tol: f64) -> EvalResult<()> {
+    let m = nlp.info().m();
+    let first_order = |e: &EntryCheck| matches!(e.kind, EntryKind::Gradient | EntryKind::Jacobian);
+    let studied = entries
+        .iter_mut()
+        .filter(|e| e.flagged && e.in_pattern && first_order(e))
+        .take(MAX_STUDIED);
+    for e in studied {
+        let row = if e.kind == EntryKind::Gradient {
+            m
+        } else {
+            e.row
+        };
+        e.study = Some(super::step_study::study(nlp, x, (row, e.col), e.ad, tol)?);
+    }
+    Ok(())
 }
 
 /// The stacked (constraints, objective) difference Jacobian within the variable bounds.
@@ -285,6 +334,17 @@ fn describe(point: &CheckPoint) -> String {
 }
 
 impl CheckReport {
+    /// Clears flagged entry `index` with `reason`: the finding of a study of the model that
+    /// the checker cannot run itself (e.g. the entry's error falling with an integration
+    /// tolerance). An entry already cleared, or not flagged, is left as it is.
+    pub fn explain(&mut self, index: usize, reason: String) {
+        let entry = &mut self.entries[index];
+        if entry.is_defect() {
+            entry.explanation = Some(reason);
+            self.explained += 1;
+        }
+    }
+
     /// The report as text: the settings, the counts, the `top` worst entries, the failed
     /// differences, the step sweep and the verdict (what `stride gradcheck` prints).
     pub fn write_text(&self, out: &mut dyn std::io::Write, top: usize) -> std::io::Result<()> {
@@ -326,6 +386,7 @@ impl CheckReport {
                 e.name, e.ad, e.fd, e.abs_error, e.rel_error
             )?;
         }
+        self.write_studies(out)?;
         for f in &self.failures {
             writeln!(
                 out,
@@ -354,8 +415,54 @@ impl CheckReport {
                 )?;
             }
         }
-        let verdict = if self.passed() { "PASSED" } else { "FAILED" };
+        let verdict = match (self.passed(), self.explained) {
+            (true, 0) => "PASSED".to_string(),
+            (true, n) => format!("PASSED ({n} of the flagged entries explained above)"),
+            (false, _) => "FAILED".to_string(),
+        };
         writeln!(out, "  {verdict}\n")
+    }
+
+    /// What the step study found for each studied entry.
+    fn write_studies(&self, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let studied: Vec<_> = self
+            .entries
+            .iter()
+            .filter_map(|e| Some((e, e.study.as_ref()?)))
+            .collect();
+        if studied.is_empty() {
+            return Ok(());
+        }
+        writeln!(
+            out,
+            "  FD step study of the flagged entries (central, h = 1e-2 … 1e-10):"
+        )?;
+        for (e, s) in studied {
+            let finding = match s.verdict {
+                FdVerdict::Agrees { h } => format!(
+                    "FD settles on the exact value at h = {h:.0e}: the check's step does not suit this entry; confirmed"
+                ),
+                FdVerdict::Disagrees { fd } => match &e.explanation {
+                    Some(reason) => {
+                        format!("FD settles on {fd:.9e}, not the exact value, but {reason}")
+                    }
+                    None => format!(
+                        "FD settles on {fd:.9e}, not the exact value: the exact derivative is wrong"
+                    ),
+                },
+                FdVerdict::Unsettled { spread } => format!(
+                    "FD does not settle as h shrinks (spread {spread:.2e}): the function is not smooth at these steps (adaptive step control, a kink, noise); FD cannot check this entry"
+                ),
+            };
+            writeln!(out, "  {}: {finding}", e.name)?;
+            let values: Vec<String> = s
+                .values
+                .iter()
+                .map(|(h, v)| format!("{h:.0e}: {v:.9e}"))
+                .collect();
+            writeln!(out, "      {}", values.join(", "))?;
+        }
+        Ok(())
     }
 }
 
@@ -400,14 +507,6 @@ impl SplitMix64 {
         z ^= z >> 31;
         (z >> 11) as f64 / (1u64 << 53) as f64
     }
-}
-
-/// (g(x), f(x)) stacked: the constraint rows first, the objective last.
-fn stacked_values(nlp: &dyn Nlp, x: &[f64], out: &mut [f64]) -> EvalResult<()> {
-    let m = nlp.info().m();
-    nlp.constraints(x, &mut out[..m])?;
-    out[m] = nlp.objective(x)?;
-    Ok(())
 }
 
 /// The NLP's first derivatives as a dense (m + 1) × n matrix (Jacobian rows, then ∇f).
@@ -494,6 +593,8 @@ fn entry(
         rel_error,
         in_pattern,
         flagged,
+        study: None,
+        explanation: None,
     }
 }
 

@@ -7,6 +7,7 @@ pub mod check;
 mod model;
 mod model_nlp;
 mod problem;
+pub mod step_study;
 
 pub use check::{CheckOptions, CheckPoint, CheckReport, check_derivatives};
 pub use model::{Block, Bounds, Model, Structure};

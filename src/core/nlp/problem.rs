@@ -54,6 +54,14 @@ pub trait Nlp {
     fn hessian(&self, x: &[f64], sigma: f64, lambda: &[f64], values: &mut [f64]) -> EvalResult<()>;
 }
 
+/// (g(x), f(x)) stacked: the constraint rows first, the objective last.
+pub(super) fn stacked_values(nlp: &dyn Nlp, x: &[f64], out: &mut [f64]) -> EvalResult<()> {
+    let m = nlp.info().m();
+    nlp.constraints(x, &mut out[..m])?;
+    out[m] = nlp.objective(x)?;
+    Ok(())
+}
+
 /// Checks what a solver relies on before it evaluates or indexes anything: every length of the
 /// [`ProblemInfo`] matches n and m, no bound pair is crossed or NaN, the start point is finite,
 /// and both sparsity patterns have the problem's dimensions and (the Hessian) only
