@@ -129,7 +129,7 @@ fn derivative_test(out: &mut dyn Write, nlp: &dyn Nlp, d: &DriverOptions) {
             } else {
                 report.flagged
             };
-            let errors = report.flagged - report.explained;
+            let errors = report.flagged - report.explained();
             let _ = report.write_text(out, top);
             let _ = writeln!(out, "\nDerivative checker detected {errors} error(s).\n");
         }

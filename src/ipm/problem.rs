@@ -221,10 +221,7 @@ impl<'a> Problem<'a> {
     /// Jᵀ y in w-space (the slack columns are −I on the inequality rows).
     pub fn jacobian_transpose_times(&self, jac: &[f64], y: &[f64], out: &mut [f64]) {
         out.fill(0.0);
-        let p = self.jacobian_pattern();
-        for ((r, c), v) in p.entries().zip(jac) {
-            out[c] += v * y[r];
-        }
+        self.jacobian_pattern().add_transpose_times(jac, y, out);
         for (k, &j) in self.slack_rows.iter().enumerate() {
             out[self.n + k] -= y[j];
         }

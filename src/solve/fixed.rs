@@ -110,7 +110,7 @@ impl<'a> WithoutFixed<'a> {
 
     /// `reduced` (of this problem's free variables) written into `full` (the full problem's
     /// length): free entries copied, fixed entries set to `fixed`.
-    pub fn expand_into(&self, reduced: &[f64], fixed: impl Fn(usize) -> f64, full: &mut [f64]) {
+    fn expand_into(&self, reduced: &[f64], fixed: &dyn Fn(usize) -> f64, full: &mut [f64]) {
         let mut next = self.free.iter().zip(reduced).peekable();
         for (i, slot) in full.iter_mut().enumerate() {
             *slot = match next.next_if(|&(&k, _)| k == i) {
@@ -120,17 +120,26 @@ impl<'a> WithoutFixed<'a> {
         }
     }
 
-    /// `callback`'s answer to the snapshot `s` of the reduced problem expanded to the full one
-    /// (fixed variables at their value, their bound multipliers 0).
-    pub fn expanded(&self, s: &Snapshot<'_>, callback: &mut super::Callback<'_>) -> Flow {
-        let n = self.full.info().n();
+    /// The reduced problem's (x, z_L, z_U) in the full problem's variables: fixed variables
+    /// at their value, their bound multipliers 0.
+    fn expand_point(&self, x: &[f64], z_lower: &[f64], z_upper: &[f64]) -> [Vec<f64>; 3] {
         let bounds = &self.full.info().variable_bounds;
-        let mut x = vec![0.0; n];
-        let mut z_lower = vec![0.0; n];
-        let mut z_upper = vec![0.0; n];
-        self.expand_into(s.x, |i| bounds.lower[i], &mut x);
-        self.expand_into(s.z_lower, |_| 0.0, &mut z_lower);
-        self.expand_into(s.z_upper, |_| 0.0, &mut z_upper);
+        let expand = |reduced: &[f64], fixed: &dyn Fn(usize) -> f64| {
+            let mut full = vec![0.0; self.full.info().n()];
+            self.expand_into(reduced, fixed, &mut full);
+            full
+        };
+        [
+            expand(x, &|i| bounds.lower[i]),
+            expand(z_lower, &|_| 0.0),
+            expand(z_upper, &|_| 0.0),
+        ]
+    }
+
+    /// `callback`'s answer to the snapshot `s` of the reduced problem expanded to the full one
+    /// (see [`Self::expand_point`]).
+    pub fn expanded(&self, s: &Snapshot<'_>, callback: &mut super::Callback<'_>) -> Flow {
+        let [x, z_lower, z_upper] = self.expand_point(s.x, s.z_lower, s.z_upper);
         callback(&Snapshot {
             x: &x,
             z_lower: &z_lower,
@@ -144,16 +153,11 @@ impl<'a> WithoutFixed<'a> {
     /// with `duals` false (`make_parameter_nodual`) they are 0. Multipliers stay 0 when the
     /// derivatives cannot be evaluated at the point.
     pub fn expand_solution(&self, reduced: Solution, duals: bool) -> Solution {
-        let n = self.full.info().n();
         let bounds = &self.full.info().variable_bounds;
-        let mut x = vec![0.0; n];
-        self.expand_into(&reduced.x, |i| bounds.lower[i], &mut x);
-        let mut z_lower = vec![0.0; n];
-        let mut z_upper = vec![0.0; n];
-        self.expand_into(&reduced.z_lower, |_| 0.0, &mut z_lower);
-        self.expand_into(&reduced.z_upper, |_| 0.0, &mut z_upper);
+        let [x, mut z_lower, mut z_upper] =
+            self.expand_point(&reduced.x, &reduced.z_lower, &reduced.z_upper);
         if duals && let Ok(r) = self.lagrangian_gradient(&x, &reduced.lambda) {
-            for i in (0..n).filter(|&i| bounds.lower[i] == bounds.upper[i]) {
+            for i in (0..x.len()).filter(|&i| bounds.lower[i] == bounds.upper[i]) {
                 z_lower[i] = r[i].max(0.0);
                 z_upper[i] = (-r[i]).max(0.0);
             }
@@ -173,9 +177,7 @@ impl<'a> WithoutFixed<'a> {
         let pattern = self.full.jacobian_pattern();
         let mut values = vec![0.0; pattern.nnz()];
         self.full.jacobian(x, &mut values)?;
-        for ((row, col), v) in pattern.entries().zip(values) {
-            r[col] += v * lambda[row];
-        }
+        pattern.add_transpose_times(&values, lambda, &mut r);
         Ok(r)
     }
 

@@ -58,9 +58,7 @@ pub(super) fn jacobian_times(nlp: &dyn Nlp, jac: &[f64], d: &[f64]) -> Vec<f64> 
 
 /// out += Jᵀ y.
 pub(super) fn add_jacobian_transpose_times(nlp: &dyn Nlp, jac: &[f64], y: &[f64], out: &mut [f64]) {
-    for ((r, c), v) in nlp.jacobian_pattern().entries().zip(jac) {
-        out[c] += v * y[r];
-    }
+    nlp.jacobian_pattern().add_transpose_times(jac, y, out);
 }
 
 /// ‖v(c)‖₁ and ‖v(c)‖∞, v the violation of c_L ≤ c ≤ c_U.

@@ -143,7 +143,7 @@ fn planted_wrong_jacobian_entry_is_caught_and_ranked_first() {
         ),
         ref other => panic!("{other:?}"),
     }
-    assert_eq!(report.explained, 0);
+    assert_eq!(report.explained(), 0);
     assert!(!report.passed());
 }
 

@@ -90,7 +90,7 @@ pub struct EntryCheck {
     pub kind: EntryKind,
     /// Readable name, e.g. `jac_g[c1, x[3]]`.
     pub name: String,
-    /// Row (constraint or variable) index.
+    /// Row: the constraint (Jacobian), m (gradient), or the variable (Hessians).
     pub row: usize,
     /// Column (variable) index.
     pub col: usize,
@@ -149,9 +149,6 @@ pub struct CheckReport {
     pub entries: Vec<EntryCheck>,
     /// Number of flagged entries.
     pub flagged: usize,
-    /// Flagged entries the step study clears: FD settles on the exact value at another step,
-    /// or never settles (the function is not smooth at the steps' scale; FD cannot check it).
-    pub explained: usize,
     /// Number of entries FD found non-zero outside the declared pattern.
     pub missing_from_pattern: usize,
     /// Largest absolute error.
@@ -185,7 +182,16 @@ impl CheckReport {
     /// True when every flagged entry is explained by its step study and every difference
     /// could be evaluated.
     pub fn passed(&self) -> bool {
-        self.flagged == self.explained && self.failures.is_empty()
+        self.flagged == self.explained() && self.failures.is_empty()
+    }
+
+    /// Flagged entries that are cleared: by their step study (FD settles on the exact value at
+    /// another step, or never settles, so FD cannot check them) or by an explanation.
+    pub fn explained(&self) -> usize {
+        self.entries
+            .iter()
+            .filter(|e| e.flagged && !e.is_defect())
+            .count()
     }
 }
 
@@ -234,15 +240,10 @@ pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<Ch
     } else {
         Vec::new()
     };
-    let explained = entries
-        .iter()
-        .filter(|e| e.flagged && !e.is_defect())
-        .count();
     Ok(CheckReport {
         problem: nlp.info().name.clone(),
         options: options.clone(),
         flagged: entries.iter().filter(|e| e.flagged).count(),
-        explained,
         missing_from_pattern: entries
             .iter()
             .filter(|e| !e.in_pattern && e.flagged)
@@ -261,19 +262,13 @@ const MAX_STUDIED: usize = 20;
 
 /// Runs the step study on the worst flagged first-derivative entries of the pattern.
 fn study_flagged(nlp: &dyn Nlp, x: &[f64], entries: &mut [EntryCheck], tol: f64) -> EvalResult<()> {
-    let m = nlp.info().m();
     let first_order = |e: &EntryCheck| matches!(e.kind, EntryKind::Gradient | EntryKind::Jacobian);
     let studied = entries
         .iter_mut()
         .filter(|e| e.flagged && e.in_pattern && first_order(e))
         .take(MAX_STUDIED);
     for e in studied {
-        let row = if e.kind == EntryKind::Gradient {
-            m
-        } else {
-            e.row
-        };
-        e.study = Some(super::step_study::study(nlp, x, (row, e.col), e.ad, tol)?);
+        e.study = Some(super::step_study::study(nlp, x, (e.row, e.col), e.ad, tol)?);
     }
     Ok(())
 }
@@ -341,7 +336,6 @@ impl CheckReport {
         let entry = &mut self.entries[index];
         if entry.is_defect() {
             entry.explanation = Some(reason);
-            self.explained += 1;
         }
     }
 
@@ -415,7 +409,7 @@ impl CheckReport {
                 )?;
             }
         }
-        let verdict = match (self.passed(), self.explained) {
+        let verdict = match (self.passed(), self.explained()) {
             (true, 0) => "PASSED".to_string(),
             (true, n) => format!("PASSED ({n} of the flagged entries explained above)"),
             (false, _) => "FAILED".to_string(),
