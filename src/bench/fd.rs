@@ -3,7 +3,7 @@
 //! F(x) = (c(x), f(x)), with steps kept inside the variable bounds (`stride::ad::fd`). There is
 //! no Hessian; variants that use this pair it with a quasi-Newton one.
 
-use crate::ad::fd::{Scheme, jacobian_within};
+use crate::ad::fd::{Scheme, columns_within};
 use crate::ad::{EvalError, EvalResult, SparsityPattern};
 use crate::nlp::{Nlp, ProblemInfo};
 use std::cell::RefCell;
@@ -53,28 +53,32 @@ impl<'a> FiniteDifferenceNlp<'a> {
             Ok(())
         };
         let bounds = &info.variable_bounds;
-        let d = jacobian_within(
+        let pattern = self.inner.jacobian_pattern();
+        let mut gradient = vec![0.0; info.n()];
+        let mut jacobian = vec![0.0; pattern.nnz()];
+        let step = (self.h, self.scheme);
+        let failed = columns_within(
             stacked,
             m + 1,
             x,
-            (self.h, self.scheme),
-            &bounds.lower,
-            &bounds.upper,
+            step,
+            (&bounds.lower, &bounds.upper),
+            |c, d| {
+                gradient[c] = d[m];
+                // the pattern is sorted by column: column c's entries are one range
+                let from = pattern.cols().partition_point(|&col| col < c);
+                let to = pattern.cols().partition_point(|&col| col <= c);
+                for p in from..to {
+                    jacobian[p] = d[pattern.rows()[p]];
+                }
+            },
         )?;
-        if let Some(failure) = d.failures.first() {
+        if let Some(failure) = failed.first() {
             return Err(EvalError::new(format!(
                 "finite difference in variable {}: {}",
                 failure.variable, failure.message
             )));
         }
-        let gradient = (0..info.n()).map(|j| d.jacobian[(m, j)]).collect();
-        let pattern = self.inner.jacobian_pattern();
-        let jacobian = pattern
-            .rows()
-            .iter()
-            .zip(pattern.cols())
-            .map(|(&i, &j)| d.jacobian[(i, j)])
-            .collect();
         *self.last.borrow_mut() = Some(Differenced {
             x: x.to_vec(),
             gradient,

@@ -1,6 +1,7 @@
 //! `stride gradcheck`: the derivative checker on the built-in models.
 
 use super::{CliError, say};
+use crate::ad::EvalResult;
 use crate::ad::fd::Scheme;
 use crate::gait::{CostKind, GaitError, GaitProblem, Leg, LegKind, Transcription};
 use crate::models::{
@@ -8,14 +9,16 @@ use crate::models::{
     OdeChain,
 };
 use crate::nlp::check::{
-    CheckOptions, CheckPoint, CheckReport, EntryCheck, SweepRow, check_derivatives,
+    CheckOptions, CheckPoint, CheckProgress, CheckReport, EntryCheck, SweepRow,
+    check_derivatives_observed,
 };
 use crate::nlp::step_study::FdVerdict;
-use crate::nlp::{Model, ModelNlp};
+use crate::nlp::{Model, ModelNlp, Nlp};
 use crate::ocp::OcpNlp;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
 /// Arguments of `stride gradcheck`.
 #[derive(Debug, clap::Args)]
@@ -188,7 +191,7 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
                 .map_err(|e| CliError::Failed(e.to_string()))?;
             let nlp = crate::ampl::AmplNlp::new(&nl, None)
                 .map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
-            check_derivatives(&nlp, options)
+            check_with_progress(&nlp, options)
                 .map_err(|e| CliError::Failed(format!("{path}: evaluation failed: {e}")))
         }
         "hanging-chain" => {
@@ -229,7 +232,7 @@ fn check_gait(
         .model(kind)
         .and_then(|model| Ok(OcpNlp::new(model)?))
         .map_err(failed)?;
-    check_derivatives(&nlp, options)
+    check_with_progress(&nlp, options)
         .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
 }
 
@@ -291,6 +294,33 @@ fn tolerance_study(
     Ok(())
 }
 
+/// How often a long check reports on stderr.
+const PROGRESS_EVERY: Duration = Duration::from_secs(2);
+
+/// The derivative check with a progress line on stderr for a long one: at most one per
+/// [`PROGRESS_EVERY`], the first after that long (a short check prints none). A progress
+/// stream that cannot be written is ignored, it never stops the check.
+fn check_with_progress(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<CheckReport> {
+    let start = Instant::now();
+    let mut next = PROGRESS_EVERY;
+    let name = nlp.info().name.clone();
+    let mut observer = |p: CheckProgress| {
+        let elapsed = start.elapsed();
+        if elapsed >= next {
+            next = elapsed + PROGRESS_EVERY;
+            let _ = writeln!(
+                std::io::stderr(),
+                "gradcheck {name}: {}, {} of {} difference columns ({:.0} s)",
+                p.stage,
+                p.done,
+                p.total,
+                elapsed.as_secs_f64()
+            );
+        }
+    };
+    check_derivatives_observed(nlp, options, &mut observer)
+}
+
 fn failed(e: GaitError) -> CliError {
     CliError::Failed(e.to_string())
 }
@@ -317,7 +347,7 @@ fn grid(n: usize) -> Result<usize, CliError> {
 
 fn check_model<M: Model>(model: M, options: &CheckOptions) -> Result<CheckReport, CliError> {
     let nlp = ModelNlp::exact(model).map_err(|e| CliError::Failed(e.to_string()))?;
-    check_derivatives(&nlp, options)
+    check_with_progress(&nlp, options)
         .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
 }
 

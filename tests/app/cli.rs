@@ -141,6 +141,32 @@ fn gradcheck_reads_ampl_files_and_names_a_bad_one() {
     );
 }
 
+/// The second-order check of the elliptic control problem on a 29 × 29 grid (n = 1 682
+/// states and controls, m = 841 PDE rows): a dense (m + 1) × n × n array of differenced first
+/// derivatives, as the checker kept before, would take 19 GB; column by column it takes
+/// megabytes. The objective's Hessian is diagonal (tracking and control cost), the PDE rows are
+/// linear: n Hessian entries, no constraint Hessian entry.
+#[test]
+fn gradcheck_second_order_streams_over_a_large_problem() {
+    let args = ["gradcheck", "--model", "elliptic-control", "--n", "30"];
+    let out = stride(&[&args[..], &["--second-order", "--no-sweep", "--json"]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let reports: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+    let report = &reports[0];
+    let n = report["x"].as_array().unwrap().len();
+    assert_eq!(n, 1682);
+    let entries = report["entries"].as_array().unwrap();
+    let count = |kind: &str| entries.iter().filter(|e| e["kind"] == kind).count();
+    assert_eq!(count("gradient"), n);
+    assert_eq!(count("objective_hessian"), n);
+    assert!(
+        entries
+            .iter()
+            .all(|e| e["kind"].get("constraint_hessian").is_none())
+    );
+    assert_eq!(report["flagged"], 0);
+}
+
 #[test]
 fn gradcheck_tables_for_all_models() {
     let out = stride(&["gradcheck"]);

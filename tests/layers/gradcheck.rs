@@ -5,7 +5,7 @@ use stride::ad::fd::Scheme;
 use stride::ad::{EvalResult, Scalar, SparsityPattern};
 use stride::models::{ChainedRosenbrock, Hs071, OdeChain};
 use stride::nlp::check::{CheckOptions, CheckPoint, EntryKind, check_derivatives};
-use stride::nlp::{Block, Model, ModelNlp, Nlp, ProblemInfo, Structure};
+use stride::nlp::{Block, Bounds, Model, ModelNlp, Nlp, ProblemInfo, Structure};
 
 /// HS071 with hand-written derivatives, a wrong entry or a missing pattern entry on demand.
 struct HandHs071 {
@@ -113,8 +113,10 @@ fn correct_hand_derivatives_pass_first_and_second_order() {
             .filter(|e| e.flagged)
             .collect::<Vec<_>>()
     );
-    // 4 gradient + 8 Jacobian + 10 entries of each of the 3 lower Hessians.
-    assert_eq!(report.entries.len(), 4 + 8 + 30);
+    // 4 gradient + 8 Jacobian entries, and the non-zeros of the lower Hessians: 6 of f,
+    // 6 of the product (no diagonal), 4 of the sphere (diagonal only); an entry zero in both
+    // the exact Hessian and the differences is not listed.
+    assert_eq!(report.entries.len(), 4 + 8 + 6 + 6 + 4);
     assert!(report.max_rel_error < 1e-7);
 }
 
@@ -167,6 +169,150 @@ fn planted_missing_pattern_entry_is_caught() {
     assert_eq!(missing[0].name, "jac_g[sphere, x[3]]");
     assert_eq!(missing[0].ad, 0.0);
     assert!((missing[0].fd - 2.0 * report.x[3]).abs() < 1e-8);
+}
+
+/// A chain g_k = x_k² x_{k+1} (k = 0..3) with min Σ x_i², hand-written derivatives: constraints
+/// k and k + 2 share no variable, so the checker evaluates their Hessians together. On demand
+/// g_2's ∂²/∂x_3∂x_2 is 1 % off, or g_0 claims a second derivative in x_4, which it does not
+/// depend on.
+struct Chain {
+    info: ProblemInfo,
+    jac: SparsityPattern,
+    hess: SparsityPattern,
+    wrong_entry: bool,
+    stray_entry: bool,
+}
+
+impl Chain {
+    fn new(wrong_entry: bool, stray_entry: bool) -> Self {
+        let n: usize = 5;
+        // column c: rows c − 1 and c; lower Hessian column i: (i, i), (i + 1, i)
+        let jac_entries: Vec<(usize, usize)> = (0..n)
+            .flat_map(|c| [(c.wrapping_sub(1), c), (c, c)])
+            .filter(|&(r, _)| r < n - 1)
+            .collect();
+        let hess_entries: Vec<(usize, usize)> = (0..n)
+            .flat_map(|i| [(i, i), (i + 1, i)])
+            .filter(|&(r, _)| r < n)
+            .collect();
+        let pattern = |nrows, entries: Vec<(usize, usize)>| {
+            let (rows, cols) = entries.into_iter().unzip();
+            SparsityPattern::new(nrows, n, rows, cols).unwrap()
+        };
+        Self {
+            info: ProblemInfo {
+                name: "chain".into(),
+                variable_bounds: Bounds::free(n),
+                constraint_bounds: Bounds::equal(n - 1, 1.0),
+                start: vec![1.1, 0.9, 1.3, 0.7, 1.2],
+                variable_names: (0..n).map(|i| format!("x[{i}]")).collect(),
+                constraint_names: (0..n - 1).map(|k| format!("c{k}")).collect(),
+            },
+            jac: pattern(n - 1, jac_entries),
+            hess: pattern(n, hess_entries),
+            wrong_entry,
+            stray_entry,
+        }
+    }
+}
+
+impl Nlp for Chain {
+    fn info(&self) -> &ProblemInfo {
+        &self.info
+    }
+    fn objective(&self, x: &[f64]) -> EvalResult<f64> {
+        Ok(x.iter().map(|v| v * v).sum())
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) -> EvalResult<()> {
+        for (gi, xi) in g.iter_mut().zip(x) {
+            *gi = 2.0 * xi;
+        }
+        Ok(())
+    }
+    fn constraints(&self, x: &[f64], c: &mut [f64]) -> EvalResult<()> {
+        for (k, ck) in c.iter_mut().enumerate() {
+            *ck = x[k] * x[k] * x[k + 1];
+        }
+        Ok(())
+    }
+    fn jacobian_pattern(&self) -> &SparsityPattern {
+        &self.jac
+    }
+    fn jacobian(&self, x: &[f64], values: &mut [f64]) -> EvalResult<()> {
+        for ((k, c), v) in self.jac.entries().zip(values) {
+            *v = if c == k {
+                2.0 * x[k] * x[k + 1]
+            } else {
+                x[k] * x[k]
+            };
+        }
+        Ok(())
+    }
+    fn hessian_pattern(&self) -> &SparsityPattern {
+        &self.hess
+    }
+    fn hessian(&self, x: &[f64], s: f64, l: &[f64], values: &mut [f64]) -> EvalResult<()> {
+        let m = l.len();
+        for ((r, c), v) in self.hess.entries().zip(values) {
+            // ∂²g_c/∂x_c² = 2 x_{c+1}, ∂²g_c/∂x_{c+1}∂x_c = 2 x_c
+            *v = match r == c {
+                true => 2.0 * s + if c < m { l[c] * 2.0 * x[c + 1] } else { 0.0 },
+                false => l[c] * 2.0 * x[c],
+            };
+            if self.wrong_entry && (r, c) == (3, 2) {
+                *v += l[2] * 0.01 * 2.0 * x[2];
+            }
+            if self.stray_entry && (r, c) == (4, 4) {
+                *v += l[0] * 3.0;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn constraint_hessians_are_checked_one_by_one_from_grouped_evaluations() {
+    let report = check_derivatives(&Chain::new(false, false), &second_order()).unwrap();
+    assert!(
+        report.passed(),
+        "{:?}",
+        report
+            .entries
+            .iter()
+            .filter(|e| e.flagged)
+            .collect::<Vec<_>>()
+    );
+    // 5 gradient + 8 Jacobian entries, 5 of f's Hessian, 2 non-zeros of each g_k's
+    assert_eq!(report.entries.len(), 5 + 8 + 5 + 4 * 2);
+    let names: Vec<&str> = report.entries.iter().map(|e| e.name.as_str()).collect();
+    for k in 0..4 {
+        assert!(
+            names.contains(&format!("hess_c{k}[x[{k}], x[{k}]]").as_str()),
+            "{names:?}"
+        );
+        let off = format!("hess_c{k}[x[{}], x[{k}]]", k + 1);
+        assert!(names.contains(&off.as_str()), "{names:?}");
+    }
+
+    let report = check_derivatives(&Chain::new(true, false), &second_order()).unwrap();
+    let flagged: Vec<_> = report.entries.iter().filter(|e| e.flagged).collect();
+    assert_eq!(flagged.len(), 1, "{flagged:?}");
+    assert_eq!(flagged[0].name, "hess_c2[x[3], x[2]]");
+    assert_eq!(
+        flagged[0].kind,
+        EntryKind::ConstraintHessian { constraint: 2 }
+    );
+    assert!(
+        (flagged[0].rel_error - 0.01 / 1.01).abs() < 1e-6,
+        "{flagged:?}"
+    );
+
+    let report = check_derivatives(&Chain::new(false, true), &second_order()).unwrap();
+    let flagged: Vec<_> = report.entries.iter().filter(|e| e.flagged).collect();
+    assert_eq!(flagged.len(), 1, "{flagged:?}");
+    assert_eq!(flagged[0].name, "hess_c0[x[4], x[4]]");
+    assert_eq!((flagged[0].ad, flagged[0].fd), (3.0, 0.0));
+    assert!(!report.passed());
 }
 
 /// A model whose constraint block forgets a variable the full constraint reads: the element

@@ -93,21 +93,40 @@ pub struct BoundedJacobian {
 /// evaluation fails is NaN and listed in [`BoundedJacobian::failures`]; the others are still
 /// computed. Only a failure of `f(x)` itself, when a one-sided difference needs it, is an error.
 pub fn jacobian_within(
+    f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
+    m: usize,
+    x: &[f64],
+    step: (f64, Scheme),
+    lower: &[f64],
+    upper: &[f64],
+) -> EvalResult<BoundedJacobian> {
+    let mut jac = DMatrix::from_element(m, x.len(), f64::NAN);
+    let failures = columns_within(f, m, x, step, (lower, upper), |i, column| {
+        jac.column_mut(i).copy_from_slice(column);
+    })?;
+    Ok(BoundedJacobian {
+        jacobian: jac,
+        failures,
+    })
+}
+
+/// The difference columns of `f: Rⁿ → Rᵐ` at `x` one at a time, in variable order, with
+/// the steps of [`jacobian_within`]: `visit(i, column)` receives ∂f/∂x_i for every variable
+/// whose differences could be evaluated, and the others are returned as failures. Memory is
+/// O(m) whatever n, so a checker can stream over a large sparse problem.
+pub fn columns_within(
     mut f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
     m: usize,
     x: &[f64],
     (h, scheme): (f64, Scheme),
-    lower: &[f64],
-    upper: &[f64],
-) -> EvalResult<BoundedJacobian> {
-    let n = x.len();
+    (lower, upper): (&[f64], &[f64]),
+    mut visit: impl FnMut(usize, &[f64]),
+) -> EvalResult<Vec<ColumnFailure>> {
     let mut f0: Option<Vec<f64>> = None;
     let mut xw = x.to_vec();
-    let mut jac = DMatrix::zeros(m, n);
     let mut failures = Vec::new();
     let (mut plus, mut minus) = (vec![0.0; m], vec![0.0; m]);
-    for i in 0..n {
-        let xi = x[i];
+    for (i, &xi) in x.iter().enumerate() {
         let steps = steps_within(xi, h, scheme, lower[i], upper[i]);
         if !matches!(steps, Steps::Central(_)) && f0.is_none() {
             let mut v = vec![0.0; m];
@@ -156,17 +175,11 @@ pub fn jacobian_within(
             }
         };
         match column {
-            Ok(()) => jac.column_mut(i).copy_from_slice(&plus),
-            Err(failure) => {
-                jac.column_mut(i).fill(f64::NAN);
-                failures.push(failure);
-            }
+            Ok(()) => visit(i, &plus),
+            Err(failure) => failures.push(failure),
         }
     }
-    Ok(BoundedJacobian {
-        jacobian: jac,
-        failures,
-    })
+    Ok(failures)
 }
 
 /// Finite-difference Jacobian (m × n) of `f: Rⁿ → Rᵐ` at `x`, without bounds; the first failed

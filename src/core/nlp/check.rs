@@ -9,11 +9,13 @@
 
 use super::Nlp;
 use super::problem::stacked_values;
-use super::step_study::{FdVerdict, StepStudy};
+use super::step_study::{self, FdVerdict, StepStudy};
 use crate::ad::fd::{self, Scheme};
 use crate::ad::{EvalError, EvalResult};
-use nalgebra::DMatrix;
+use hessian::compare_second;
 use serde::Serialize;
+
+mod hessian;
 
 /// Where the derivatives are checked.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -106,8 +108,8 @@ pub struct EntryCheck {
     pub in_pattern: bool,
     /// Flagged: relative error above tol, or FD non-zero outside the pattern.
     pub flagged: bool,
-    /// For a flagged first derivative in the pattern: what its FD values do as the step
-    /// shrinks (see [`super::step_study`]).
+    /// For a flagged entry in the pattern: what its FD values do as the step shrinks (see
+    /// [`super::step_study`]; a Hessian entry's are differences of a first derivative).
     pub study: Option<StepStudy>,
     /// Why a flagged entry is not a defect, from a study of the model the checker cannot run
     /// itself (see [`CheckReport::explain`]).
@@ -195,13 +197,64 @@ impl CheckReport {
     }
 }
 
+/// How far a derivative check has got, for a progress display on a long run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CheckProgress {
+    /// The part running: "first derivatives", "second derivatives" or "step sweep".
+    pub stage: &'static str,
+    /// Difference columns evaluated so far, over all parts.
+    pub done: usize,
+    /// Difference columns of the whole check.
+    pub total: usize,
+}
+
+/// Counts difference columns and reports them to the caller's observer.
+pub(super) struct Progress<'a> {
+    observer: &'a mut dyn FnMut(CheckProgress),
+    done: usize,
+    total: usize,
+}
+
+impl Progress<'_> {
+    /// One more difference column of `stage` evaluated.
+    pub(super) fn column(&mut self, stage: &'static str) {
+        self.done += 1;
+        let (done, total) = (self.done, self.total);
+        (self.observer)(CheckProgress { stage, done, total });
+    }
+}
+
+/// The steps of the FD step sweep: h = 1e-1 … 1e-14, forward and central at each.
+const SWEEP_STEPS: i32 = 14;
+
 /// Checks the NLP's gradient, Jacobian (and optionally Hessians) against finite differences.
 ///
 /// Difference steps stay within the variable bounds (one-sided at a bound). A variable whose
 /// stepped point cannot be evaluated is listed in [`CheckReport::failures`] with that point and
 /// the entries it leaves unchecked; the other entries are still compared. Only a failure at the
 /// check point itself is an error, and it says which point.
+///
+/// The differences are taken and compared one column at a time, so memory is O(n + m + nnz)
+/// (plus the report's entries) whatever the size of the problem.
 pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<CheckReport> {
+    check_derivatives_observed(nlp, options, &mut |_| {})
+}
+
+/// [`check_derivatives`], calling `observer` after every difference column.
+pub fn check_derivatives_observed(
+    nlp: &dyn Nlp,
+    options: &CheckOptions,
+    observer: &mut dyn FnMut(CheckProgress),
+) -> EvalResult<CheckReport> {
+    let n = nlp.info().n();
+    let passes = 1
+        + usize::from(options.second_order)
+        + 2 * SWEEP_STEPS as usize * usize::from(options.sweep);
+    let mut progress = Progress {
+        observer,
+        done: 0,
+        total: passes * n,
+    };
     let x = check_point(nlp, &options.point)?;
     let at_point = |e: EvalError| {
         EvalError::new(format!(
@@ -209,23 +262,15 @@ pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<Ch
             describe(&options.point)
         ))
     };
-    let exact = first_derivatives(nlp, &x).map_err(at_point)?;
+    let exact = FirstDerivatives::at(nlp, &x).map_err(at_point)?;
     let m1 = nlp.info().m() + 1;
     let mut f0 = vec![0.0; m1];
     stacked_values(nlp, &x, &mut f0).map_err(at_point)?;
-    let approx = differences(nlp, &x, options.step, options.scheme)?;
     let noise = noise_floor(&f0, options.step);
-    let failed: Vec<usize> = approx.failures.iter().map(|f| f.variable).collect();
-    let mut entries = compare_first(
-        nlp,
-        (&exact, &approx.jacobian),
-        &failed,
-        &noise,
-        options.tol,
-    );
-    let mut failures = first_order_failures(nlp, &approx.failures);
+    let (mut entries, failed) = compare_first(nlp, &x, &exact, &noise, options, &mut progress)?;
+    let mut failures = first_order_failures(nlp, &failed);
     if options.second_order {
-        let (second, failed) = compare_second(nlp, &x, options)?;
+        let (second, failed) = compare_second(nlp, &x, options.tol, &mut progress)?;
         entries.extend(second);
         failures.extend(failed);
     }
@@ -236,7 +281,7 @@ pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<Ch
     });
     study_flagged(nlp, &x, &mut entries, options.tol)?;
     let sweep = if options.sweep {
-        step_sweep(nlp, &x, &exact)?
+        step_sweep(nlp, &x, &exact, &mut progress)?
     } else {
         Vec::new()
     };
@@ -257,39 +302,67 @@ pub fn check_derivatives(nlp: &dyn Nlp, options: &CheckOptions) -> EvalResult<Ch
     })
 }
 
-/// Flagged first derivatives the step study examines, at most (the worst ones).
+/// Flagged entries the step study examines, at most (the worst ones).
 const MAX_STUDIED: usize = 20;
 
-/// Runs the step study on the worst flagged first-derivative entries of the pattern.
+/// Runs the step study on the worst flagged entries of the patterns: a first derivative is
+/// studied by differencing its function, a Hessian entry (r, c) of function k by differencing
+/// the first derivative ∂(k)/∂x_r along x_c.
 fn study_flagged(nlp: &dyn Nlp, x: &[f64], entries: &mut [EntryCheck], tol: f64) -> EvalResult<()> {
-    let first_order = |e: &EntryCheck| matches!(e.kind, EntryKind::Gradient | EntryKind::Jacobian);
+    let m = nlp.info().m();
+    let jac = nlp.jacobian_pattern();
     let studied = entries
         .iter_mut()
-        .filter(|e| e.flagged && e.in_pattern && first_order(e))
+        .filter(|e| e.flagged && e.in_pattern)
         .take(MAX_STUDIED);
+    let mut stacked = vec![0.0; m + 1];
+    let mut first = (vec![0.0; jac.nnz()], vec![0.0; nlp.info().n()]);
     for e in studied {
-        e.study = Some(super::step_study::study(nlp, x, (e.row, e.col), e.ad, tol)?);
+        let (r, c) = (e.row, e.col);
+        let study = match e.kind {
+            EntryKind::Gradient | EntryKind::Jacobian => {
+                let value = |x: &[f64]| {
+                    stacked_values(nlp, x, &mut stacked)?;
+                    Ok(stacked[r])
+                };
+                step_study::study(nlp, x, c, value, (e.ad, tol))?
+            }
+            EntryKind::ObjectiveHessian => {
+                let value = |x: &[f64]| {
+                    nlp.gradient(x, &mut first.1)?;
+                    Ok(first.1[r])
+                };
+                step_study::study(nlp, x, c, value, (e.ad, tol))?
+            }
+            EntryKind::ConstraintHessian { constraint } => {
+                // a stray entry (the constraint does not depend on x_r) has nothing to difference
+                let Some(p) = jac.find(constraint, r) else {
+                    continue;
+                };
+                let value = |x: &[f64]| {
+                    nlp.jacobian(x, &mut first.0)?;
+                    Ok(first.0[p])
+                };
+                step_study::study(nlp, x, c, value, (e.ad, tol))?
+            }
+        };
+        e.study = Some(study);
     }
     Ok(())
 }
 
-/// The stacked (constraints, objective) difference Jacobian within the variable bounds.
-fn differences(
+/// The difference columns of the stacked (constraints, objective) values within the variable
+/// bounds, one at a time (see [`fd::columns_within`]); returns the failed columns.
+fn difference_columns(
     nlp: &dyn Nlp,
     x: &[f64],
-    h: f64,
-    scheme: Scheme,
-) -> EvalResult<fd::BoundedJacobian> {
+    step: (f64, Scheme),
+    visit: impl FnMut(usize, &[f64]),
+) -> EvalResult<Vec<fd::ColumnFailure>> {
     let b = &nlp.info().variable_bounds;
     let values = |x: &[f64], out: &mut [f64]| stacked_values(nlp, x, out);
-    fd::jacobian_within(
-        values,
-        nlp.info().m() + 1,
-        x,
-        (h, scheme),
-        &b.lower,
-        &b.upper,
-    )
+    let m1 = nlp.info().m() + 1;
+    fd::columns_within(values, m1, x, step, (&b.lower, &b.upper), visit)
 }
 
 /// The failed columns of the first-order differences with the entries they leave unchecked.
@@ -503,20 +576,51 @@ impl SplitMix64 {
     }
 }
 
-/// The NLP's first derivatives as a dense (m + 1) × n matrix (Jacobian rows, then ∇f).
-fn first_derivatives(nlp: &dyn Nlp, x: &[f64]) -> EvalResult<DMatrix<f64>> {
-    let (n, m) = (nlp.info().n(), nlp.info().m());
-    let mut d = DMatrix::zeros(m + 1, n);
-    let pattern = nlp.jacobian_pattern();
-    let mut values = vec![0.0; pattern.nnz()];
-    nlp.jacobian(x, &mut values)?;
-    for ((r, c), v) in pattern.entries().zip(&values) {
-        d[(r, c)] += v;
+/// The NLP's first derivatives as the stacked (m + 1) × n matrix [J; ∇fᵀ], by column: the
+/// rows of column c (the Jacobian's, ascending, then ∇f's row m) with their values.
+pub(super) struct FirstDerivatives {
+    start: Vec<usize>,
+    rows: Vec<usize>,
+    values: Vec<f64>,
+}
+
+impl FirstDerivatives {
+    fn at(nlp: &dyn Nlp, x: &[f64]) -> EvalResult<Self> {
+        let (n, m) = (nlp.info().n(), nlp.info().m());
+        let pattern = nlp.jacobian_pattern();
+        let mut jacobian = vec![0.0; pattern.nnz()];
+        nlp.jacobian(x, &mut jacobian)?;
+        let mut gradient = vec![0.0; n];
+        nlp.gradient(x, &mut gradient)?;
+        let mut start = Vec::with_capacity(n + 1);
+        let mut rows = Vec::with_capacity(pattern.nnz() + n);
+        let mut values = Vec::with_capacity(pattern.nnz() + n);
+        let mut entries = pattern.entries().zip(jacobian).peekable();
+        for (c, g) in gradient.into_iter().enumerate() {
+            start.push(rows.len());
+            while let Some(((r, _), v)) = entries.next_if(|&((_, col), _)| col == c) {
+                rows.push(r);
+                values.push(v);
+            }
+            rows.push(m);
+            values.push(g);
+        }
+        start.push(rows.len());
+        Ok(Self {
+            start,
+            rows,
+            values,
+        })
     }
-    let mut g = vec![0.0; n];
-    nlp.gradient(x, &mut g)?;
-    d.row_mut(m).copy_from_slice(&g);
-    Ok(d)
+
+    /// The (row, value) pairs of column `c`.
+    fn column(&self, c: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let range = self.start[c]..self.start[c + 1];
+        self.rows[range.clone()]
+            .iter()
+            .copied()
+            .zip(self.values[range].iter().copied())
+    }
 }
 
 /// Per output row, the size of FD rounding noise: ~ 100 ε |y_r| / h.
@@ -526,42 +630,56 @@ fn noise_floor(y: &[f64], h: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Every pattern entry and every FD non-zero outside the pattern, except in the `failed`
-/// columns.
+/// Every pattern entry and every FD non-zero outside the pattern (above the rounding noise),
+/// column by column; returns the entries and the columns whose differences failed.
 fn compare_first(
     nlp: &dyn Nlp,
-    (exact, approx): (&DMatrix<f64>, &DMatrix<f64>),
-    failed: &[usize],
+    x: &[f64],
+    exact: &FirstDerivatives,
     noise: &[f64],
-    tol: f64,
-) -> Vec<EntryCheck> {
+    options: &CheckOptions,
+    progress: &mut Progress,
+) -> EvalResult<(Vec<EntryCheck>, Vec<fd::ColumnFailure>)> {
     let info = nlp.info();
     let m = info.m();
-    let pattern = nlp.jacobian_pattern();
     let mut entries = Vec::new();
-    for r in 0..=m {
-        for c in (0..info.n()).filter(|c| !failed.contains(c)) {
-            let in_pattern = r == m || pattern.find(r, c).is_some();
-            let (ad, fd) = (exact[(r, c)], approx[(r, c)]);
-            if !in_pattern && fd.abs() <= noise[r] {
-                continue;
-            }
-            let (kind, name) = if r == m {
-                (
-                    EntryKind::Gradient,
-                    format!("grad_f[{}]", info.variable_names[c]),
-                )
-            } else {
-                let name = format!(
-                    "jac_g[{}, {}]",
-                    info.constraint_names[r], info.variable_names[c]
-                );
-                (EntryKind::Jacobian, name)
-            };
-            entries.push(entry(kind, name, (r, c), ad, fd, in_pattern, tol));
+    let mut in_pattern = vec![false; m + 1];
+    let tol = options.tol;
+    let failed = difference_columns(nlp, x, (options.step, options.scheme), |c, d| {
+        for (r, ad) in exact.column(c) {
+            in_pattern[r] = true;
+            entries.push(first_entry(info, (r, c), ad, d[r], true, tol));
         }
-    }
-    entries
+        for (r, &fd) in d.iter().enumerate() {
+            if !in_pattern[r] && fd.abs() > noise[r] {
+                entries.push(first_entry(info, (r, c), 0.0, fd, false, tol));
+            }
+        }
+        for (r, _) in exact.column(c) {
+            in_pattern[r] = false;
+        }
+        progress.column("first derivatives");
+    })?;
+    Ok((entries, failed))
+}
+
+/// A gradient (row m) or Jacobian entry.
+fn first_entry(
+    info: &super::ProblemInfo,
+    (r, c): (usize, usize),
+    ad: f64,
+    fd: f64,
+    in_pattern: bool,
+    tol: f64,
+) -> EntryCheck {
+    let var = &info.variable_names[c];
+    let (kind, name) = if r == info.m() {
+        (EntryKind::Gradient, format!("grad_f[{var}]"))
+    } else {
+        let name = format!("jac_g[{}, {var}]", info.constraint_names[r]);
+        (EntryKind::Jacobian, name)
+    };
+    entry(kind, name, (r, c), ad, fd, in_pattern, tol)
 }
 
 fn entry(
@@ -592,117 +710,39 @@ fn entry(
     }
 }
 
-/// Hessians of f and of each g_k: the NLP's Hessian against central differences of its exact
-/// first derivatives (step 1e-4·max(1, |x_i|): truncation O(h²) ≈ 1e-8 relative), within the
-/// variable bounds like the first-order differences.
-fn compare_second(
-    nlp: &dyn Nlp,
-    x: &[f64],
-    options: &CheckOptions,
-) -> EvalResult<(Vec<EntryCheck>, Vec<CheckFailure>)> {
-    let info = nlp.info();
-    let (n, m) = (info.n(), info.m());
-    let b = &info.variable_bounds;
-    let flat = |x: &[f64], out: &mut [f64]| {
-        out.copy_from_slice(first_derivatives(nlp, x)?.as_slice());
-        Ok(())
-    };
-    let d = fd::jacobian_within(
-        flat,
-        (m + 1) * n,
-        x,
-        (1e-4, Scheme::Central),
-        &b.lower,
-        &b.upper,
-    )?;
-    // column c of d holds ∂D/∂x_c for the (m + 1) × n first-derivative matrix D, column-major
-    let second = |k: usize, r: usize, c: usize| d.jacobian[(r * (m + 1) + k, c)];
-    let failed: Vec<usize> = d.failures.iter().map(|f| f.variable).collect();
-    let failures = d
-        .failures
-        .iter()
-        .map(|f| CheckFailure {
-            variable: f.variable,
-            name: info.variable_names[f.variable].clone(),
-            at: f.at,
-            message: f.message.clone(),
-            affected: vec![format!(
-                "the Hessian column of {}",
-                info.variable_names[f.variable]
-            )],
-        })
-        .collect();
-    let pattern = nlp.hessian_pattern();
-    let mut entries = Vec::new();
-    for k in 0..=m {
-        let (sigma, lambda) = if k == m {
-            (1.0, vec![0.0; m])
-        } else {
-            (0.0, unit(m, k))
-        };
-        let mut values = vec![0.0; pattern.nnz()];
-        nlp.hessian(x, sigma, &lambda, &mut values)?;
-        let mut exact = DMatrix::zeros(n, n);
-        for ((r, c), v) in pattern.entries().zip(&values) {
-            exact[(r, c)] += v;
-        }
-        for r in 0..n {
-            for c in 0..=r {
-                if failed.contains(&r) || failed.contains(&c) {
-                    continue;
-                }
-                let fd = 0.5 * (second(k, r, c) + second(k, c, r));
-                let in_pattern = pattern.find(r, c).is_some();
-                if !in_pattern && fd.abs() <= 1e-6 {
-                    continue;
-                }
-                let (vr, vc) = (&info.variable_names[r], &info.variable_names[c]);
-                let (kind, name) = if k == m {
-                    (EntryKind::ObjectiveHessian, format!("hess_f[{vr}, {vc}]"))
-                } else {
-                    let cname = &info.constraint_names[k];
-                    (
-                        EntryKind::ConstraintHessian { constraint: k },
-                        format!("hess_{cname}[{vr}, {vc}]"),
-                    )
-                };
-                entries.push(entry(
-                    kind,
-                    name,
-                    (r, c),
-                    exact[(r, c)],
-                    fd,
-                    in_pattern,
-                    options.tol,
-                ));
-            }
-        }
-    }
-    Ok((entries, failures))
-}
-
-fn unit(m: usize, k: usize) -> Vec<f64> {
-    let mut e = vec![0.0; m];
-    e[k] = 1.0;
-    e
-}
-
 /// Max absolute FD error over the first-derivative entries for h = 1e-1 … 1e-14, leaving out
 /// the variables whose differences fail at that step.
-fn step_sweep(nlp: &dyn Nlp, x: &[f64], exact: &DMatrix<f64>) -> EvalResult<Vec<SweepRow>> {
-    (1..=14)
+fn step_sweep(
+    nlp: &dyn Nlp,
+    x: &[f64],
+    exact: &FirstDerivatives,
+    progress: &mut Progress,
+) -> EvalResult<Vec<SweepRow>> {
+    let mut dense = vec![0.0; nlp.info().m() + 1];
+    let mut worst_error = |step: (f64, Scheme)| -> EvalResult<(f64, usize)> {
+        let mut worst: f64 = 0.0;
+        let failed = difference_columns(nlp, x, step, |c, d| {
+            for (r, v) in exact.column(c) {
+                dense[r] = v;
+            }
+            for (fd, ad) in d.iter().zip(&dense) {
+                let error = (fd - ad).abs();
+                if error.is_finite() {
+                    worst = worst.max(error);
+                }
+            }
+            for (r, _) in exact.column(c) {
+                dense[r] = 0.0;
+            }
+            progress.column("step sweep");
+        })?;
+        Ok((worst, failed.len()))
+    };
+    (1..=SWEEP_STEPS)
         .map(|k| {
             let h = 10f64.powi(-k);
-            let err = |scheme| -> EvalResult<(f64, usize)> {
-                let d = differences(nlp, x, h, scheme)?;
-                let worst = (d.jacobian - exact)
-                    .iter()
-                    .filter(|v| v.is_finite())
-                    .fold(0.0, |a: f64, v| a.max(v.abs()));
-                Ok((worst, d.failures.len()))
-            };
-            let (forward, failed_forward) = err(Scheme::Forward)?;
-            let (central, failed_central) = err(Scheme::Central)?;
+            let (forward, failed_forward) = worst_error((h, Scheme::Forward))?;
+            let (central, failed_central) = worst_error((h, Scheme::Central))?;
             Ok(SweepRow {
                 h,
                 forward,

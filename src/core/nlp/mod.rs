@@ -9,7 +9,10 @@ mod model_nlp;
 mod problem;
 pub mod step_study;
 
-pub use check::{CheckOptions, CheckPoint, CheckReport, check_derivatives};
+pub use check::{
+    CheckOptions, CheckPoint, CheckProgress, CheckReport, check_derivatives,
+    check_derivatives_observed,
+};
 pub use model::{Block, Bounds, Model, Structure};
 pub use model_nlp::{DerivativeMode, ModelError, ModelNlp};
 pub use problem::{Nlp, ProblemInfo, validate};

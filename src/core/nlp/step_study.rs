@@ -54,17 +54,17 @@ pub struct StepStudy {
     pub verdict: FdVerdict,
 }
 
-/// Studies entry (`row`, `col`) of the stacked first derivatives (constraint rows, then the
-/// objective as row m) with exact value `ad` at `x`; agreement is measured as the checker's
-/// relative error `|a − b| / max(|ad|, tol)` against `tol`.
+/// Studies the derivative along x_`col` of the scalar function `value` (a constraint or the
+/// objective for a first-derivative entry, a first derivative for a Hessian entry) with exact
+/// value `ad` at `x`; agreement is measured as the checker's relative error
+/// `|a − b| / max(|ad|, tol)` against `tol`.
 pub(super) fn study(
     nlp: &dyn Nlp,
     x: &[f64],
-    (row, col): (usize, usize),
-    ad: f64,
-    tol: f64,
+    col: usize,
+    mut value: impl FnMut(&[f64]) -> EvalResult<f64>,
+    (ad, tol): (f64, f64),
 ) -> EvalResult<StepStudy> {
-    let m1 = nlp.info().m() + 1;
     let bounds = &nlp.info().variable_bounds;
     let mut xw = x.to_vec();
     let mut values = Vec::new();
@@ -72,18 +72,19 @@ pub(super) fn study(
         let h = 10f64.powi(-k);
         let along = |t: &[f64], out: &mut [f64]| {
             xw[col] = t[0];
-            super::problem::stacked_values(nlp, &xw, out)
+            out[0] = value(&xw)?;
+            Ok(())
         };
         let d = fd::jacobian_within(
             along,
-            m1,
+            1,
             &[x[col]],
             (h, Scheme::Central),
             &[bounds.lower[col]],
             &[bounds.upper[col]],
         )?;
         if d.failures.is_empty() {
-            values.push((h, d.jacobian[(row, 0)]));
+            values.push((h, d.jacobian[(0, 0)]));
         }
     }
     let verdict = verdict(&values, ad, tol);
