@@ -107,10 +107,9 @@ fn run_fd_vs_ad(args: &Args) -> Result<ExitCode, CliError> {
         FdVsAdOptions::full(command_line())
     };
     options.threads = worker_threads(args.threads)?;
-    for dir in [args.out.join("figures"), args.out.join("results")] {
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| CliError::Failed(format!("cannot create '{}': {e}", dir.display())))?;
-    }
+    let (figures, results) = (args.out.join("figures"), args.out.join("results"));
+    let created = crate::paper::prepare_folders(&[&args.out, &figures, &results])
+        .map_err(|e| CliError::Failed(e.to_string()))?;
     let solves: usize = options
         .blocks
         .iter()
@@ -130,8 +129,16 @@ fn run_fd_vs_ad(args: &Args) -> Result<ExitCode, CliError> {
         };
         let _ = writeln!(std::io::stderr(), "{line}");
     };
-    let (study, records) =
-        fd_vs_ad::run(&options, &progress).map_err(|e| CliError::Failed(e.to_string()))?;
+    let outcome = fd_vs_ad::run(&options, &progress);
+    // Solves stopped by Ctrl-C end early with their own status: a report of them would mix
+    // interrupted runs with finished ones, so none is written.
+    if crate::solve::interrupt::stop_requested() {
+        crate::paper::remove_created(&created);
+        return Ok(super::interrupt::report(
+            "no report was written (the folders this run created were removed)",
+        ));
+    }
+    let (study, records) = outcome.map_err(|e| CliError::Failed(e.to_string()))?;
     let files = fd_vs_ad::report::write_all(&args.out, &study, &records)
         .map_err(|e| CliError::Failed(e.to_string()))?;
     say!(

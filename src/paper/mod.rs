@@ -82,7 +82,7 @@ fn write(path: &Path, text: &str) -> Result<PathBuf, PaperError> {
 /// Creates the output folders (returning those that did not exist, in creation order) and
 /// checks that each is writable, before any solve: a study of minutes must not end on a
 /// folder it cannot write.
-fn prepare_folders(dirs: &[&PathBuf]) -> Result<Vec<PathBuf>, PaperError> {
+pub(crate) fn prepare_folders(dirs: &[&PathBuf]) -> Result<Vec<PathBuf>, PaperError> {
     let mut created = Vec::new();
     for dir in dirs {
         let mut missing: Vec<PathBuf> = dir
@@ -100,6 +100,13 @@ fn prepare_folders(dirs: &[&PathBuf]) -> Result<Vec<PathBuf>, PaperError> {
     Ok(created)
 }
 
+/// Removes the folders [`prepare_folders`] created, deepest first, each only if still empty.
+pub(crate) fn remove_created(created: &[PathBuf]) {
+    for dir in created.iter().rev() {
+        let _ = std::fs::remove_dir(dir);
+    }
+}
+
 /// Runs the study and writes its outputs; `on_progress` reports the study's progress.
 pub fn run(
     options: &PaperOptions,
@@ -112,10 +119,7 @@ pub fn run(
     let cases = study::run_sweeps(&options.study, on_progress)?;
     let sens = sensitivity::run(&options.study, &cases, &options.variations)?;
     if crate::solve::interrupt::stop_requested() {
-        // Remove only what this run created and left empty, deepest first.
-        for dir in created.iter().rev() {
-            let _ = std::fs::remove_dir(dir);
-        }
+        remove_created(&created);
         return Err(PaperError::Interrupted);
     }
     let solves = cases.iter().map(|c| c.result.starts).sum::<usize>()

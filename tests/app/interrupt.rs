@@ -105,3 +105,27 @@ fn ctrl_c_during_the_paper_study_leaves_no_empty_folders() {
         dir.display()
     );
 }
+
+#[test]
+fn ctrl_c_during_the_fd_vs_ad_study_writes_no_report() {
+    let dir = std::env::temp_dir().join(format!("stride-interrupt-fdad-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out_dir = dir.join("out");
+    let args = [
+        "paper",
+        "--fd-vs-ad",
+        "--quick",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ];
+    let out = interrupt(spawn(&args), Duration::from_millis(800));
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("no report was written"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        !Path::new(&dir).exists(),
+        "{} was left behind",
+        dir.display()
+    );
+}
