@@ -17,15 +17,14 @@ use super::{CheckFailure, EntryCheck, EntryKind, Progress, entry};
 use crate::ad::fd::{self, Scheme};
 use crate::ad::{EvalResult, SparsityPattern};
 use crate::nlp::Nlp;
-use std::collections::HashMap;
 
 /// A difference of size at most this outside the Hessian pattern, and where the exact Hessian
 /// has no entry, is taken as zero (well above the FD rounding floor ε‖∇‖/h ≈ 4e-11‖∇‖).
 const ZERO_FD: f64 = 1e-6;
 
-/// The exact Hessian entries of one function: (function, row, column) → value, lower triangle,
-/// function m being the objective.
-type Owned = HashMap<(usize, usize, usize), f64>;
+/// The exact non-zero Hessian entries, (function, row, column, value), lower triangle,
+/// function m being the objective; each (function, row, column) once.
+type Owned = Vec<(usize, usize, usize, f64)>;
 
 /// The second-order entries (objective and every constraint) and the variables whose
 /// differences failed.
@@ -47,7 +46,7 @@ pub(super) fn compare_second(
     };
     let b = &info.variable_bounds;
     let step = (Scheme::Central.default_step(), Scheme::Central);
-    let by_column = by_column(&owned, n);
+    let by_column = by_column(owned, n);
     let mut compare = |k: usize, (r, c): (usize, usize), ad: f64, fd: f64| {
         let in_pattern = hess.find(r, c).is_some();
         let (kind, name) = second_name(info, k, (r, c));
@@ -66,8 +65,9 @@ pub(super) fn compare_second(
         let from = jac.cols().partition_point(|&col| col < c);
         let jacobian = (from..nnz).map(|p| (jac.rows()[p], jac.cols()[p], d[p]));
         let objective = (c..n).map(|r| (m, r, d[nnz + r]));
+        let key = |&(k, r, _): &(usize, usize, f64)| (k, r);
         for (k, r, fd) in jacobian.chain(objective) {
-            if fd.abs() > ZERO_FD && !owned.contains_key(&(k, r, c)) {
+            if fd.abs() > ZERO_FD && by_column[c].binary_search_by_key(&(k, r), key).is_err() {
                 compare(k, (r, c), 0.0, fd);
             }
         }
@@ -89,10 +89,10 @@ pub(super) fn compare_second(
     Ok((entries, failures))
 }
 
-/// The owned entries of each column c: (function, row, value), sorted.
-fn by_column(owned: &Owned, n: usize) -> Vec<Vec<(usize, usize, f64)>> {
+/// The owned entries of each column c: (function, row, value), sorted by (function, row).
+fn by_column(owned: Owned, n: usize) -> Vec<Vec<(usize, usize, f64)>> {
     let mut columns = vec![Vec::new(); n];
-    for (&(k, r, c), &v) in owned {
+    for (k, r, c, v) in owned {
         columns[c].push((k, r, v));
     }
     for column in &mut columns {
@@ -132,7 +132,7 @@ fn exact_hessians(nlp: &dyn Nlp, x: &[f64], tol: f64) -> EvalResult<(Owned, Vec<
     nlp.hessian(x, 1.0, &vec![0.0; m], &mut values)?;
     for ((r, c), &v) in hess.entries().zip(&values) {
         if v != 0.0 {
-            owned.insert((m, r, c), v);
+            owned.push((m, r, c, v));
         }
     }
     let mut stray = Vec::new();
@@ -154,7 +154,7 @@ fn exact_hessians(nlp: &dyn Nlp, x: &[f64], tol: f64) -> EvalResult<(Owned, Vec<
         if all_owned {
             for ((r, c), &v) in hess.entries().zip(&values) {
                 if let Some(k) = owner_of(r, c).filter(|_| v != 0.0) {
-                    owned.insert((k, r, c), v);
+                    owned.push((k, r, c, v));
                 }
             }
         } else {
@@ -164,7 +164,7 @@ fn exact_hessians(nlp: &dyn Nlp, x: &[f64], tol: f64) -> EvalResult<(Owned, Vec<
                 lambda[k] = 0.0;
                 for ((r, c), &v) in hess.entries().zip(&values).filter(|(_, v)| **v != 0.0) {
                     if owner[r] == k && owner[c] == k {
-                        owned.insert((k, r, c), v);
+                        owned.push((k, r, c, v));
                     } else {
                         let (kind, name) = second_name(info, k, (r, c));
                         stray.push(entry(kind, name, (r, c), v, 0.0, true, tol));
