@@ -727,5 +727,6 @@ fn linear_solver(s: &Settings) -> LinearSolverChoice {
     match s.linear_solver {
         LinearSolver::Dense => LinearSolverChoice::Dense,
         LinearSolver::Faer => LinearSolverChoice::Faer,
+        LinearSolver::Multifrontal => LinearSolverChoice::Multifrontal,
     }
 }

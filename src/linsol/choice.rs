@@ -3,7 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use super::{DenseLblt, FaerLdlt, LinsolError, SymmetricSolver};
+use super::{DenseLblt, FaerLdlt, LinsolError, MultifrontalLdlt, SymmetricSolver};
 
 /// Which backend the option `linear_solver` selects.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -14,6 +14,8 @@ pub enum LinearSolverChoice {
     Faer,
     /// Dense Bunch–Kaufman LBLᵀ ([`DenseLblt`]).
     Dense,
+    /// Multifrontal LDLᵀ with threshold pivoting ([`MultifrontalLdlt`]).
+    Multifrontal,
 }
 
 impl LinearSolverChoice {
@@ -22,6 +24,7 @@ impl LinearSolverChoice {
         match self {
             Self::Faer => Box::new(FaerLdlt::new()),
             Self::Dense => Box::new(DenseLblt::new()),
+            Self::Multifrontal => Box::new(MultifrontalLdlt::new()),
         }
     }
 
@@ -30,6 +33,7 @@ impl LinearSolverChoice {
         match self {
             Self::Faer => "faer",
             Self::Dense => "dense",
+            Self::Multifrontal => "multifrontal",
         }
     }
 }
@@ -41,6 +45,7 @@ impl FromStr for LinearSolverChoice {
         match s.trim().to_ascii_lowercase().as_str() {
             "faer" => Ok(Self::Faer),
             "dense" => Ok(Self::Dense),
+            "multifrontal" => Ok(Self::Multifrontal),
             _ => Err(LinsolError::UnknownSolver(s.to_string())),
         }
     }

@@ -36,11 +36,24 @@ impl Inertia {
         }
     }
 
-    /// Counts the two eigenvalues of the symmetric 2×2 block `[[a, b], [b, c]]`.
+    /// Counts the two eigenvalues of the symmetric 2×2 block `[[a, b], [b, c]]`: the larger
+    /// one in magnitude, mean ± radius with the sign of the mean (no cancellation), and the
+    /// other as det / larger (mean − radius would lose the small eigenvalue of a block such
+    /// as [[10⁴, 10⁻⁵], [10⁻⁵, −10⁻⁹]] to rounding).
     pub(crate) fn count_block(&mut self, a: f64, b: f64, c: f64, zero_tol: f64) {
         let mean = 0.5 * (a + c);
         let radius = (0.5 * (a - c)).hypot(b);
-        self.count(mean + radius, zero_tol);
-        self.count(mean - radius, zero_tol);
+        let larger = if mean >= 0.0 {
+            mean + radius
+        } else {
+            mean - radius
+        };
+        let smaller = if larger == 0.0 {
+            0.0
+        } else {
+            (a * c - b * b) / larger
+        };
+        self.count(larger, zero_tol);
+        self.count(smaller, zero_tol);
     }
 }

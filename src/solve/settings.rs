@@ -495,6 +495,8 @@ choice! {
         Faer = "faer",
         /// Dense LBLᵀ.
         Dense = "dense",
+        /// stride's multifrontal LDLᵀ with threshold pivoting.
+        Multifrontal = "multifrontal",
     }
 }
 
