@@ -14,8 +14,8 @@ fn quiet() -> Settings {
 }
 
 #[test]
-fn hs071_reaches_the_published_optimum_with_both_linear_solvers() {
-    for solver in ["faer", "dense"] {
+fn hs071_reaches_the_published_optimum_with_every_linear_solver() {
+    for solver in ["faer", "dense", "multifrontal"] {
         let settings = Settings {
             linear_solver: solver.parse().unwrap(),
             ..quiet()

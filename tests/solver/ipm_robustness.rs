@@ -814,7 +814,12 @@ fn zero_pivots_of_linear_free_variables_need_no_inertia_correction() {
     // The convex objective makes the reduced Hessian positive definite everywhere: the dense
     // LBLᵀ (with pivoting) never perturbs, and neither may the sparse factor without pivoting.
     let nlp = ModelNlp::exact(LinearDerivatives).unwrap();
-    for linear_solver in [LinearSolver::Dense, LinearSolver::Faer] {
+    let solvers = [
+        LinearSolver::Dense,
+        LinearSolver::Faer,
+        LinearSolver::Multifrontal,
+    ];
+    for linear_solver in solvers {
         let settings = Settings {
             linear_solver,
             ..quiet()
