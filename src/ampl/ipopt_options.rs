@@ -136,10 +136,8 @@ pub const DRIVER_OPTIONS: [(&str, &str); 16] = [
     ),
 ];
 
-/// IPOPT's linear solvers: all factorise with pivoting, and a script naming one gets stride's
-/// pivoting factorisation (`linear_solver=multifrontal`, the threshold-pivoting scheme of
-/// MA27/MA57).
-pub(crate) const LINEAR_SOLVERS: [&str; 10] = [
+/// IPOPT's linear solvers, none of which stride has.
+const LINEAR_SOLVERS: [&str; 10] = [
     "mumps",
     "ma27",
     "ma57",
@@ -262,6 +260,10 @@ fn mu_oracle(value: &str, origin: &str) -> Result<Handled, SettingsError> {
 fn noted(key: &str, value: &str) -> Handled {
     let note = |what: &str| Handled::Noted(format!("{key}={value}: {what}"));
     match key {
+        "linear_solver" if LINEAR_SOLVERS.contains(&value) => note(
+            "not available; stride factorises with faer's sparse LDLᵀ \
+             (linear_solver=multifrontal selects its own pivoting LDLᵀ)",
+        ),
         "linear_system_scaling" | "linear_scaling_on_demand" => {
             note("stride does not scale the KKT matrix")
         }

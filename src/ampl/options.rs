@@ -5,9 +5,8 @@
 //! options file (`stride.opt` in the working directory, or `option_file_name`), the
 //! `stride_options` environment variable and `key=value` arguments.
 
-use super::ipopt_options::{DriverOptions, Handled, LINEAR_SOLVERS};
+use super::ipopt_options::{DriverOptions, Handled};
 use crate::ipm::{Settings, SettingsError};
-use crate::solve::LinearSolver;
 use std::path::Path;
 
 /// The environment variable AMPL and Pyomo set for stride.
@@ -84,13 +83,6 @@ impl AmplOptions {
                 }
             }
             "option_file_name" => self.apply_file(Path::new(value))?,
-            "linear_solver" if LINEAR_SOLVERS.contains(&value) => {
-                self.settings.linear_solver = LinearSolver::Multifrontal;
-                self.notes.push(format!(
-                    "linear_solver={value}: stride's multifrontal LDLᵀ with threshold pivoting \
-                     (linear_solver=multifrontal) is used instead"
-                ));
-            }
             _ => match self.driver.set(key, value, origin)? {
                 Handled::Applied => {}
                 Handled::Noted(note) => self.notes.push(note),

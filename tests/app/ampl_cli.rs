@@ -248,8 +248,8 @@ fn ipopt_options_are_accepted_and_the_implemented_ones_act() {
     }
     assert!(log.contains("List of user-set options"), "{log}");
     assert!(log.contains("Timing statistics"), "{log}");
-    // linear_solver=ma27 selects the pivoting factorisation.
-    assert!(log.contains("multifrontal-ldlt"), "{log}");
+    // linear_solver=ma27 is noted, not applied: faer's LDLᵀ stays.
+    assert!(log.contains("linear solver faer-ldlt"), "{log}");
     assert!(
         log.contains("Derivative checker detected 0 error(s)"),
         "{log}"
