@@ -822,33 +822,15 @@ fn the_multifrontal_solver_pivots_exact_zero_blocks_with_the_true_inertia() {
         );
         let mut solver = MultifrontalLdlt::new();
         assert_eq!(factor(&mut solver, &t).unwrap(), expected, "{what}");
-        // No refinement: the pivoted factor itself must solve to near working precision.
+        // The pivoted factor itself solves to the IPM's accuracy (residual_ratio_max 1e-10;
+        // growth up to 1/u = 1e8 is allowed), and one or two refinement steps reach rounding
+        // level: no regularisation to undo, unlike faer's LDLᵀ.
         let b = rhs(t.n, 9);
         let mut x = b.clone();
-        solver.solve(&mut x).unwrap();
-        let x_norm = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let b_norm = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let ratio = residual_ratio(residual(&t, &x, &b), x_norm, b_norm);
-        let mut dense = DenseLblt::new();
-        factor(&mut dense, &t).unwrap();
-        let mut y = b.clone();
-        dense.solve(&mut y).unwrap();
-        let y_norm = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let dratio = residual_ratio(residual(&t, &y, &b), y_norm, b_norm);
-        for u in [1e-8, 1e-4, 1e-2, 0.1, 0.5] {
-            let mut s2 = MultifrontalLdlt::with_options(stride::linsol::MultifrontalOptions {
-                pivot_tol: u,
-                ..Default::default()
-            });
-            factor(&mut s2, &t).unwrap();
-            let mut z = b.clone();
-            s2.solve(&mut z).unwrap();
-            let z_norm = z.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            eprintln!(
-                "{what} u {u:e}: {:e}",
-                residual_ratio(residual(&t, &z, &b), z_norm, b_norm)
-            );
-        }
-        eprintln!("{what}: ratio {ratio:e} dense {dratio:e} gap {gap:e}");
+        let r = solve_refined(&mut solver, &t.pattern(), &t.values, &mut x, 0, 0.0).unwrap();
+        assert!(r.ratio < 1e-10, "{what}: unrefined {r:?}");
+        let mut x = b.clone();
+        let r = solve_refined(&mut solver, &t.pattern(), &t.values, &mut x, 2, 1e-15).unwrap();
+        assert!(r.ratio < 1e-14, "{what}: refined {r:?}");
     }
 }

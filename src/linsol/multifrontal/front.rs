@@ -7,8 +7,8 @@
 //! largest fully-summed off-diagonal entry of column j is one when ‖|D⁻¹|‖ applied to the two
 //! columns' largest other entries stays below 1/u. Columns that pass neither test are left
 //! (delayed) for the parent front, where more of the matrix is summed. A root front has nothing
-//! to delay to and eliminates what remains as 1×1 pivots, a near-zero one counting as a zero
-//! eigenvalue.
+//! to delay to: it then takes any non-singular pivot (u = 0), and what is still left as 1×1
+//! pivots, a near-zero one counting as a zero eigenvalue.
 
 use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::{Accum, MatMut, MatRef, Par};
@@ -40,8 +40,9 @@ pub(super) struct Front<'a> {
     /// Fully-summed leading rows/columns.
     pub nfs: usize,
     /// The f×f matrix, column-major; only the lower triangle is used. On return the first
-    /// `npiv` columns hold L below the diagonal (unit diagonal implied, zero at the (1,0)
-    /// position of a 2×2 pivot), and the trailing block the Schur complement.
+    /// `npiv` columns hold L below the diagonal (unit diagonal implied; the (k+1, k) entry of a
+    /// 2×2 pivot at k still holds the block's off-diagonal and is not part of L), and the
+    /// trailing block the Schur complement.
     pub a: &'a mut [f64],
     /// Global index of each front position, permuted with the pivots.
     pub idx: &'a mut [usize],

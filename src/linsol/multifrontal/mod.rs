@@ -272,6 +272,11 @@ fn assembly_tree(csc: &LowerCsc) -> Result<(Vec<usize>, Vec<Supernode>), LinsolE
     for k in 0..supernodes.len() {
         if let Some(&first) = supernodes[k].pattern.first() {
             let parent = owner[first];
+            if parent <= k {
+                return Err(LinsolError::Analysis(
+                    "a supernode's parent precedes it (the fronts need children first)".into(),
+                ));
+            }
             supernodes[k].parent = Some(parent);
             supernodes[parent].children.push(k);
         }
