@@ -1,11 +1,11 @@
-//! KKT factorisation, sparse (faer LDLᵀ) vs dense (faer LBLᵀ): analyze, factor (refactor on an
-//! analysed pattern) and solve, on 2-D grid KKT matrices
+//! KKT factorisation, sparse (faer LDLᵀ and the pivoting multifrontal LDLᵀ) vs dense (faer
+//! LBLᵀ): analyze, factor (refactor on an analysed pattern) and solve, on 2-D grid KKT matrices
 //! `[[L + 0.01 I, Aᵀ], [A, −1e-8 I]]` with L the 5-point Laplacian and A 3 nonzeros per row.
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use stride::linsol::{DenseLblt, FaerLdlt, SymmetricPattern, SymmetricSolver};
+use stride::linsol::{DenseLblt, FaerLdlt, MultifrontalLdlt, SymmetricPattern, SymmetricSolver};
 
 /// Grid KKT of side `s`: s² primal unknowns, s²/2 constraints; lower-triangle triplets.
 struct Kkt {
@@ -51,18 +51,21 @@ fn faer() -> Box<dyn SymmetricSolver> {
     Box::new(FaerLdlt::new())
 }
 
+fn multifrontal() -> Box<dyn SymmetricSolver> {
+    Box::new(MultifrontalLdlt::new())
+}
+
 fn dense() -> Box<dyn SymmetricSolver> {
     Box::new(DenseLblt::new())
 }
 
 /// Dense only up to n = 2000 (O(n³)).
 fn backends(n: usize) -> Vec<Backend> {
-    let sparse: Backend = ("faer-ldlt", faer);
+    let mut backends: Vec<Backend> = vec![("faer-ldlt", faer), ("multifrontal-ldlt", multifrontal)];
     if n <= 2000 {
-        vec![sparse, ("dense-lblt", dense)]
-    } else {
-        vec![sparse]
+        backends.push(("dense-lblt", dense));
     }
+    backends
 }
 
 fn bench_kkt(c: &mut Criterion, s: usize) {

@@ -57,6 +57,9 @@ pub(crate) struct Kkt {
     pub delta_c: f64,
     pub stats: KktStats,
     seconds: f64,
+    /// Whether the backend was asked for more accurate factorisations since the matrix was
+    /// last assembled (once per matrix, as IPOPT).
+    quality_raised: bool,
     /// A rank-2k term subtracted from the Hessian block (L-BFGS), with its Woodbury factors
     /// for the factorisation numbered `.2`.
     low_rank: Option<(LowRank, Option<Woodbury>, usize)>,
@@ -107,6 +110,7 @@ impl Kkt {
             delta_c: 0.0,
             stats: KktStats::default(),
             seconds: 0.0,
+            quality_raised: false,
             low_rank: None,
         })
     }
@@ -142,12 +146,28 @@ impl Kkt {
         self.values[self.nw..self.nw + self.m].fill(-delta_c);
         self.solver
             .set_zero_pivot_tol(zero_pivot_tol(self.zero_pivot_tol, delta_w));
-        self.stats.factorizations += 1;
         (self.delta_w, self.delta_c) = (delta_w, delta_c);
+        self.refactor()
+    }
+
+    /// Factorises the values as they stand.
+    fn refactor(&mut self) -> Result<Inertia, KktFailure> {
+        self.stats.factorizations += 1;
         let start = std::time::Instant::now();
         let inertia = self.solver.factor(&self.values);
         self.seconds += start.elapsed().as_secs_f64();
         Ok(inertia?)
+    }
+
+    /// Asks the backend for more accurate factorisations, once per matrix, and refactorises
+    /// with them; `None` if it was asked already or cannot (IPOPT's IncreaseQuality).
+    fn refactor_more_accurately(&mut self) -> Result<Option<Inertia>, KktFailure> {
+        if self.quality_raised || !self.solver.increase_quality() {
+            return Ok(None);
+        }
+        self.quality_raised = true;
+        self.stats.quality_increases += 1;
+        self.refactor().map(Some)
     }
 
     fn is_correct(&self, inertia: Inertia) -> bool {
@@ -166,6 +186,7 @@ impl Kkt {
         } else {
             0.0
         };
+        self.quality_raised = false;
         let inertia = self.factor_with(sigma, self.delta_w_floor, first_c)?;
         if self.is_correct(inertia) {
             return Ok(());
@@ -218,6 +239,7 @@ impl Kkt {
         self.stats.inertia_corrections += other.stats.inertia_corrections;
         self.stats.solves += other.stats.solves;
         self.stats.refinement_steps += other.stats.refinement_steps;
+        self.stats.quality_increases += other.stats.quality_increases;
         self.seconds += other.seconds;
     }
 
@@ -316,6 +338,39 @@ impl Kkt {
         // of K, and the pivots were zero eigenvalues, not an artefact of the elimination order.
         let perturbed = self.solver.regularized_pivots() > 0;
         let tol = if perturbed { 0.0 } else { s.residual_ratio_max };
+        let original = rhs.to_vec();
+        let mut ratio = self.refined_solve(rhs, tol, s)?;
+        // Refinement that cannot reach residual_ratio_max: refactorise more accurately
+        // and solve again (unless that changes the inertia: then the matrix needs δ_w).
+        if !perturbed && ratio > s.residual_ratio_max {
+            match self.refactor_more_accurately()? {
+                Some(inertia) if !self.is_correct(inertia) => return Ok(SolveQuality::Singular),
+                Some(_) => {
+                    rhs.copy_from_slice(&original);
+                    ratio = self.refined_solve(rhs, tol, s)?;
+                }
+                None => {}
+            }
+        }
+        let singular = if perturbed {
+            s.residual_ratio_max
+        } else {
+            s.residual_ratio_singular
+        };
+        Ok(if ratio > singular || !ratio.is_finite() {
+            SolveQuality::Singular
+        } else {
+            SolveQuality::Accurate
+        })
+    }
+
+    /// One solve with iterative refinement to the residual ratio `tol`; the ratio reached.
+    fn refined_solve(
+        &mut self,
+        rhs: &mut [f64],
+        tol: f64,
+        s: &Settings,
+    ) -> Result<f64, KktFailure> {
         let start = std::time::Instant::now();
         let refinement = solve_refined(
             self.solver.as_mut(),
@@ -329,17 +384,7 @@ impl Kkt {
         let refinement = refinement?;
         self.stats.solves += 1;
         self.stats.refinement_steps += refinement.steps;
-        let ratio = refinement.ratio;
-        let singular = if perturbed {
-            s.residual_ratio_max
-        } else {
-            s.residual_ratio_singular
-        };
-        Ok(if ratio > singular || !ratio.is_finite() {
-            SolveQuality::Singular
-        } else {
-            SolveQuality::Accurate
-        })
+        Ok(refinement.ratio)
     }
 }
 

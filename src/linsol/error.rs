@@ -71,6 +71,6 @@ pub enum LinsolError {
     #[error("solution is not finite")]
     NonFiniteSolution,
     /// An unknown linear-solver name was given.
-    #[error("unknown linear solver '{0}' (expected \"faer\" or \"dense\")")]
+    #[error("unknown linear solver '{0}' (expected \"faer\", \"multifrontal\" or \"dense\")")]
     UnknownSolver(String),
 }

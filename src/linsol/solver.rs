@@ -51,6 +51,13 @@ pub trait SymmetricSolver {
     /// such a tolerance).
     fn set_zero_pivot_tol(&mut self, _tol: f64) {}
 
+    /// Makes the next factorisations more accurate (a larger pivot threshold), asked when a
+    /// solve stays inaccurate after refinement; false if the backend cannot. IPOPT's
+    /// `IncreaseQuality` of its linear solvers.
+    fn increase_quality(&mut self) -> bool {
+        false
+    }
+
     /// How many pivots the last factorisation replaced by a small ±δ (a backend without
     /// pivoting): the factor is then one of a perturbed matrix, and solves with it need
     /// refinement against the true one to full accuracy.
@@ -96,6 +103,10 @@ impl<S: SymmetricSolver + ?Sized> SymmetricSolver for Box<S> {
 
     fn set_zero_pivot_tol(&mut self, tol: f64) {
         (**self).set_zero_pivot_tol(tol)
+    }
+
+    fn increase_quality(&mut self) -> bool {
+        (**self).increase_quality()
     }
 
     fn regularized_pivots(&self) -> usize {

@@ -67,6 +67,9 @@ pub struct KktStats {
     pub solves: usize,
     /// Iterative-refinement steps in all solves.
     pub refinement_steps: usize,
+    /// Times the linear solver was asked for more accurate factorisations (a larger pivot
+    /// threshold) and refactorised.
+    pub quality_increases: usize,
 }
 
 /// Seconds spent in the parts of a solve.

@@ -734,11 +734,20 @@ fn linear_solver_choice_parses_and_builds() {
         " Dense ".parse::<LinearSolverChoice>().unwrap(),
         LinearSolverChoice::Dense
     );
+    assert_eq!(
+        "MultiFrontal".parse::<LinearSolverChoice>().unwrap(),
+        LinearSolverChoice::Multifrontal
+    );
     let err = "ma57".parse::<LinearSolverChoice>().unwrap_err();
     assert_eq!(err, LinsolError::UnknownSolver("ma57".into()));
+    assert!(err.to_string().contains("\"multifrontal\""), "{err}");
     assert_eq!(LinearSolverChoice::default(), LinearSolverChoice::Faer);
     assert_eq!(LinearSolverChoice::Faer.build().name(), "faer-ldlt");
     assert_eq!(LinearSolverChoice::Dense.build().name(), "dense-lblt");
+    assert_eq!(
+        LinearSolverChoice::Multifrontal.build().name(),
+        "multifrontal-ldlt"
+    );
     assert_eq!(LinearSolverChoice::Dense.to_string(), "dense");
     let json = serde_json::to_string(&Inertia {
         positive: 2,
@@ -833,4 +842,47 @@ fn the_multifrontal_solver_pivots_exact_zero_blocks_with_the_true_inertia() {
         let r = solve_refined(&mut solver, &t.pattern(), &t.values, &mut x, 2, 1e-15).unwrap();
         assert!(r.ratio < 1e-14, "{what}: refined {r:?}");
     }
+}
+
+#[test]
+fn increasing_the_quality_raises_the_pivot_threshold_up_to_pivtolmax() {
+    // Tiny diagonal entries against O(1) couplings: u = 1e-8 takes them as 1×1 pivots (growth
+    // ~1e8), u = 1e-4 pairs them in 2×2 blocks.
+    let n = 6;
+    let (mut rows, mut cols, mut values) = (vec![], vec![], vec![]);
+    for j in 0..n {
+        for i in j..n {
+            rows.push(i);
+            cols.push(j);
+            values.push(if i == j {
+                3e-8 * (1.0 + j as f64)
+            } else {
+                ((i * 7 + j * 3) % 11) as f64 / 5.0 - 1.1
+            });
+        }
+    }
+    let pattern = SymmetricPattern::new(n, rows, cols);
+    let b = rhs(n, 3);
+    let unrefined_ratio = |solver: &mut MultifrontalLdlt| {
+        let inertia = solver.factor(&values).unwrap();
+        let mut x = b.clone();
+        let r = solve_refined(solver, &pattern, &values, &mut x, 0, 0.0).unwrap();
+        (inertia, r.ratio)
+    };
+    let mut solver = MultifrontalLdlt::new();
+    solver.analyze(&pattern).unwrap();
+    let (inertia, before) = unrefined_ratio(&mut solver);
+    // u: 1e-8 → 1e-6 → 3.2e-5 → 1e-4 (IPOPT's ma27_pivtolmax), then no further.
+    for step in 0..3 {
+        assert!(solver.increase_quality(), "step {step}");
+    }
+    assert!(!solver.increase_quality());
+    let (inertia_after, after) = unrefined_ratio(&mut solver);
+    assert_eq!(inertia, inertia_after);
+    assert!(
+        before > 1e-12 && after < before / 100.0,
+        "unrefined residual ratio {before:e} at u = 1e-8, {after:e} at 1e-4"
+    );
+    assert!(!FaerLdlt::new().increase_quality());
+    assert!(!DenseLblt::new().increase_quality());
 }

@@ -30,16 +30,26 @@ pub struct MultifrontalOptions {
     /// The threshold u of the pivot test, in (0, 0.5]: larger is more stable and delays more
     /// pivots. Default 1e-8, IPOPT's `ma27_pivtol`/`ma57_pivtol`.
     pub pivot_tol: f64,
+    /// The largest threshold [`SymmetricSolver::increase_quality`] raises `pivot_tol` to
+    /// (each call takes u to u^¾). Default 1e-4, IPOPT's `ma27_pivtolmax`.
+    pub pivot_tol_max: f64,
     /// A pivot with |d| ≤ `zero_pivot_tol` is never chosen by the test; one forced at a root
     /// front counts as a zero eigenvalue. Absolute, as [`super::FaerLdltOptions::zero_pivot_tol`].
     pub zero_pivot_tol: f64,
+    /// Fully-summed columns of a front are pivoted in blocks of this many (≥ 1): pivots are
+    /// searched and eliminated column by column inside a block, and each block updates the
+    /// columns after it by one matrix product (a 2×2 partner beyond the block is brought
+    /// into it). Default 32.
+    pub block_size: usize,
 }
 
 impl Default for MultifrontalOptions {
     fn default() -> Self {
         Self {
             pivot_tol: 1e-8,
+            pivot_tol_max: 1e-4,
             zero_pivot_tol: 1e-13,
+            block_size: 32,
         }
     }
 }
@@ -111,7 +121,7 @@ struct Workspace {
     position: Vec<usize>,
     front: Vec<f64>,
     idx: Vec<usize>,
-    trailing: front::TrailingScratch,
+    update: front::UpdateScratch,
     /// One front's slice of the solution (solves).
     local: Vec<f64>,
 }
@@ -213,6 +223,15 @@ impl SymmetricSolver for MultifrontalLdlt {
 
     fn set_zero_pivot_tol(&mut self, tol: f64) {
         self.options.zero_pivot_tol = tol;
+    }
+
+    fn increase_quality(&mut self) -> bool {
+        let o = &mut self.options;
+        if o.pivot_tol >= o.pivot_tol_max {
+            return false;
+        }
+        o.pivot_tol = o.pivot_tol.powf(0.75).min(o.pivot_tol_max);
+        true
     }
 }
 
@@ -345,14 +364,12 @@ fn factor_tree(state: &mut Analysis, options: MultifrontalOptions, factor: &mut 
         };
         let first_pivot = factor.pivots.len();
         front.factor(
-            options.pivot_tol,
-            options.zero_pivot_tol,
+            &options,
             sn.parent.is_none(),
             &mut factor.pivots,
+            &mut work.update,
         );
-        let pivots = &factor.pivots[first_pivot..];
-        front.update_trailing(pivots, &mut work.trailing);
-        let width = pivot_width(pivots);
+        let width = pivot_width(&factor.pivots[first_pivot..]);
         if sn.parent.is_some() {
             pending[k] = Some(contribution(&work.front, &work.idx, width, nfs - width));
         }
@@ -408,7 +425,7 @@ fn forward(factor: &Factor, span: &FrontSpan, x: &mut [f64], local: &mut Vec<f64
     local.extend(idx.iter().map(|&g| x[g]));
     let mut k = 0;
     for pivot in &factor.pivots[span.pivots.clone()] {
-        let width = if matches!(pivot, Pivot::One(_)) { 1 } else { 2 };
+        let width = pivot.width();
         for c in k..k + width {
             let xc = local[c];
             let column = &l[c * size + k + width..(c + 1) * size];
@@ -447,7 +464,7 @@ fn backward(factor: &Factor, span: &FrontSpan, x: &mut [f64], local: &mut Vec<f6
     local.extend(idx.iter().map(|&g| x[g]));
     let mut end = span.width;
     for pivot in factor.pivots[span.pivots.clone()].iter().rev() {
-        let k = end - if matches!(pivot, Pivot::One(_)) { 1 } else { 2 };
+        let k = end - pivot.width();
         for c in k..end {
             let column = &l[c * size + end..(c + 1) * size];
             let sum: f64 = column.iter().zip(&local[end..]).map(|(a, b)| a * b).sum();
