@@ -60,6 +60,9 @@ pub(crate) struct Kkt {
     /// Whether the backend was asked for more accurate factorisations since the matrix was
     /// last assembled (once per matrix, as IPOPT).
     quality_raised: bool,
+    /// The right-hand side of the solve in progress, kept for a second solve after a
+    /// quality increase (reused from solve to solve).
+    rhs_copy: Vec<f64>,
     /// A rank-2k term subtracted from the Hessian block (L-BFGS), with its Woodbury factors
     /// for the factorisation numbered `.2`.
     low_rank: Option<(LowRank, Option<Woodbury>, usize)>,
@@ -111,6 +114,7 @@ impl Kkt {
             stats: KktStats::default(),
             seconds: 0.0,
             quality_raised: false,
+            rhs_copy: Vec::new(),
             low_rank: None,
         })
     }
@@ -338,7 +342,8 @@ impl Kkt {
         // of K, and the pivots were zero eigenvalues, not an artefact of the elimination order.
         let perturbed = self.solver.regularized_pivots() > 0;
         let tol = if perturbed { 0.0 } else { s.residual_ratio_max };
-        let original = rhs.to_vec();
+        self.rhs_copy.clear();
+        self.rhs_copy.extend_from_slice(rhs);
         let mut ratio = self.refined_solve(rhs, tol, s)?;
         // Refinement that cannot reach residual_ratio_max: refactorise more accurately
         // and solve again (unless that changes the inertia: then the matrix needs δ_w).
@@ -346,7 +351,7 @@ impl Kkt {
             match self.refactor_more_accurately()? {
                 Some(inertia) if !self.is_correct(inertia) => return Ok(SolveQuality::Singular),
                 Some(_) => {
-                    rhs.copy_from_slice(&original);
+                    rhs.copy_from_slice(&self.rhs_copy);
                     ratio = self.refined_solve(rhs, tol, s)?;
                 }
                 None => {}

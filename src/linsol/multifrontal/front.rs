@@ -179,20 +179,20 @@ impl Front<'_> {
         self.swap(e, q);
         let mut p = block.start;
         for pivot in block_pivots {
-            let (y1, y2) = match *pivot {
-                Pivot::One(d) => (d * self.a[e + p * f], 0.0),
+            match *pivot {
+                Pivot::One(d) => {
+                    let y = d * self.a[e + p * f];
+                    for i in e..f {
+                        self.a[i + e * f] -= self.a[i + p * f] * y;
+                    }
+                }
                 Pivot::Two(a, b, c) => {
                     let (l1, l2) = (self.a[e + p * f], self.a[e + (p + 1) * f]);
-                    (a * l1 + b * l2, b * l1 + c * l2)
+                    let (y1, y2) = (a * l1 + b * l2, b * l1 + c * l2);
+                    for i in e..f {
+                        self.a[i + e * f] -= self.a[i + p * f] * y1 + self.a[i + (p + 1) * f] * y2;
+                    }
                 }
-            };
-            for i in e..f {
-                let l2 = if pivot.width() == 2 {
-                    self.a[i + (p + 1) * f]
-                } else {
-                    0.0
-                };
-                self.a[i + e * f] -= self.a[i + p * f] * y1 + l2 * y2;
             }
             p += pivot.width();
         }
@@ -244,11 +244,10 @@ impl Front<'_> {
     ) {
         let first = pivots.len();
         let zero_tol = options.zero_pivot_tol;
-        let block = options.block_size.max(1);
-        let mut k = self.pivot_in_blocks(0, options.pivot_tol, block, options, pivots, scratch);
+        let mut k = self.pivot_in_blocks(0, options.pivot_tol, options, pivots, scratch);
         if root {
             // Nothing to delay to: any non-singular pivot, then what is left is zero.
-            k = self.pivot_in_blocks(k, 0.0, block, options, pivots, scratch);
+            k = self.pivot_in_blocks(k, 0.0, options, pivots, scratch);
             while k < self.nfs {
                 let d = self.at(k, k);
                 if d.abs() > zero_tol {
@@ -272,11 +271,11 @@ impl Front<'_> {
         &mut self,
         mut k: usize,
         u: f64,
-        block_size: usize,
         options: &MultifrontalOptions,
         pivots: &mut Vec<Pivot>,
         scratch: &mut UpdateScratch,
     ) -> usize {
+        let block_size = options.block_size.max(1);
         let mut end = k;
         while end < self.nfs {
             let mut block = Block {
