@@ -1,12 +1,9 @@
-//! Integration tests of the applications and interfaces: the gait transcriptions and their
-//! solves, the paper study, the AMPL interface and the command line. One binary, the library
-//! linked once; it is in the `stride` package because it runs the `stride` binary.
+//! Integration tests of the applications: the gait transcriptions and their solves, the paper
+//! study and the command line. One binary, the library linked once; it is in the `stride`
+//! package because it runs the `stride` binary. (The AMPL reader and its solves are tested in
+//! `layers` and `solver`, which are compiled unoptimised.)
 
 mod ampl_cli;
-mod ampl_mutation;
-mod ampl_operators;
-mod ampl_reader;
-mod ampl_solve;
 mod bench;
 mod cli;
 mod cli_sweep;

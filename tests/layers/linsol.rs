@@ -1,12 +1,13 @@
 //! Tests of the symmetric indefinite linear solvers: inertia against a dense eigenvalue count,
 //! solve accuracy, refinement, symbolic reuse, singular matrices and every error path.
 
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::DMatrix;
 use stride::linsol::{
     DenseLblt, FactorKind, FaerLdlt, FaerLdltOptions, Inertia, LinearSolverChoice, LinsolError,
     MultifrontalLdlt, SymmetricPattern, SymmetricSolver, residual_ratio, solve_refined,
     symmetric_matvec,
 };
+use stride_reference::symmetric_eigenvalues;
 
 /// Deterministic pseudo-random numbers in [-1, 1) (xorshift64*).
 struct Rng(u64);
@@ -95,7 +96,7 @@ fn kkt(nx: usize, m: usize, sigma: f64, delta: f64, seed: u64) -> Triplets {
 /// Eigenvalue counts of the dense matrix, with |λ| ≤ 64·ε·max|λ| (about the backward error of
 /// the eigensolver) counted as zero; also returns min|λ| / max|λ|.
 fn reference_inertia(t: &Triplets) -> (Inertia, f64) {
-    let eig = SymmetricEigen::new(t.dense()).eigenvalues;
+    let eig = symmetric_eigenvalues(t.dense());
     let scale = eig.iter().fold(0.0f64, |m, l| m.max(l.abs()));
     let mut inertia = Inertia::default();
     let mut min_abs = f64::INFINITY;

@@ -1,7 +1,9 @@
 //! Integration tests of the interior-point method and its framework: settings, the problem
-//! check, robustness, scaling and warm start, the Hock–Schittkowski set and convex QPs against
-//! clarabel, and the module graph. One binary, the library linked once.
+//! check, robustness, scaling and warm start, the Hock–Schittkowski set, AMPL models against
+//! their native forms, convex QPs against clarabel, and the module graph. One binary, the
+//! library linked once.
 
+mod ampl_solve;
 mod convex_qp;
 mod hs_solve;
 mod hs_transcription;

@@ -4,9 +4,11 @@
 //! [`SCALABLE`] holds instances of the large sparse families at benchmark sizes.
 //!
 //! The registry is a crate of its own so that the generic model code of the 82 problems (the
-//! dual widths of their derivatives) is compiled once, here, with a profile of its own (opt-level
-//! 1, default codegen units; the root manifest), for every test that runs the set and for
-//! `stride bench`, and not into the stride library.
+//! dual widths of their derivatives) is compiled once, here, with a profile of its own (default
+//! codegen units; the root manifest), for every test that runs the set and for
+//! `stride bench`, and not into the stride library. The registries are `static`s, not `const`s:
+//! a `const` is copied into every crate that names it, and the constructors it points at, being
+//! generic, were instantiated again in each (88 copies of the derivative code in the library).
 
 use stride_core::models::hs::*;
 use stride_core::models::{
@@ -57,7 +59,7 @@ fn build<M: stride_core::nlp::Model + Default + Send + Sync + 'static>(
 macro_rules! registry {
     ($($label:literal => $ty:ident),* $(,)?) => {
         /// Every problem of the set, in name order.
-        pub const PROBLEMS: &[Problem] = &[$(
+        pub static PROBLEMS: &[Problem] = &[$(
             Problem { name: $label, reference: $ty::REFERENCE, build: build::<$ty> },
         )*];
     };
@@ -87,7 +89,7 @@ fn boxed<M: stride_core::nlp::Model + Send + Sync + 'static>(
 
 /// The scalable families at sizes that solve in well under a second each with the default
 /// interior-point method.
-pub const SCALABLE: &[Scalable] = &[
+pub static SCALABLE: &[Scalable] = &[
     Scalable {
         name: "brachistochrone-2000",
         build: |mode| boxed(Brachistochrone::new(2000), mode),

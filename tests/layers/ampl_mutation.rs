@@ -102,7 +102,7 @@ fn exercise(data: &[u8]) {
 
 #[test]
 fn mutated_files_never_panic() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/ampl");
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/ampl");
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut read_ok = 0;
     let mut total = 0;

@@ -8,7 +8,7 @@ use stride::nlp::Nlp;
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/ampl")
+        .join("data/ampl")
         .join(name)
 }
 

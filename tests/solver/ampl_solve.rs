@@ -13,7 +13,7 @@ use stride::nlp::{Model, ModelNlp, Nlp};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/ampl")
+        .join("data/ampl")
         .join(name)
 }
 
