@@ -60,6 +60,9 @@ pub(crate) struct Kkt {
     /// Whether the backend was asked for more accurate factorisations since the matrix was
     /// last assembled (once per matrix, as IPOPT).
     quality_raised: bool,
+    /// Whether δ_w alone once failed to correct the inertia and δ_c > 0 did: the Jacobian is
+    /// taken as rank-deficient, and every later factorisation starts with δ_c > 0.
+    jacobian_degenerate: bool,
     /// The right-hand side of the solve in progress, kept for a second solve after a
     /// quality increase (reused from solve to solve).
     rhs_copy: Vec<f64>,
@@ -114,6 +117,7 @@ impl Kkt {
             stats: KktStats::default(),
             seconds: 0.0,
             quality_raised: false,
+            jacobian_degenerate: false,
             rhs_copy: Vec::new(),
             low_rank: None,
         })
@@ -184,19 +188,21 @@ impl Kkt {
         let regularization =
             s.jacobian_regularization_value * mu.powf(s.jacobian_regularization_exponent);
         // An LDLᵀ without pivoting needs the quasi-definite form: δ_c > 0 from the start
-        // (with δ_c = 0 it meets exact zero pivots whatever the true inertia).
-        let first_c = if self.m > 0 && self.solver.needs_quasi_definite() {
-            regularization
-        } else {
-            0.0
-        };
+        // (with δ_c = 0 it meets exact zero pivots whatever the true inertia); so does a
+        // Jacobian found rank-deficient.
+        let first_c =
+            if self.m > 0 && (self.solver.needs_quasi_definite() || self.jacobian_degenerate) {
+                regularization
+            } else {
+                0.0
+            };
         self.quality_raised = false;
         let inertia = self.factor_with(sigma, self.delta_w_floor, first_c)?;
         if self.is_correct(inertia) {
             return Ok(());
         }
         // IC-2: zero eigenvalues mean a singular Jacobian: regularise the constraint block.
-        let delta_c = if inertia.zero > 0 {
+        let mut delta_c = if inertia.zero > 0 {
             regularization
         } else {
             first_c
@@ -215,7 +221,15 @@ impl Kkt {
                 s.perturb_inc_fact
             };
             if delta_w > s.max_hessian_perturbation {
-                return Err(KktFailure::PerturbationTooLarge);
+                // A dependent constraint row whose zero pivot the factorisation computed as
+                // rounding noise shows no zero eigenvalue, and no δ_w corrects that inertia.
+                // As IPOPT: once δ_w is exhausted with δ_c = 0, climb it again with δ_c > 0.
+                if delta_c > 0.0 || self.m == 0 {
+                    return Err(KktFailure::PerturbationTooLarge);
+                }
+                delta_c = regularization;
+                self.jacobian_degenerate = true;
+                delta_w = self.first_trial_delta_w(s);
             }
         }
     }
@@ -257,6 +271,7 @@ impl Kkt {
         self.stats = KktStats::default();
         self.seconds = 0.0;
         self.low_rank = None;
+        self.jacobian_degenerate = false;
     }
 
     /// Forgets the last δ_w (after the initial least-squares solve).

@@ -838,3 +838,116 @@ fn zero_pivots_of_linear_free_variables_need_no_inertia_correction() {
         }
     }
 }
+
+/// HS055's six linear equalities have rank 5. At its sixth iterate the pivoting multifrontal
+/// factor meets the dependent row as a rounding-sized positive pivot, not a zero one: the
+/// inertia shows one negative eigenvalue too few and no δ_w corrects it. The solver must then
+/// retry with δ_c > 0 (it stopped with a failed step computation before).
+#[test]
+fn a_dependent_row_seen_as_a_nonzero_pivot_is_regularised_with_delta_c() {
+    use stride::models::hs::Hs055;
+    use stride::solve::LinearSolver;
+    let nlp = ModelNlp::exact(Hs055).unwrap();
+    for linear_solver in [LinearSolver::Faer, LinearSolver::Multifrontal] {
+        let settings = Settings {
+            linear_solver,
+            ..quiet()
+        };
+        let (sol, report) = solve(&nlp, &settings).unwrap();
+        assert_eq!(report.status, Status::Optimal, "{linear_solver:?}");
+        // Both KKT points are vertices with x₁x₄ = 0: x = (0, 4/3, 5/3, 1, 2/3, 1/3) with
+        // f = 19/3 (HS's optimum) and x = (1, 5/3, 1/3, 0, 1/3, 5/3) with f = 20/3.
+        let f = sol.objective;
+        assert!(
+            (f - 19.0 / 3.0).abs() < 1e-7 || (f - 20.0 / 3.0).abs() < 1e-7,
+            "{linear_solver:?}: f = {f}"
+        );
+        assert!(
+            report.iterations <= 15,
+            "{linear_solver:?}: {}",
+            report.iterations
+        );
+    }
+}
+
+/// min ‖x − c‖² subject to A x = b whose last row is 0.3 row₀ + 0.7 row₁ in floating point
+/// (dependent up to rounding): the solution is the projection of c on the affine set of the
+/// independent rows, x = c − A_rᵀ (A_r A_rᵀ)⁻¹ (A_r c − b_r), for every linear solver.
+#[test]
+fn nearly_dependent_equalities_solve_to_the_projection_with_every_linear_solver() {
+    use nalgebra::{DMatrix, DVector};
+    use stride::solve::LinearSolver;
+    struct Projection {
+        a: DMatrix<f64>,
+        b: DVector<f64>,
+        c: DVector<f64>,
+    }
+    impl Model for Projection {
+        fn num_variables(&self) -> usize {
+            self.c.len()
+        }
+        fn num_constraints(&self) -> usize {
+            self.b.len()
+        }
+        fn variable_bounds(&self) -> Bounds {
+            Bounds::free(self.c.len())
+        }
+        fn constraint_bounds(&self) -> Bounds {
+            Bounds {
+                lower: self.b.as_slice().to_vec(),
+                upper: self.b.as_slice().to_vec(),
+            }
+        }
+        fn start(&self) -> Vec<f64> {
+            vec![0.0; self.c.len()]
+        }
+        fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+            Ok(x.iter()
+                .zip(self.c.iter())
+                .fold(D::zero(), |f, (xi, ci)| f + (*xi - *ci).powi(2)))
+        }
+        fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+            for (i, gi) in g.iter_mut().enumerate() {
+                *gi = x
+                    .iter()
+                    .enumerate()
+                    .fold(D::zero(), |s, (j, xj)| s + *xj * self.a[(i, j)]);
+            }
+            Ok(())
+        }
+    }
+    let n = 8;
+    let a_r = DMatrix::from_fn(3, n, |i, j| ((i * 5 + j * 3) % 7) as f64 / 3.0 - 0.9);
+    let mut a = a_r.clone().insert_row(3, 0.0);
+    for j in 0..n {
+        a[(3, j)] = 0.3 * a[(0, j)] + 0.7 * a[(1, j)];
+    }
+    let x_feasible = DVector::from_fn(n, |j, _| 0.5 + 0.1 * j as f64);
+    let b = &a * &x_feasible;
+    let c = DVector::from_fn(n, |j, _| (j as f64).sin());
+    let b_r = &a_r * &x_feasible;
+    let y = (&a_r * a_r.transpose())
+        .lu()
+        .solve(&(&a_r * &c - &b_r))
+        .unwrap();
+    let x_star = &c - a_r.transpose() * y;
+    let nlp = ModelNlp::exact(Projection { a, b, c }).unwrap();
+    for linear_solver in [
+        LinearSolver::Dense,
+        LinearSolver::Faer,
+        LinearSolver::Multifrontal,
+    ] {
+        let settings = Settings {
+            linear_solver,
+            ..quiet()
+        };
+        let (sol, report) = solve(&nlp, &settings).unwrap();
+        assert_eq!(report.status, Status::Optimal, "{linear_solver:?}");
+        for (i, (xi, xs)) in sol.x.iter().zip(x_star.iter()).enumerate() {
+            assert!(
+                (xi - xs).abs() < 1e-7,
+                "{linear_solver:?}: x{i} = {xi}, not {xs}"
+            );
+        }
+    }
+}
