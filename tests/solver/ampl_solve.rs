@@ -400,3 +400,31 @@ fn defined_variable_objectives_have_the_inline_structure() {
         1000 + 999
     );
 }
+
+#[test]
+fn goddards_rocket_reaches_ipopts_optimum_within_a_quarter_more_iterations() {
+    // pyomo.dae's Radau collocation of Goddard's rocket at 50 elements (make_fixtures.py):
+    // IPOPT 3.11.9 with MUMPS solves this file in 44 iterations to f = −1.0128500135582066
+    // (maximal altitude 1.01285; COPS reports 1.01283 for its own discretisation). The control
+    // has a singular arc, along which the objective is flat: the two optima agree to 1e-6.
+    let nlp = load_unlabelled("goddard50");
+    let ipopt = -1.012_850_013_558_206_6;
+    for linear_solver in ["faer", "multifrontal"] {
+        let settings = Settings {
+            linear_solver: linear_solver.parse().unwrap(),
+            ..quiet()
+        };
+        let (sol, report) = solve(&nlp, &settings).unwrap();
+        assert_eq!(report.status, Status::Optimal, "{linear_solver}");
+        assert!(
+            (sol.objective - ipopt).abs() < 1e-6,
+            "{linear_solver}: f = {}",
+            sol.objective
+        );
+        assert!(
+            report.iterations <= 55,
+            "{linear_solver}: {} iterations (IPOPT 44)",
+            report.iterations
+        );
+    }
+}

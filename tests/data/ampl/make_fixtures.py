@@ -173,6 +173,36 @@ def vdp_integral(nfe, integral=True):
     return m
 
 
+def goddard(nfe):
+    """Goddard's rocket in the COPS scaling (Dolan, Moré & Munson 2004, problem 10): maximise
+    the final altitude h(T) over the thrust 0 ≤ u ≤ 3.5 and the free final time T, with drag
+    D = ½ v_c v² e^{−h_c (h − 1)} and gravity (1/h)²; time scaled to τ ∈ [0, 1], Radau
+    collocation with 3 points per element, h(0) = 1, v(0) = 0, m(0) = 1, m(1) ≥ 0.6."""
+    m = ConcreteModel()
+    m.tau = ContinuousSet(bounds=(0, 1))
+    hc, vc, mc, tc = 500.0, 620.0, 0.6, 3.5
+    c = 0.5
+    m.T = Var(bounds=(0.01, 1.0), initialize=0.2)
+    m.h = Var(m.tau, bounds=(1.0, None), initialize=1.0)
+    m.v = Var(m.tau, bounds=(0, None), initialize=lambda m, t: t * (1 - t))
+    m.mass = Var(m.tau, bounds=(mc, 1.0), initialize=lambda m, t: 1.0 + (mc - 1.0) * t)
+    m.u = Var(m.tau, bounds=(0, tc), initialize=tc / 2)
+    m.dh = DerivativeVar(m.h, wrt=m.tau)
+    m.dv = DerivativeVar(m.v, wrt=m.tau)
+    m.dm = DerivativeVar(m.mass, wrt=m.tau)
+    drag = lambda m, t: 0.5 * vc * m.v[t] ** 2 * exp(-hc * (m.h[t] - 1.0))
+    m.eh = Constraint(m.tau, rule=lambda m, t: m.dh[t] == m.T * m.v[t])
+    m.ev = Constraint(m.tau, rule=lambda m, t: m.dv[t] * m.mass[t]
+                      == m.T * (m.u[t] - drag(m, t) - m.mass[t] / m.h[t] ** 2))
+    m.em = Constraint(m.tau, rule=lambda m, t: m.dm[t] == -m.T * m.u[t] / c)
+    TransformationFactory("dae.collocation").apply_to(m, nfe=nfe, ncp=3, scheme="LAGRANGE-RADAU")
+    m.h[0].fix(1.0)
+    m.v[0].fix(0.0)
+    m.mass[0].fix(1.0)
+    m.obj = Objective(expr=m.h[1], sense=maximize)
+    return m
+
+
 def distillation(nfe):
     """Dynamic binary distillation (32 stages: condenser 1, trays 2..31 with the feed at 17,
     reboiler 32; relative volatility 1.6) on t ∈ [1, 52] by pyomo.dae (Radau collocation, 3
@@ -287,7 +317,8 @@ if __name__ == "__main__":
     for name, model in [("held_rosenbrock1000", held_rosenbrock(1000)),
                         ("inline_rosenbrock1000", held_rosenbrock(1000, held=False)),
                         ("vdp_integral60", vdp_integral(60)),
-                        ("vdp_inline60", vdp_integral(60, integral=False))]:
+                        ("vdp_inline60", vdp_integral(60, integral=False)),
+                        ("goddard50", goddard(50))]:
         model.write(str(OUT / f"{name}.nl"))
     m = features()
     write(m, "features")
