@@ -60,8 +60,9 @@ pub(crate) struct Kkt {
     /// Whether the backend was asked for more accurate factorisations since the matrix was
     /// last assembled (once per matrix, as IPOPT).
     quality_raised: bool,
-    /// Whether δ_w alone once failed to correct the inertia and δ_c > 0 did: the Jacobian is
-    /// taken as rank-deficient, and every later factorisation starts with δ_c > 0.
+    /// Whether δ_w alone once failed to correct the inertia (up to max_hessian_perturbation):
+    /// the Jacobian is then taken as rank-deficient, and every later factorisation starts with
+    /// δ_c > 0.
     jacobian_degenerate: bool,
     /// The right-hand side of the solve in progress, kept for a second solve after a
     /// quality increase (reused from solve to solve).

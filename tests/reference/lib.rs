@@ -1,9 +1,10 @@
 //! Dense reference computations for stride's tests.
 //!
 //! The test crates are compiled unoptimised (the root manifest's profile notes), and a generic
-//! dense routine instantiated there runs unoptimised too: nalgebra's symmetric eigensolver on a
-//! 550 × 550 KKT matrix took 30 s instead of 1. Instantiated here, in a crate with the release
-//! profile, it is compiled once and optimised.
+//! dense routine instantiated there runs unoptimised too: with nalgebra's symmetric eigensolver
+//! instantiated in the layer tests, their largest KKT reference took 30 s. Instantiated here,
+//! in a crate with the release profile, it is compiled once and optimised (the whole layer
+//! test binary then runs in 1.4 s).
 
 use nalgebra::{DMatrix, SymmetricEigen};
 
