@@ -92,14 +92,36 @@ impl At<'_, '_> {
     /// point where J vanishes, so that the Newton step only moves y — goes through the line
     /// search instead, which cannot accept it, and so to the restoration phase.
     fn is_tiny(&self, dw: &[f64]) -> bool {
-        const MAX_THETA: f64 = 1e-4;
-        theta(&self.ev.h) <= MAX_THETA
+        theta(&self.ev.h) <= NEARLY_FEASIBLE
             && dw
                 .iter()
                 .zip(&self.it.w)
                 .all(|(d, w)| d.abs() <= 10.0 * f64::EPSILON * (1.0 + w.abs()))
     }
+
+    /// The linearised constraints are inconsistent: at a clearly infeasible iterate, a step
+    /// computed with δ_c > 0 (a rank-deficient Jacobian) whose linear model h + J Δw keeps
+    /// nine tenths of θ. The filter line search's convergence argument rests on steps with
+    /// J Δw = −h; without one the filter can only accept barrier-objective decrease at constant
+    /// θ, with ever smaller steps. Filter SQP enters its restoration phase when the QP's
+    /// linearised constraints are inconsistent (Fletcher & Leyffer 2002); this is that test
+    /// for the regularised Newton step. Near a least-infeasible point whose Jacobian is
+    /// singular every step fails it, and the restoration phase ends the solve there.
+    fn is_inconsistent(&self, dw: &[f64], delta_c: f64) -> bool {
+        const KEPT_FRACTION: f64 = 0.9;
+        let theta = theta(&self.ev.h);
+        if delta_c == 0.0 || theta <= NEARLY_FEASIBLE {
+            return false;
+        }
+        let mut linear = vec![0.0; self.p.m];
+        self.p
+            .linearised_residual(&self.ev.jac, &self.ev.h, dw, &mut linear);
+        linear.iter().map(|v| v.abs()).sum::<f64>() > KEPT_FRACTION * theta
+    }
 }
+
+/// θ at or below which an iterate counts as nearly feasible (IPOPT's bound for a tiny step).
+const NEARLY_FEASIBLE: f64 = 1e-4;
 
 /// The backtracking filter line search: the acceptance rule and its filter.
 #[derive(Debug, Clone)]
@@ -129,6 +151,9 @@ impl LineSearch {
             phi,
             slope,
         };
+        if at.is_inconsistent(&d.dw, kkt.delta_c) {
+            return Search::NeedsRestoration { tiny: false };
+        }
         let alpha_max = p.max_primal_step(&at.it.w, &d.dw, tau);
         let tiny = at.is_tiny(&d.dw);
         if tiny && let Some(trial) = at.trial(at.step(&d.dw, alpha_max)) {

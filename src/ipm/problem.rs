@@ -218,6 +218,18 @@ impl<'a> Problem<'a> {
         finite("Lagrangian Hessian", values)
     }
 
+    /// h + J Δw: the residual that the linearisation at w predicts after the step Δw (the
+    /// slack columns are −I on the inequality rows).
+    pub fn linearised_residual(&self, jac: &[f64], h: &[f64], dw: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(h);
+        for ((r, c), v) in self.jacobian_pattern().entries().zip(jac) {
+            out[r] += v * dw[c];
+        }
+        for (k, &j) in self.slack_rows.iter().enumerate() {
+            out[j] -= dw[self.n + k];
+        }
+    }
+
     /// Jᵀ y in w-space (the slack columns are −I on the inequality rows).
     pub fn jacobian_transpose_times(&self, jac: &[f64], y: &[f64], out: &mut [f64]) {
         out.fill(0.0);

@@ -203,11 +203,18 @@ fn the_command_benchmarks_a_folder_of_nl_files() {
     assert_eq!(csv.lines().count(), 1 + 2 * nl_files, "{csv}");
     let records: Vec<RunRecord> =
         serde_json::from_str(&std::fs::read_to_string(out.join("runs.json")).unwrap()).unwrap();
-    let solved = records
-        .iter()
-        .filter(|r| r.variant == "ipm" && r.solved)
-        .count();
-    assert!(solved >= nl_files - 1, "{stdout}");
+    // The folder's columns with too few trays or too little vapour have no feasible point.
+    let infeasible = |r: &&RunRecord| r.problem.starts_with("column") && r.problem != "column30";
+    let ipm = || records.iter().filter(|r| r.variant == "ipm");
+    assert_eq!(ipm().filter(infeasible).count(), 4, "{stdout}");
+    assert!(
+        ipm()
+            .filter(infeasible)
+            .all(|r| r.status == "local_infeasibility"),
+        "{stdout}"
+    );
+    let solved = ipm().filter(|r| r.solved).count();
+    assert!(solved >= nl_files - 1 - 4, "{stdout}");
     assert!(
         records.iter().all(|r| !r.claimed || r.solved),
         "a false claim: {stdout}"

@@ -428,3 +428,42 @@ fn goddards_rocket_reaches_ipopts_optimum_within_a_quarter_more_iterations() {
         );
     }
 }
+
+#[test]
+fn columns_that_cannot_reach_their_purity_are_locally_infeasible() {
+    // Benzene/toluene columns by Pyomo (make_fixtures.py `column`) with too few trays or too
+    // little vapour for their purity specification. At the least-infeasible point the pinched
+    // trays make the Jacobian singular: the regularised Newton steps keep θ and only trade
+    // barrier objective, which the filter accepts with ever smaller steps (3 000 iterations
+    // on the 4-tray column before the inconsistency test). IPOPT 3.11.9 ends each file as
+    // locally infeasible, in 52, 48, 64 and 41 iterations.
+    for name in [
+        "column4",
+        "column8_purity99",
+        "column10_purity995",
+        "column20_vapour60",
+    ] {
+        let nlp = load_unlabelled(name);
+        for linear_solver in ["faer", "multifrontal"] {
+            let settings = Settings {
+                linear_solver: linear_solver.parse().unwrap(),
+                ..quiet()
+            };
+            let (_, report) = solve(&nlp, &settings).unwrap();
+            assert_eq!(
+                report.status,
+                Status::LocalInfeasibility,
+                "{name}, {linear_solver}"
+            );
+            assert!(
+                report.iterations <= 60,
+                "{name}, {linear_solver}: {} iterations",
+                report.iterations
+            );
+        }
+    }
+    // With 30 trays the specification is met: IPOPT's optimum, Q = 3391.9419714711771.
+    let (sol, report) = solve(&load_unlabelled("column30"), &quiet()).unwrap();
+    assert_eq!(report.status, Status::Optimal);
+    assert!((sol.objective - 3_391.941_971_471_177).abs() < 1e-6 * 3_391.94);
+}

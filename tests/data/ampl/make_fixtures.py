@@ -255,6 +255,80 @@ def distillation(nfe):
     return m
 
 
+def column(trays, purity=0.95, max_vapour=400.0):
+    """Steady-state benzene/toluene column: `trays` trays, a total condenser (stage 1) and a
+    reboiler, the saturated-liquid feed (100 mol/s at x = 0.5) at mid-column; MESH equations
+    with Antoine K-values at 760 mmHg (Antoine constants in mmHg and °C) and linear
+    enthalpies; min reboiler duty Q s.t. distillate x₁ ≥ purity and bottoms x ≤ 1 − purity,
+    vapour flows at most `max_vapour`. Too few trays, or too little vapour, for the purity is
+    infeasible: the least-infeasible point has a singular Jacobian (pinched trays)."""
+    stages = trays + 2
+    feed_stage = 1 + max(1, round(trays / 2))
+    feed, z = 100.0, 0.5
+    antoine = {1: (6.90565, 1211.033, 220.79), 2: (6.95464, 1344.8, 219.482)}
+    m = ConcreteModel()
+    m.S = RangeSet(1, stages)
+    m.x = Var(m.S, bounds=(0, 1), initialize=lambda m, j: 0.95 - 0.9 * (j - 1) / (stages - 1))
+    m.y = Var(m.S, bounds=(0, 1), initialize=lambda m, j: 0.97 - 0.9 * (j - 1) / (stages - 1))
+    m.T = Var(m.S, bounds=(60, 130), initialize=lambda m, j: 82 + 28 * (j - 1) / (stages - 1))
+    m.L = Var(m.S, bounds=(0, None), initialize=150.0)
+    m.V = Var(m.S, bounds=(0, max_vapour), initialize=min(200.0, max_vapour))
+    m.D = Var(bounds=(0, feed), initialize=50.0)
+    m.B = Var(bounds=(0, feed), initialize=50.0)
+    m.Q = Var(bounds=(0, None), initialize=6000.0)
+    m.V[1].fix(0.0)
+
+    def k(c, t):
+        a, b, c0 = antoine[c]
+        return 10 ** (a - b / (t + c0)) / 760.0
+
+    def h_liquid(t):
+        return 0.15 * (t - 25)
+
+    def h_vapour(t):
+        return h_liquid(t) + 31.0
+
+    m.bubble = Constraint(m.S, rule=lambda m, j: k(1, m.T[j]) * m.x[j]
+                          + k(2, m.T[j]) * (1 - m.x[j]) == 1)
+    m.equilibrium = Constraint(m.S, rule=lambda m, j: m.y[j] == k(1, m.T[j]) * m.x[j])
+
+    def component(m, j):
+        if j == 1:
+            return m.V[2] * m.y[2] == (m.L[1] + m.D) * m.x[1]
+        if j == stages:
+            return m.L[j - 1] * m.x[j - 1] == m.B * m.x[j] + m.V[j] * m.y[j]
+        fed = feed * z if j == feed_stage else 0
+        return (m.L[j - 1] * m.x[j - 1] + m.V[j + 1] * m.y[j + 1] + fed
+                == m.L[j] * m.x[j] + m.V[j] * m.y[j])
+
+    def total(m, j):
+        if j == 1:
+            return m.V[2] == m.L[1] + m.D
+        if j == stages:
+            return m.L[j - 1] == m.B + m.V[j]
+        fed = feed if j == feed_stage else 0
+        return m.L[j - 1] + m.V[j + 1] + fed == m.L[j] + m.V[j]
+
+    def energy(m, j):
+        if j == 1:
+            return Constraint.Skip
+        if j == stages:
+            return (m.L[j - 1] * h_liquid(m.T[j - 1]) + m.Q
+                    == m.B * h_liquid(m.T[j]) + m.V[j] * h_vapour(m.T[j]))
+        fed = feed * h_liquid(m.T[j]) if j == feed_stage else 0
+        return (m.L[j - 1] * h_liquid(m.T[j - 1]) + m.V[j + 1] * h_vapour(m.T[j + 1]) + fed
+                == m.L[j] * h_liquid(m.T[j]) + m.V[j] * h_vapour(m.T[j]))
+
+    m.components = Constraint(m.S, rule=component)
+    m.total = Constraint(m.S, rule=total)
+    m.energy = Constraint(m.S, rule=energy)
+    m.balance = Constraint(expr=m.D + m.B == feed)
+    m.top = Constraint(expr=m.x[1] >= purity)
+    m.bottom = Constraint(expr=m.x[stages] <= 1 - purity)
+    m.obj = Objective(expr=m.Q)
+    return m
+
+
 def fixed_in_constraint():
     """min x1² + x2² + x3 s.t. x1 + x2 + x3 = 1 with 0.5 ≤ x3 ≤ 0.5 (equal bounds, not
     fixed, so the .nl holds x3 as a variable): x* = (0.25, 0.25, 0.5), and x3's bound
@@ -318,7 +392,11 @@ if __name__ == "__main__":
                         ("inline_rosenbrock1000", held_rosenbrock(1000, held=False)),
                         ("vdp_integral60", vdp_integral(60)),
                         ("vdp_inline60", vdp_integral(60, integral=False)),
-                        ("goddard50", goddard(50))]:
+                        ("goddard50", goddard(50)),
+                        ("column4", column(4)), ("column8_purity99", column(8, purity=0.99)),
+                        ("column10_purity995", column(10, purity=0.995)),
+                        ("column20_vapour60", column(20, max_vapour=60.0)),
+                        ("column30", column(30))]:
         model.write(str(OUT / f"{name}.nl"))
     m = features()
     write(m, "features")
