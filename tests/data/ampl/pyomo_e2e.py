@@ -17,7 +17,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from make_fixtures import (  # noqa: E402
-    distillation, fixed_in_constraint, held_rosenbrock, hs035, hs071, rosenbrock,
+    column, distillation, fixed_in_constraint, held_rosenbrock, hs035, hs071, rosenbrock,
 )
 
 from pyomo.environ import SolverFactory, Suffix, TerminationCondition, value  # noqa: E402
@@ -160,6 +160,13 @@ def main():
     check(res.solver.termination_condition == TerminationCondition.optimal, "distillation")
     check(its <= 25, f"distillation: {its} iterations")
     check(abs(value(m.obj) - 101.85497935766) < 1e-7, f"distillation f = {value(m.obj)}")
+
+    # A column with too few trays for its purity: IPOPT ends it as locally infeasible, and
+    # Pyomo reads stride's solve_result_num 200 as the same termination condition.
+    m = column(4)
+    res = solver().solve(m, load_solutions=False)
+    check(res.solver.termination_condition == TerminationCondition.infeasible,
+          f"4-tray column: {res.solver.termination_condition}")
 
     print(f"pyomo e2e: {checks} checks passed")
 
