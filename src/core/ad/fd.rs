@@ -88,20 +88,34 @@ pub struct BoundedJacobian {
     pub failures: Vec<ColumnFailure>,
 }
 
+/// A function Rⁿ → Rᵐ evaluated into its output slice, as the differencing bodies take it.
+type VectorFnMut<'f> = dyn FnMut(&[f64], &mut [f64]) -> EvalResult<()> + 'f;
+
 /// Finite-difference Jacobian (m × n) of `f: Rⁿ → Rᵐ` at `x` whose steps stay within the
 /// variable bounds (see `steps_within`: one-sided differences at a bound). A column whose
 /// evaluation fails is NaN and listed in [`BoundedJacobian::failures`]; the others are still
 /// computed. Only a failure of `f(x)` itself, when a one-sided difference needs it, is an error.
 pub fn jacobian_within(
-    f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
+    mut f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
     m: usize,
     x: &[f64],
     step: (f64, Scheme),
     lower: &[f64],
     upper: &[f64],
 ) -> EvalResult<BoundedJacobian> {
+    bounded_jacobian(&mut f, m, x, step, (lower, upper))
+}
+
+/// The body of [`jacobian_within`] (through `dyn`, as [`difference_columns`]).
+fn bounded_jacobian(
+    f: &mut VectorFnMut<'_>,
+    m: usize,
+    x: &[f64],
+    step: (f64, Scheme),
+    bounds: (&[f64], &[f64]),
+) -> EvalResult<BoundedJacobian> {
     let mut jac = DMatrix::from_element(m, x.len(), f64::NAN);
-    let failures = columns_within(f, m, x, step, (lower, upper), |i, column| {
+    let failures = difference_columns(f, m, x, step, bounds, &mut |i, column| {
         jac.column_mut(i).copy_from_slice(column);
     })?;
     Ok(BoundedJacobian {
@@ -118,9 +132,22 @@ pub fn columns_within(
     mut f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
     m: usize,
     x: &[f64],
+    step: (f64, Scheme),
+    bounds: (&[f64], &[f64]),
+    mut visit: impl FnMut(usize, &[f64]),
+) -> EvalResult<Vec<ColumnFailure>> {
+    difference_columns(&mut f, m, x, step, bounds, &mut visit)
+}
+
+/// The body of [`columns_within`], through `dyn` closures: compiled once, not once for every
+/// function type it differences (each model's, in every derivative driver that uses it).
+fn difference_columns(
+    f: &mut VectorFnMut<'_>,
+    m: usize,
+    x: &[f64],
     (h, scheme): (f64, Scheme),
     (lower, upper): (&[f64], &[f64]),
-    mut visit: impl FnMut(usize, &[f64]),
+    visit: &mut dyn FnMut(usize, &[f64]),
 ) -> EvalResult<Vec<ColumnFailure>> {
     let mut f0: Option<Vec<f64>> = None;
     let mut xw = x.to_vec();
@@ -185,17 +212,27 @@ pub fn columns_within(
 /// Finite-difference Jacobian (m × n) of `f: Rⁿ → Rᵐ` at `x`, without bounds; the first failed
 /// evaluation is the error.
 pub fn jacobian(
-    f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
+    mut f: impl FnMut(&[f64], &mut [f64]) -> EvalResult<()>,
     m: usize,
     x: &[f64],
     h: f64,
     scheme: Scheme,
 ) -> EvalResult<DMatrix<f64>> {
+    free_jacobian(&mut f, m, x, (h, scheme))
+}
+
+/// The body of [`jacobian`] (through `dyn`, as [`difference_columns`]).
+fn free_jacobian(
+    f: &mut VectorFnMut<'_>,
+    m: usize,
+    x: &[f64],
+    step: (f64, Scheme),
+) -> EvalResult<DMatrix<f64>> {
     let free = (
         vec![f64::NEG_INFINITY; x.len()],
         vec![f64::INFINITY; x.len()],
     );
-    let d = jacobian_within(f, m, x, (h, scheme), &free.0, &free.1)?;
+    let d = bounded_jacobian(f, m, x, step, (&free.0, &free.1))?;
     match d.failures.into_iter().next() {
         Some(failure) => Err(EvalError::new(failure.message)),
         None => Ok(d.jacobian),
@@ -209,16 +246,11 @@ pub fn gradient(
     h: f64,
     scheme: Scheme,
 ) -> EvalResult<Vec<f64>> {
-    let jac = jacobian(
-        |x, out| {
-            out[0] = f(x)?;
-            Ok(())
-        },
-        1,
-        x,
-        h,
-        scheme,
-    )?;
+    let mut as_vector = |x: &[f64], out: &mut [f64]| {
+        out[0] = f(x)?;
+        Ok(())
+    };
+    let jac = free_jacobian(&mut as_vector, 1, x, (h, scheme))?;
     Ok(jac.iter().copied().collect())
 }
 
@@ -231,7 +263,7 @@ pub fn hessian_from_gradient(
     scheme: Scheme,
 ) -> EvalResult<DMatrix<f64>> {
     let n = x.len();
-    let jac = jacobian(&mut grad, n, x, h, scheme)?;
+    let jac = free_jacobian(&mut grad, n, x, (h, scheme))?;
     Ok((&jac + jac.transpose()) * 0.5)
 }
 

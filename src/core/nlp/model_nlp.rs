@@ -239,26 +239,10 @@ impl<M: Model> ModelNlp<M> {
     /// The model with derivatives computed as `mode` says; validates dimensions, bounds, the
     /// element structure and its consistency with the full functions at the start point.
     pub fn new(model: M, mode: DerivativeMode) -> Result<Self, ModelError> {
-        let info = problem_info(&model)?;
+        let info = ProblemInfo::of_model(&model)?;
         let (n, m) = (info.n(), info.m());
         let structure = model.structure().unwrap_or_else(|| dense_structure(n, m));
-        check_row_coverage(&model, &info, &structure)?;
-        check_element_sizes::<M>(&info, &structure)?;
-        let n_terms = structure.objective_terms.len();
-        let terms = structure.objective_terms.iter().map(|vars| Element {
-            vars: vars.clone(),
-            rows: vec![m],
-        });
-        let blocks = structure.constraint_blocks.iter().map(|b| Element {
-            vars: b.vars.clone(),
-            rows: b.rows.clone().chain(b.objective.then_some(m)).collect(),
-        });
-        let elements = terms.chain(blocks).enumerate().collect();
-        let elements =
-            ElementStructure::new(n, m + 1, elements).map_err(|source| ModelError::Structure {
-                model: info.name.clone(),
-                source,
-            })?;
+        let (elements, n_terms) = stacked_elements(&info, &structure, M::MAX_ELEMENT_VARS)?;
         let stacked = SparseJacobian::new(elements.clone());
         let nlp = Self {
             split: Split::new(stacked.pattern(), m),
@@ -309,28 +293,7 @@ impl<M: Model> ModelNlp<M> {
             .structure()
             .values(&self.stacked_fn(), x0, &mut elements)
             .map_err(fail)?;
-        let pairs = std::iter::once(("objective".to_string(), elements[m], full_f)).chain(
-            elements
-                .iter()
-                .zip(&full_g)
-                .zip(&self.info.constraint_names)
-                .map(|((&e, &f), name)| (name.clone(), e, f)),
-        );
-        for (what, elements, full) in pairs {
-            if !full.is_finite() {
-                return Err(fail(EvalError(format!("{what} is {full}"))));
-            }
-            let gap = (elements - full).abs();
-            if gap.is_nan() || gap > 1e-10 * full.abs().max(1.0) {
-                return Err(ModelError::InconsistentElements {
-                    model: model.clone(),
-                    what,
-                    elements,
-                    full,
-                });
-            }
-        }
-        Ok(())
+        full_functions_match_elements(&self.info, (full_f, &full_g), &elements)
     }
 
     /// Runs `use_at` on the elements' derivatives at `x`, computing them unless the last call
@@ -365,6 +328,41 @@ impl<M: Model> ModelNlp<M> {
     }
 }
 
+/// The full functions (f, g) at the start point equal the sums of their elements, `elements`
+/// = (g, f) stacked, to 1e-10 relative.
+fn full_functions_match_elements(
+    info: &ProblemInfo,
+    (full_f, full_g): (f64, &[f64]),
+    elements: &[f64],
+) -> Result<(), ModelError> {
+    let m = info.m();
+    let pairs = std::iter::once(("objective".to_string(), elements[m], full_f)).chain(
+        elements
+            .iter()
+            .zip(full_g)
+            .zip(&info.constraint_names)
+            .map(|((&e, &f), name)| (name.clone(), e, f)),
+    );
+    for (what, elements, full) in pairs {
+        if !full.is_finite() {
+            return Err(ModelError::StartEvaluation {
+                model: info.name.clone(),
+                source: EvalError(format!("{what} is {full}")),
+            });
+        }
+        let gap = (elements - full).abs();
+        if gap.is_nan() || gap > 1e-10 * full.abs().max(1.0) {
+            return Err(ModelError::InconsistentElements {
+                model: info.name.clone(),
+                what,
+                elements,
+                full,
+            });
+        }
+    }
+    Ok(())
+}
+
 fn dense_structure(n: usize, m: usize) -> super::Structure {
     let all: Vec<usize> = (0..n).collect();
     let blocks = if m > 0 {
@@ -386,21 +384,22 @@ impl ProblemInfo {
     /// The dimensions, bounds, start and names of `model`, validated: every length matches,
     /// no bound pair is crossed or NaN, the start is finite.
     pub fn of_model<M: Model>(model: &M) -> Result<Self, ModelError> {
-        problem_info(model)
+        let info = ProblemInfo {
+            name: model.name(),
+            variable_bounds: model.variable_bounds(),
+            constraint_bounds: model.constraint_bounds(),
+            start: model.start(),
+            variable_names: model.variable_names(),
+            constraint_names: model.constraint_names(),
+        };
+        validate_info(&info, model.num_variables(), model.num_constraints())?;
+        Ok(info)
     }
 }
 
-fn problem_info<M: Model>(model: &M) -> Result<ProblemInfo, ModelError> {
-    let name = model.name();
-    let (n, m) = (model.num_variables(), model.num_constraints());
-    let info = ProblemInfo {
-        variable_bounds: model.variable_bounds(),
-        constraint_bounds: model.constraint_bounds(),
-        start: model.start(),
-        variable_names: model.variable_names(),
-        constraint_names: model.constraint_names(),
-        name: name.clone(),
-    };
+/// Every length of `info` matches n and m, no bound pair is crossed or NaN, the start is finite.
+fn validate_info(info: &ProblemInfo, n: usize, m: usize) -> Result<(), ModelError> {
+    let name = info.name.clone();
     let lengths = [
         ("start point", info.start.len(), n),
         ("variable lower bounds", info.variable_bounds.lower.len(), n),
@@ -452,7 +451,7 @@ fn problem_info<M: Model>(model: &M) -> Result<ProblemInfo, ModelError> {
             value: *value,
         });
     }
-    Ok(info)
+    Ok(())
 }
 
 fn check_bounds(
@@ -476,34 +475,58 @@ fn check_bounds(
     Ok(())
 }
 
-/// Every element within [`Model::MAX_ELEMENT_VARS`](super::Model::MAX_ELEMENT_VARS).
-fn check_element_sizes<M: Model>(
+/// The model's objective terms and constraint blocks as the elements of the stacked function
+/// (g, f) — a term's row is m, a block's rows its own and m if it adds to the objective —
+/// after checking that the blocks cover every row once at least and that no element has more
+/// than `max_vars` variables ([`Model::MAX_ELEMENT_VARS`](super::Model::MAX_ELEMENT_VARS)).
+/// Also the number of objective terms. Not generic, so compiled once for every model.
+fn stacked_elements(
     info: &ProblemInfo,
     structure: &super::Structure,
+    max_vars: usize,
+) -> Result<(ElementStructure, usize), ModelError> {
+    check_row_coverage(info, structure)?;
+    check_element_sizes(info, structure, max_vars)?;
+    let (n, m) = (info.n(), info.m());
+    let terms = structure.objective_terms.iter().map(|vars| Element {
+        vars: vars.clone(),
+        rows: vec![m],
+    });
+    let blocks = structure.constraint_blocks.iter().map(|b| Element {
+        vars: b.vars.clone(),
+        rows: b.rows.clone().chain(b.objective.then_some(m)).collect(),
+    });
+    let elements = terms.chain(blocks).enumerate().collect();
+    let elements =
+        ElementStructure::new(n, m + 1, elements).map_err(|source| ModelError::Structure {
+            model: info.name.clone(),
+            source,
+        })?;
+    Ok((elements, structure.objective_terms.len()))
+}
+
+/// Every element within `max_vars` variables.
+fn check_element_sizes(
+    info: &ProblemInfo,
+    structure: &super::Structure,
+    max_vars: usize,
 ) -> Result<(), ModelError> {
     let terms = (structure.objective_terms.iter().enumerate())
         .map(|(k, vars)| (format!("objective term {k}"), vars.len()));
     let blocks = (structure.constraint_blocks.iter().enumerate())
         .map(|(k, b)| (format!("constraint block {k}"), b.vars.len()));
-    match terms
-        .chain(blocks)
-        .find(|(_, vars)| *vars > M::MAX_ELEMENT_VARS)
-    {
+    match terms.chain(blocks).find(|(_, vars)| *vars > max_vars) {
         Some((element, vars)) => Err(ModelError::ElementTooLarge {
             model: info.name.clone(),
             element,
             vars,
-            max: M::MAX_ELEMENT_VARS,
+            max: max_vars,
         }),
         None => Ok(()),
     }
 }
 
-fn check_row_coverage<M: Model>(
-    model: &M,
-    info: &ProblemInfo,
-    structure: &super::Structure,
-) -> Result<(), ModelError> {
+fn check_row_coverage(info: &ProblemInfo, structure: &super::Structure) -> Result<(), ModelError> {
     let m = info.m();
     let mut covered = vec![false; m];
     for (k, block) in structure.constraint_blocks.iter().enumerate() {
@@ -514,7 +537,7 @@ fn check_row_coverage<M: Model>(
                 m,
             };
             return Err(ModelError::Structure {
-                model: model.name(),
+                model: info.name.clone(),
                 source,
             });
         }
@@ -524,7 +547,7 @@ fn check_row_coverage<M: Model>(
     }
     match covered.iter().position(|&c| !c) {
         Some(r) => Err(ModelError::UncoveredRow {
-            model: model.name(),
+            model: info.name.clone(),
             row: info.constraint_names[r].clone(),
         }),
         None => Ok(()),
