@@ -74,7 +74,9 @@ impl FilterRule {
     }
 
     /// Is a trial with (θ, φ) at step α acceptable (eqs. (18)–(21))? Returns whether it is
-    /// an f-type step.
+    /// an f-type step: the switching condition (19) and the Armijo condition (20) hold, so
+    /// the filter is not augmented (Algorithm A, step A-7). A step accepted by sufficient
+    /// decrease at θ > θ_min is f-type too when both hold, as in IPOPT.
     pub fn acceptable(
         &self,
         r: &Reference,
@@ -91,12 +93,13 @@ impl FilterRule {
         }
         let switching =
             r.slope < 0.0 && alpha * (-r.slope).powf(s.s_phi) > s.delta * r.theta.powf(s.s_theta);
+        let armijo = phi <= r.phi + s.eta_phi * alpha * r.slope;
         if r.theta <= self.theta_min && switching {
-            return (phi <= r.phi + s.eta_phi * alpha * r.slope).then_some(true);
+            return armijo.then_some(true);
         }
         let decrease =
             theta <= (1.0 - s.gamma_theta) * r.theta || phi <= r.phi - s.gamma_phi * r.theta;
-        decrease.then_some(false)
+        decrease.then_some(switching && armijo)
     }
 
     /// Adds the corner of an h-type step to the filter (eq. (22)).
@@ -107,5 +110,35 @@ impl FilterRule {
                 r.phi - s.gamma_phi * r.theta,
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_switching_armijo_step_far_from_feasibility_leaves_the_filter_unchanged() {
+        // θ₀ = 1: θ_min = 1e-4. At θ = 0.5 > θ_min with a steep descent (∇φᵀd = −4, so the
+        // switching condition 4^2.3 > 0.5^1.1 holds at α = 1) the trial is accepted by
+        // sufficient decrease of θ; as the Armijo condition holds too, it is f-type and the
+        // filter is not augmented (Algorithm A, step A-7).
+        let s = Settings::default();
+        let mut rule = FilterRule::new(1.0, &s);
+        let r = Reference {
+            theta: 0.5,
+            phi: 10.0,
+            slope: -4.0,
+        };
+        let f_type = rule.acceptable(&r, 0.1, 5.0, 1.0, &s);
+        assert_eq!(f_type, Some(true));
+        rule.augment(&r, true, &s);
+        assert!(rule.filter.accepts(0.6, 11.0));
+        // The same θ decrease with φ increasing fails Armijo: h-type, and the filter then
+        // forbids the corner of the reference point.
+        let f_type = rule.acceptable(&r, 0.1, 10.5, 1.0, &s);
+        assert_eq!(f_type, Some(false));
+        rule.augment(&r, false, &s);
+        assert!(!rule.filter.accepts(0.6, 11.0));
     }
 }

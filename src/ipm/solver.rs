@@ -480,7 +480,8 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
         for (y, d) in self.it.y.iter_mut().zip(dy) {
             *y += alpha * d;
         }
-        let step_norm = dw.iter().fold(0.0f64, |a, v| a.max(v.abs())) * alpha;
+        // IPOPT's ||d||: the direction's norm, before the step size α.
+        let step_norm = dw.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let old_w = std::mem::replace(&mut self.it.w, step.trial.w);
         self.p
             .safeguard_bound_multipliers(&mut self.it, mu, self.s.kappa_sigma);

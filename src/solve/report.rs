@@ -42,7 +42,7 @@ pub struct IterationRecord {
     pub inf_du: f64,
     /// Barrier parameter.
     pub mu: f64,
-    /// ‖Δw‖∞ of the step that led here.
+    /// ‖Δw‖∞ of the search direction that led here (before the step size, as IPOPT's ||d||).
     pub step_norm: f64,
     /// δ_w of the step that led here.
     pub regularization: f64,
