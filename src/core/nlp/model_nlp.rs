@@ -477,7 +477,7 @@ fn check_bounds(
 
 /// The model's objective terms and constraint blocks as the elements of the stacked function
 /// (g, f) — a term's row is m, a block's rows its own and m if it adds to the objective —
-/// after checking that the blocks cover every row once at least and that no element has more
+/// after checking that the blocks cover every row at least once and that no element has more
 /// than `max_vars` variables ([`Model::MAX_ELEMENT_VARS`](super::Model::MAX_ELEMENT_VARS)).
 /// Also the number of objective terms. Not generic, so compiled once for every model.
 fn stacked_elements(
