@@ -127,6 +127,8 @@ const NEARLY_FEASIBLE: f64 = 1e-4;
 #[derive(Debug, Clone)]
 pub(crate) struct LineSearch {
     pub rule: FilterRule,
+    /// Whether a search has run: the start point is exempt from the inconsistency test.
+    searched: bool,
 }
 
 impl LineSearch {
@@ -134,6 +136,7 @@ impl LineSearch {
     pub fn new(theta0: f64, s: &Settings) -> Self {
         Self {
             rule: FilterRule::new(theta0, s),
+            searched: false,
         }
     }
 
@@ -151,7 +154,11 @@ impl LineSearch {
             phi,
             slope,
         };
-        if at.is_inconsistent(&d.dw, kkt.delta_c) {
+        // A start point on a stationary point of the infeasibility (x = y = 0 for
+        // x² + y² = 1) has a singular Jacobian by symmetry: the regular step, which the
+        // objective drives, leaves it, where the restoration phase could only stop there.
+        let after_start = std::mem::replace(&mut self.searched, true);
+        if after_start && at.is_inconsistent(&d.dw, kkt.delta_c) {
             return Search::NeedsRestoration { tiny: false };
         }
         let alpha_max = p.max_primal_step(&at.it.w, &d.dw, tau);

@@ -951,3 +951,70 @@ fn nearly_dependent_equalities_solve_to_the_projection_with_every_linear_solver(
         }
     }
 }
+
+/// min x + y s.t. x² + y² = 1 (`circle`), or min (x − 1)² + y² s.t. x y = 1, from the origin,
+/// where the Jacobian vanishes and the linearised constraint is inconsistent.
+struct SingularStart {
+    circle: bool,
+}
+
+impl Model for SingularStart {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds::equal(1, 1.0)
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![0.0, 0.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(if self.circle {
+            x[0] + x[1]
+        } else {
+            (x[0] - 1.0) * (x[0] - 1.0) + x[1] * x[1]
+        })
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = if self.circle {
+            x[0] * x[0] + x[1] * x[1]
+        } else {
+            x[0] * x[1]
+        };
+        Ok(())
+    }
+}
+
+#[test]
+fn a_start_where_the_jacobian_vanishes_is_left_by_the_regular_step() {
+    // The origin is a stationary point of the infeasibility: a restoration phase entered
+    // there could only end as local infeasibility. The regular step leaves it (the objective
+    // drives it), and both problems solve: the circle to −√2 at (−1/√2, −1/√2), the
+    // hyperbola to IPOPT 3.11.9's f = 0.66949962818293551 (20 iterations there).
+    for (circle, f_star) in [
+        (true, -std::f64::consts::SQRT_2),
+        (false, 0.669_499_628_182_935_5),
+    ] {
+        for linear_solver in ["faer", "multifrontal"] {
+            let settings = Settings {
+                linear_solver: linear_solver.parse().unwrap(),
+                ..quiet()
+            };
+            let nlp = ModelNlp::exact(SingularStart { circle }).unwrap();
+            let (sol, report) = solve(&nlp, &settings).unwrap();
+            assert_eq!(
+                report.status,
+                Status::Optimal,
+                "circle {circle}, {linear_solver}"
+            );
+            assert!(
+                (sol.objective - f_star).abs() < 1e-8,
+                "circle {circle}, {linear_solver}: f = {}",
+                sol.objective
+            );
+        }
+    }
+}
