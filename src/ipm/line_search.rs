@@ -99,7 +99,7 @@ impl At<'_, '_> {
                 .all(|(d, w)| d.abs() <= 10.0 * f64::EPSILON * (1.0 + w.abs()))
     }
 
-    /// The linearised constraints are inconsistent: at a clearly infeasible iterate, a step
+    /// The linearised constraints are inconsistent: at a clearly infeasible iterate (θ), a step
     /// computed with δ_c > 0 (a rank-deficient Jacobian) whose linear model h + J Δw keeps
     /// nine tenths of θ. The filter line search's convergence argument rests on steps with
     /// J Δw = −h; without one the filter can only accept barrier-objective decrease at constant
@@ -107,9 +107,8 @@ impl At<'_, '_> {
     /// linearised constraints are inconsistent (Fletcher & Leyffer 2002); this is that test
     /// for the regularised Newton step. Near a least-infeasible point whose Jacobian is
     /// singular every step fails it, and the restoration phase ends the solve there.
-    fn is_inconsistent(&self, dw: &[f64], delta_c: f64) -> bool {
+    fn is_inconsistent(&self, dw: &[f64], delta_c: f64, theta: f64) -> bool {
         const KEPT_FRACTION: f64 = 0.9;
-        let theta = theta(&self.ev.h);
         if delta_c == 0.0 || theta <= NEARLY_FEASIBLE {
             return false;
         }
@@ -158,7 +157,7 @@ impl LineSearch {
         // x² + y² = 1) has a singular Jacobian by symmetry: the regular step, which the
         // objective drives, leaves it, where the restoration phase could only stop there.
         let after_start = std::mem::replace(&mut self.searched, true);
-        if after_start && at.is_inconsistent(&d.dw, kkt.delta_c) {
+        if after_start && at.is_inconsistent(&d.dw, kkt.delta_c, r.theta) {
             return Search::NeedsRestoration { tiny: false };
         }
         let alpha_max = p.max_primal_step(&at.it.w, &d.dw, tau);

@@ -222,9 +222,7 @@ impl<'a> Problem<'a> {
     /// slack columns are −I on the inequality rows).
     pub fn linearised_residual(&self, jac: &[f64], h: &[f64], dw: &[f64], out: &mut [f64]) {
         out.copy_from_slice(h);
-        for ((r, c), v) in self.jacobian_pattern().entries().zip(jac) {
-            out[r] += v * dw[c];
-        }
+        self.jacobian_pattern().add_times(jac, dw, out);
         for (k, &j) in self.slack_rows.iter().enumerate() {
             out[j] -= dw[self.n + k];
         }

@@ -50,9 +50,7 @@ pub(super) fn evaluate(nlp: &dyn Nlp, x: Vec<f64>) -> EvalResult<Point> {
 /// J d, J on the NLP's Jacobian pattern.
 pub(super) fn jacobian_times(nlp: &dyn Nlp, jac: &[f64], d: &[f64]) -> Vec<f64> {
     let mut out = vec![0.0; nlp.info().m()];
-    for ((r, c), v) in nlp.jacobian_pattern().entries().zip(jac) {
-        out[r] += v * d[c];
-    }
+    nlp.jacobian_pattern().add_times(jac, d, &mut out);
     out
 }
 

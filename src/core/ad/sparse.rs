@@ -185,6 +185,13 @@ impl SparsityPattern {
         self.rows.iter().copied().zip(self.cols.iter().copied())
     }
 
+    /// out += A x for the matrix A with this pattern and `values`.
+    pub fn add_times(&self, values: &[f64], x: &[f64], out: &mut [f64]) {
+        for ((r, c), v) in self.entries().zip(values) {
+            out[r] += v * x[c];
+        }
+    }
+
     /// out += Aᵀ y for the matrix A with this pattern and `values`.
     pub fn add_transpose_times(&self, values: &[f64], y: &[f64], out: &mut [f64]) {
         for ((r, c), v) in self.entries().zip(values) {
