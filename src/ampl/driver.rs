@@ -11,9 +11,9 @@ use super::sol::{
     INTERNAL_ERROR, INVALID_OPTION, INVALID_PROBLEM, SolFile, SolSuffix, solve_result,
 };
 use super::tee::Tee;
-use crate::ipm::{SolveControl, SolveError, SolveReport, Status, WarmStart, solve_controlled};
 use crate::nlp::Nlp;
 use crate::nlp::{CheckOptions, CheckPoint, check_derivatives};
+use crate::solve::{SolveControl, SolveError, SolveReport, Status, WarmStart, solve_controlled};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

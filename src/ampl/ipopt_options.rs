@@ -1,11 +1,11 @@
-//! IPOPT options that are not solver [`Settings`](crate::ipm::Settings) but that a script
+//! IPOPT options that are not solver [`Settings`](crate::solve::Settings) but that a script
 //! written for IPOPT passes: the ones stride implements in its AMPL driver (warm start, output
 //! file, option echo, timing statistics, derivative test, bound projection, constant
 //! derivatives) and the ones it accepts with a one-line note saying what it does instead
 //! (a linear solver or a linear-system scaling it does not have). Names and values follow the
 //! IPOPT 3.14 option reference.
 
-use crate::ipm::SettingsError;
+use crate::solve::SettingsError;
 use std::path::PathBuf;
 
 /// IPOPT's `derivative_test`.

@@ -6,7 +6,7 @@
 //! `stride_options` environment variable and `key=value` arguments.
 
 use super::ipopt_options::{DriverOptions, Handled};
-use crate::ipm::{Settings, SettingsError};
+use crate::solve::{Settings, SettingsError};
 use std::path::Path;
 
 /// The environment variable AMPL and Pyomo set for stride.

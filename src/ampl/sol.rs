@@ -2,7 +2,7 @@
 //! the `Options` block echoing the `.nl` header's options, dimensions, duals, primals,
 //! `objno 0 <solve_result_num>`, and real-valued suffixes.
 
-use crate::ipm::Status;
+use crate::solve::Status;
 use std::fmt::Write as _;
 
 /// The `solve_result_num` and message IPOPT's AMPL driver reports for a status:

@@ -5,8 +5,8 @@ use crate::gait::{
     CostKind, GaitOptions, GaitProblem, GaitResult, Leg, LegKind, Transcription, gait_settings,
     solve_gait,
 };
-use crate::ipm::Settings;
 use crate::solve::AlgorithmKind;
+use crate::solve::Settings;
 use std::process::ExitCode;
 
 /// Arguments of `stride solve`. The defaults are the paper's headline case.
@@ -139,7 +139,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     Ok(
         if matches!(
             result.status,
-            crate::ipm::Status::Optimal | crate::ipm::Status::Acceptable
+            crate::solve::Status::Optimal | crate::solve::Status::Acceptable
         ) {
             ExitCode::SUCCESS
         } else {

@@ -5,9 +5,9 @@ use super::problem::{GaitError, GaitProblem, Transcription};
 use super::profile::GaitProfile;
 use super::start::guess;
 use super::trajectory::NodeTrajectory;
-use crate::ipm::{MuStrategy, Settings, SolveReport, Status, solve_with_output};
 use crate::nlp::Nlp;
 use crate::ocp::OcpNlp;
+use crate::solve::{MuStrategy, Settings, SolveReport, Status, solve_with_output};
 use serde::Serialize;
 use std::io::Write;
 

@@ -4,36 +4,7 @@
 use super::iterate::Iterate;
 use super::kkt::Kkt;
 use super::problem::{EvalFailure, Problem};
-use crate::solve::Settings;
-
-/// `v` moved into [l, u] by the absolute push κ₁ max(1, |bound|) and the relative push κ₂ (u − l).
-pub(crate) fn push_into(v: f64, l: f64, u: f64, k1: f64, k2: f64) -> f64 {
-    let pl = if l.is_finite() {
-        let p = k1 * l.abs().max(1.0);
-        if u.is_finite() {
-            p.min(k2 * (u - l))
-        } else {
-            p
-        }
-    } else {
-        0.0
-    };
-    let pu = if u.is_finite() {
-        let p = k1 * u.abs().max(1.0);
-        if l.is_finite() {
-            p.min(k2 * (u - l))
-        } else {
-            p
-        }
-    } else {
-        0.0
-    };
-    if l.is_finite() && u.is_finite() && l + pl > u - pu {
-        return 0.5 * (l + u);
-    }
-    let v = if l.is_finite() { v.max(l + pl) } else { v };
-    if u.is_finite() { v.min(u - pu) } else { v }
-}
+use crate::solve::{Settings, push_into};
 
 /// x pushed into its (relaxed) bounds by `push_into` with the pushes κ₁, κ₂.
 pub(crate) fn pushed_start(p: &Problem<'_>, x: &[f64], k1: f64, k2: f64) -> Vec<f64> {
@@ -106,19 +77,5 @@ pub(crate) fn least_squares_multipliers(
         y
     } else {
         vec![0.0; m]
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::push_into;
-
-    #[test]
-    fn push_respects_both_pushes() {
-        assert_eq!(push_into(0.0, 0.0, f64::INFINITY, 1e-2, 1e-2), 1e-2);
-        assert_eq!(push_into(5.0, 0.0, 1.0, 1e-2, 1e-2), 0.99);
-        assert_eq!(push_into(0.5, 0.0, 1e-3, 1e-2, 1e-2), 1e-3 - 1e-5);
-        assert_eq!(push_into(-3.0, f64::NEG_INFINITY, -2.0, 1e-2, 1e-2), -3.0);
-        assert_eq!(push_into(-1.0, f64::NEG_INFINITY, -2.0, 1e-2, 1e-2), -2.02);
     }
 }

@@ -3,11 +3,11 @@
 //! θ_max, θ_min; it finds the step and the trial point, and the solver takes the step.
 
 use super::barrier::Barrier;
-use super::filter::{FilterRule, Reference};
 use super::iterate::{Evaluated, Iterate, theta};
 use super::kkt::Kkt;
 use super::problem::Problem;
 use crate::solve::Settings;
+use crate::solve::filter::{FilterRule, Reference};
 
 /// The Newton direction of one iteration.
 pub(crate) struct Direction {

@@ -14,8 +14,7 @@
 //! ```
 
 mod barrier;
-pub(crate) mod convergence;
-pub(crate) mod filter;
+mod errors;
 mod init;
 mod iterate;
 mod kkt;

@@ -1,7 +1,7 @@
 //! The progress of the iterations: the iteration count, the streak of acceptable iterates, the
 //! facts of the last step for the log, and the history.
 
-use super::convergence::{is_acceptable, is_optimal};
+use crate::solve::convergence::{is_acceptable, is_optimal};
 use crate::solve::{Errors, IterationRecord, Settings, Status};
 
 /// Step facts shown in the log line of the next iteration.

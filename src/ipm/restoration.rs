@@ -13,11 +13,11 @@
 //! θ ≤ κ_resto θ_R; if the restoration problem converges first, the point is a local minimiser
 //! of the constraint violation: the problem is locally infeasible.
 
-use super::filter::Filter;
 use super::iterate::{Iterate, theta};
 use super::problem::{EvalFailure, Problem};
 use crate::ad::{EvalError, EvalResult, SparsityPattern};
 use crate::nlp::{Bounds, Nlp, ProblemInfo};
+use crate::solve::filter::Filter;
 use crate::solve::{NlpScalingMethod, Settings, Status, WarmStart};
 use std::cell::RefCell;
 

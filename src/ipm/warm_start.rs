@@ -4,9 +4,10 @@
 //! `warm_start_mult_init_max`), and μ₀ is given or taken from the point's complementarity.
 
 use super::barrier::average_complementarity;
-use super::init::{push_into, pushed_start};
+use super::init::pushed_start;
 use super::iterate::Iterate;
 use super::problem::{EvalFailure, Problem};
+use crate::solve::push_into;
 use crate::solve::{Settings, WarmStart};
 
 /// The warm-started iterate and μ₀. Slack bound multipliers follow from λ (the slack column of

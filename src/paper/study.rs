@@ -6,8 +6,8 @@ use crate::gait::{
     CostKind, GaitError, GaitOptions, GaitProblem, GaitProfile, GaitResult, Leg, LegKind,
     NodeTrajectory, StartOutcome, Transcription, best_of, gait_settings, solve_guess, solve_start,
 };
-use crate::ipm::Settings;
 use crate::solve::AlgorithmKind;
+use crate::solve::Settings;
 use serde::Serialize;
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -20,12 +20,15 @@
 //! ```
 
 mod callback;
+pub(crate) mod convergence;
 mod counted;
 mod errors;
+pub(crate) mod filter;
 mod fixed;
 pub(crate) mod format;
 pub mod interrupt;
 mod multi_start;
+mod push;
 mod report;
 mod scaling;
 mod session;
@@ -39,6 +42,7 @@ pub(crate) use counted::Counted;
 pub use counted::EvalCounts;
 pub use errors::Errors;
 pub use multi_start::{ContinuationStep, FromStart, MultiStart, Run, continuation, multi_start};
+pub(crate) use push::push_into;
 pub use report::{IterationRecord, KktStats, Solution, SolveReport, Timings};
 pub use scaling::Scaling;
 pub use session::Session;

@@ -1,7 +1,7 @@
 //! Step acceptance of the SQP method: backtracking along the QP step d from α = 1, with
 //!
-//! - the filter (`sqp_globalization=filter`, the default): the interior-point method's
-//!   [`FilterRule`] on θ = ‖v(c)‖₁ and φ = f, with slope ∇fᵀd (Wächter & Biegler 2005,
+//! - the filter (`sqp_globalization=filter`, the default): the [`FilterRule`] the
+//!   interior-point method applies too, on θ = ‖v(c)‖₁ and φ = f, with slope ∇fᵀd (Wächter & Biegler 2005,
 //!   *SIAM J. Optim.* 16, "Line search filter methods for nonlinear programming: local
 //!   convergence", which analyses exactly this SQP form). Below α_min, where the
 //!   interior-point method would restore feasibility, the first trial that decreased the
@@ -16,9 +16,9 @@
 //! Wright, Sec. 18.5), taken whole if it is acceptable.
 
 use super::point::{Point, max_abs, values, violation};
-use crate::ipm::filter::{FilterRule, ROUNDING, Reference};
 use crate::nlp::Nlp;
 use crate::solve::Settings;
+use crate::solve::filter::{FilterRule, ROUNDING, Reference};
 
 /// Armijo's sufficient-decrease fraction η of the merit function.
 const ARMIJO: f64 = 1e-4;

@@ -1,11 +1,13 @@
 //! Sequential quadratic programming, the paper's solver family (SNOPT's), beside the
 //! interior-point method: the `algorithm=sqp` option.
 //!
-//! Each iteration ([`solver`]) solves a QP subproblem with clarabel ([`qp`]), or its
-//! elastic form when the linearisation is inconsistent ([`elastic`]), with the exact
+//! Each iteration ([`solver`]) solves a QP subproblem with clarabel ([`qp`]), its solution
+//! polished to the QP's exact optimum on its active set ([`polish`]), or its elastic form
+//! when the linearisation is inconsistent ([`elastic`]), with the exact
 //! Lagrangian Hessian made positive definite by the inertia machinery of `linsol`
-//! ([`convexify`]) or a damped BFGS matrix, dense ([`bfgs`]) or limited-memory ([`lbfgs`]), and accepts the step by the
-//! interior-point method's filter or an ℓ1 merit function, with second-order corrections
+//! ([`convexify`]) or a damped BFGS matrix, dense ([`bfgs`]) or limited-memory ([`lbfgs`]),
+//! and accepts the step by the filter it shares with the interior-point method
+//! ([`crate::solve`]'s) or an ℓ1 merit function, with second-order corrections
 //! ([`line_search`]).
 
 mod bfgs;
@@ -15,6 +17,7 @@ mod hessian;
 mod lbfgs;
 mod line_search;
 mod point;
+mod polish;
 pub mod qp;
 mod solver;
 

@@ -11,14 +11,17 @@
 //! Clarabel has no warm start: it is an interior-point method and every QP starts cold.
 //! What is reused is the set-up: the structure of P and A is fixed by the NLP's patterns and
 //! bounds, so one clarabel solver is built on the first QP and takes every later one through
-//! its data-update calls, which keep its symbolic factorisation. All clarabel calls of the
-//! crate live in this file.
+//! its data-update calls, which keep its symbolic factorisation. Each solution is then
+//! polished on its active set ([`Polisher`]) to the QP's exact optimum, which also rescues a
+//! clarabel run that stopped short of its tolerances. All clarabel calls of the crate live in
+//! this file.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
+use super::polish::{Columns, ConicQp, Polisher};
 use crate::nlp::Bounds;
 
 /// The structure of the QPs of one NLP: its Hessian and Jacobian patterns and its bounds.
@@ -193,6 +196,7 @@ pub struct QpSubproblem {
     a_scatter: Scatter,
     solver: Option<DefaultSolver<f64>>,
     settings: DefaultSettings<f64>,
+    polisher: Polisher,
 }
 
 impl QpSubproblem {
@@ -230,6 +234,7 @@ impl QpSubproblem {
             a_scatter,
             solver: None,
             settings,
+            polisher: Polisher::default(),
         })
     }
 
@@ -240,10 +245,41 @@ impl QpSubproblem {
             .apply(data.hessian, data.diagonal, &mut self.p.nzval);
         self.a_scatter.apply(data.jacobian, &[], &mut self.a.nzval);
         let b = self.right_hand_side(data);
+        let mut status = self.run_clarabel(data.gradient, &b, false)?;
+        if !is_conclusive(status) {
+            status = self.run_clarabel(data.gradient, &b, true)?;
+        }
+        match status {
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                return Err(QpFailure::Infeasible);
+            }
+            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+                return Err(QpFailure::Unbounded);
+            }
+            _ => {}
+        }
+        self.best_solution(data, &b, status)
+    }
+
+    /// Runs clarabel on the QP with P and A as scattered, q = `q` and b = `b`: the solver
+    /// of the last QP with its data updated, or (`fresh`, or on the first QP) a new one.
+    /// Clarabel's data update keeps the equilibration of the QP it was built on, which a QP
+    /// of other scales can leave so badly scaled that clarabel stops with
+    /// `InsufficientProgress`; a new solver equilibrates afresh (and pays a symbolic
+    /// factorisation).
+    fn run_clarabel(
+        &mut self,
+        q: &[f64],
+        b: &[f64],
+        fresh: bool,
+    ) -> Result<SolverStatus, QpFailure> {
+        if fresh {
+            self.solver = None;
+        }
         let solver = match self.solver.as_mut() {
             Some(solver) => {
                 solver
-                    .update_data(&self.p.nzval, &data.gradient.to_vec(), &self.a.nzval, &b)
+                    .update_data(&self.p.nzval, &q.to_vec(), &self.a.nzval, &b.to_vec())
                     .map_err(|e| QpFailure::Data(format!("clarabel data update: {e}")))?;
                 solver
             }
@@ -252,33 +288,63 @@ impl QpSubproblem {
                     SupportedConeT::ZeroConeT(self.equalities),
                     SupportedConeT::NonnegativeConeT(self.sides.len() - self.equalities),
                 ];
-                let solver = DefaultSolver::new(
-                    &self.p,
-                    data.gradient,
-                    &self.a,
-                    &b,
-                    &cones,
-                    self.settings.clone(),
-                )
-                .map_err(|e| QpFailure::Data(format!("clarabel set-up: {e}")))?;
+                let solver =
+                    DefaultSolver::new(&self.p, q, &self.a, b, &cones, self.settings.clone())
+                        .map_err(|e| QpFailure::Data(format!("clarabel set-up: {e}")))?;
                 self.solver.insert(solver)
             }
         };
         solver.solve();
+        Ok(solver.solution.status)
+    }
+
+    /// The more accurate of clarabel's solution and its polish ([`Polisher`]); a clarabel
+    /// run that stopped short of its tolerances counts only if its polish is exact.
+    fn best_solution(
+        &mut self,
+        data: &QpData<'_>,
+        b: &[f64],
+        status: SolverStatus,
+    ) -> Result<QpSolution, QpFailure> {
+        let Some(solver) = self.solver.as_ref() else {
+            return Err(QpFailure::Data("no QP was solved".into()));
+        };
         let solution = &solver.solution;
-        let (step, z) = (solution.x.clone(), solution.z.clone());
-        let (objective, iterations) = (solution.obj_val, solution.iterations);
-        match solution.status {
-            SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                return Err(QpFailure::Infeasible);
-            }
-            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-                return Err(QpFailure::Unbounded);
-            }
-            status => return Err(QpFailure::Stopped(format!("{status:?}"))),
+        let conic = ConicQp {
+            p: columns(&self.p),
+            q: data.gradient,
+            a: columns(&self.a),
+            b,
+            equalities: self.equalities,
+        };
+        let solved = matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved);
+        let clarabel_error = conic.kkt_error(&solution.x, &solution.z);
+        let polished = self
+            .polisher
+            .polish(&conic, &solution.s, &solution.z)
+            .map(|p| (conic.kkt_error(&p.x, &p.z), p))
+            .filter(|(error, _)| !solved || *error < clarabel_error);
+        let iterations = solution.iterations;
+        if let Some((_, polished)) = polished {
+            let objective = conic.objective(&polished.x);
+            let mut step = polished.x;
+            self.keep_within_bounds(data.x, &mut step);
+            return Ok(self.multipliers(step, &polished.z, objective, iterations));
         }
+        if !solved {
+            return Err(QpFailure::Stopped(format!("{status:?}")));
+        }
+        let (step, z, objective) = (solution.x.clone(), solution.z.clone(), solution.obj_val);
         Ok(self.multipliers(step, &z, objective, iterations))
+    }
+
+    /// Clips `step` so that x + step is within the variable bounds: a polished step meets an
+    /// active bound up to rounding, and an inactive one up to the polish's tolerance.
+    fn keep_within_bounds(&self, x: &[f64], step: &mut [f64]) {
+        let b = &self.variable_bounds;
+        for (j, d) in step.iter_mut().enumerate() {
+            *d = d.min(b.upper[j] - x[j]).max(b.lower[j] - x[j]);
+        }
     }
 
     fn check_data(&self, data: &QpData<'_>) -> Result<(), QpFailure> {
@@ -342,6 +408,29 @@ impl QpSubproblem {
             objective,
             iterations,
         }
+    }
+}
+
+/// Whether clarabel's `status` is an answer: a solution or a certificate of infeasibility
+/// or unboundedness.
+fn is_conclusive(status: SolverStatus) -> bool {
+    matches!(
+        status,
+        SolverStatus::Solved
+            | SolverStatus::AlmostSolved
+            | SolverStatus::PrimalInfeasible
+            | SolverStatus::AlmostPrimalInfeasible
+            | SolverStatus::DualInfeasible
+            | SolverStatus::AlmostDualInfeasible
+    )
+}
+
+/// A clarabel matrix as [`Columns`].
+fn columns(m: &CscMatrix<f64>) -> Columns<'_> {
+    Columns {
+        colptr: &m.colptr,
+        rowval: &m.rowval,
+        values: &m.nzval,
     }
 }
 

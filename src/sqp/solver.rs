@@ -14,8 +14,8 @@
 //! 5. the line search ([`LineSearch`]) accepts x_k + αd, or a second-order correction;
 //! 6. (λ, z)_{k+1} = (λ, z)_k + α((λ̂, ẑ) − (λ, z)_k), and the BFGS update if used.
 //!
-//! The iterates stay inside the variable bounds: the start is projected onto them and every
-//! QP step keeps x + d inside. The optimality error is the interior-point method's at μ = 0
+//! The iterates stay inside the variable bounds: the start is pushed inside them (as the
+//! interior-point method's) and every QP step keeps x + d inside. The optimality error is the interior-point method's at μ = 0
 //! (Wächter & Biegler 2006, eq. (5)) on the unscaled problem, with its tests.
 
 use super::elastic::{ElasticQp, ElasticStep};
@@ -24,9 +24,10 @@ use super::lbfgs::{Lift, Lifting};
 use super::line_search::{Accepted, Direction, Globalization, LineSearch};
 use super::point::{Duals, Point, errors, evaluate, max_abs, violation, with_derivatives};
 use super::qp::{QpData, QpFailure, QpShape, QpSolution, QpSubproblem};
-use crate::ipm::convergence::{is_acceptable, is_optimal};
-use crate::ipm::filter::FilterRule;
 use crate::nlp::Nlp;
+use crate::solve::convergence::{is_acceptable, is_optimal};
+use crate::solve::filter::FilterRule;
+use crate::solve::push_into;
 use crate::solve::{
     Errors, Flow, IterationRecord, KktStats, Outcome, PhaseKind, Scaling, Session, Settings,
     Snapshot, Solution, SolveError, SqpGlobalization, Status,
@@ -42,8 +43,10 @@ const ELASTIC_TRIES: usize = 4;
 /// An elastic step is taken once it removes this fraction of the linearised violation.
 const ELASTIC_REDUCTION: f64 = 0.1;
 
-/// The start: the warm start's or the problem's point, projected onto the bounds.
-fn start(nlp: &dyn Nlp, session: &Session<'_>) -> (Vec<f64>, Duals) {
+/// The start: the warm start's point projected onto the bounds, or the problem's pushed
+/// inside them by `bound_push` and `bound_frac` as the interior-point method's is
+/// ([`push_into`]).
+fn start(nlp: &dyn Nlp, session: &Session<'_>, s: &Settings) -> (Vec<f64>, Duals) {
     let info = nlp.info();
     let b = &info.variable_bounds;
     let (x, duals) = match session.warm_start() {
@@ -67,7 +70,10 @@ fn start(nlp: &dyn Nlp, session: &Session<'_>) -> (Vec<f64>, Duals) {
     let x = x
         .iter()
         .zip(b.lower.iter().zip(&b.upper))
-        .map(|(&v, (&lo, &up))| v.max(lo).min(up))
+        .map(|(&v, (&lo, &up))| match session.warm_start() {
+            Some(_) => v.clamp(lo, up),
+            None => push_into(v, lo, up, s.bound_push, s.bound_frac),
+        })
         .collect();
     (x, duals)
 }
@@ -340,7 +346,7 @@ pub(super) fn run(
 ) -> Result<Outcome, SolveError> {
     let info = nlp.info();
     let m = info.m();
-    let (x0, mut duals) = start(nlp, session);
+    let (x0, mut duals) = start(nlp, session, s);
     let mut point = evaluate(nlp, x0).map_err(|e| SolveError::StartPoint {
         what: "objective, constraints or their derivatives",
         reason: e.to_string(),

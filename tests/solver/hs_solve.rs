@@ -198,14 +198,14 @@ fn compare_with_default(option: &str, value: &str) -> usize {
 
 /// The SQP method (`algorithm=sqp`: exact Hessians made positive definite, clarabel QPs,
 /// elastic QPs on inconsistent linearisations, the filter with second-order corrections) on
-/// the same set, to the same f* tolerance. Issue 22 asks for 90 % (74 of 82); it solves 76.
-/// Beyond the interior-point method's it reaches f* on hs044, hs057 and hs108; it misses hs064
-/// (the dual infeasibility stalls near 1e-5) and, like the interior-point method, hs002,
-/// hs013, hs016, hs020 and hs055.
+/// the same set, to the same f* tolerance. Issue 22 asks for 90 % (74 of 82); it solves 77.
+/// Beyond the interior-point method's it reaches f* on hs044, hs057 and hs108; it misses,
+/// like the interior-point method, hs002, hs016, hs020 and hs055 (other local optima), and
+/// hs013 (no KKT point at the optimum: the iterates cycle round the cusp to max_iter).
 #[test]
 fn sequential_quadratic_programming_solves_the_hs_set() {
     let solved = compare_with_default("algorithm", "sqp");
-    assert!(solved >= 76, "SQP solved only {solved} problems");
+    assert!(solved >= 77, "SQP solved only {solved} problems");
 }
 
 /// The SQP method with the damped BFGS Hessian, dense (`hessian_approximation=bfgs`) and

@@ -257,3 +257,39 @@ fn dense_bfgs_is_rejected_for_the_interior_point_method() {
             .is_ok()
     );
 }
+
+/// Solves the registry problem `name` with the exact-Hessian SQP and returns f and the
+/// iteration count, asserting the status is Optimal and f is the published f*.
+fn solves_hs_to_f_star(name: &str) -> usize {
+    let problem = hs::find(name).unwrap();
+    let (sol, report) = solve(&*problem.nlp(), &sqp(&[])).unwrap();
+    assert_eq!(report.status, Status::Optimal, "{name}");
+    let f_star = problem.reference.f_star;
+    assert!(
+        (sol.objective - f_star).abs() <= 1e-6 * f_star.abs().max(1.0),
+        "{name}: f = {} against f* = {f_star}",
+        sol.objective
+    );
+    report.iterations
+}
+
+/// hs064's multipliers are of order 10³–10⁵: clarabel's relative tolerances left its QP
+/// multipliers, and so the dual infeasibility, near 1e-5 at every iterate, and the solve ran
+/// to max_iter at the optimum. The QP's solution polished on its active set is exact, and
+/// the method converges as Newton's method does (15 iterations; the IPM takes 17).
+#[test]
+fn a_qp_solution_polished_on_its_active_set_lets_the_dual_infeasibility_converge() {
+    let iterations = solves_hs_to_f_star("hs064");
+    assert!(iterations <= 30, "{iterations} iterations");
+}
+
+/// On hs081 clarabel, reused across QPs through its data updates, kept the equilibration of
+/// the first QP and stopped with `InsufficientProgress` on later ones of other scales; each
+/// failure raised a diagonal shift of the Hessian up to 10⁸ and the solve crawled (1135
+/// iterations). A QP that clarabel does not conclude is solved again by a new clarabel
+/// solver, equilibrated afresh (16 iterations; the IPM takes 7).
+#[test]
+fn a_qp_the_reused_clarabel_solver_cannot_conclude_is_solved_afresh() {
+    let iterations = solves_hs_to_f_star("hs081");
+    assert!(iterations <= 40, "{iterations} iterations");
+}

@@ -1,10 +1,10 @@
 //! The optimality error E_μ of the scaled problem with the factors s_d and s_c (Wächter &
 //! Biegler 2006, eq. (5)), and the unscaled errors of the original problem that termination
-//! and reports use.
+//! ([`crate::solve::convergence`]) and reports use.
 
 use super::iterate::{Evaluated, Iterate};
 use super::problem::Problem;
-use crate::solve::{Errors, Settings};
+use crate::solve::Errors;
 
 fn max_abs(v: impl Iterator<Item = f64>) -> f64 {
     v.fold(0.0, |a, b| a.max(b.abs()))
@@ -68,21 +68,4 @@ impl Problem<'_> {
         let (xl, xu) = (&info.variable_bounds.lower, &info.variable_bounds.upper);
         max_abs((0..self.n).map(|i| (xl[i] - w[i]).max(w[i] - xu[i]).max(0.0)))
     }
-}
-
-/// Convergence: E₀ ≤ tol and the unscaled dual infeasibility, constraint violation and
-/// complementarity within their tolerances.
-pub(crate) fn is_optimal(e0: &Errors, s: &Settings) -> bool {
-    e0.overall() <= s.tol
-        && e0.dual_infeasibility <= s.dual_inf_tol
-        && e0.constraint_violation <= s.constr_viol_tol
-        && e0.complementarity <= s.compl_inf_tol
-}
-
-/// The acceptable level: the same tests with the `acceptable_*` tolerances.
-pub(crate) fn is_acceptable(e0: &Errors, s: &Settings) -> bool {
-    e0.overall() <= s.acceptable_tol
-        && e0.dual_infeasibility <= s.acceptable_dual_inf_tol
-        && e0.constraint_violation <= s.acceptable_constr_viol_tol
-        && e0.complementarity <= s.acceptable_compl_inf_tol
 }
