@@ -72,7 +72,11 @@ pub(super) fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |a, b| a.max(b.abs()))
 }
 
-/// The optimality errors at μ = 0 with IPOPT's dual and complementarity scalings.
+/// The optimality errors at μ = 0 with IPOPT's dual and complementarity scalings. Beside the
+/// variable bounds' multipliers z_L, z_U ≥ 0, a multiplier λ_i of an inequality row has the
+/// sign of the side it pushes against (λ_i ≥ 0 at c_U, ≤ 0 at c_L, IPOPT's convention) and
+/// is complementary to that side's slack: the interior-point method keeps both through its
+/// slack variables, the SQP method's multipliers need the test.
 pub(super) fn errors(nlp: &dyn Nlp, p: &Point, d: &Duals, s: &Settings) -> Errors {
     let info = nlp.info();
     let (xl, xu) = (&info.variable_bounds.lower, &info.variable_bounds.upper);
@@ -93,6 +97,8 @@ pub(super) fn errors(nlp: &dyn Nlp, p: &Point, d: &Duals, s: &Settings) -> Error
             bounds += 1;
         }
     }
+    let (row_complementarity, row_wrong_sign) = row_conditions(p, d, &info.constraint_bounds);
+    complementarity = complementarity.max(row_complementarity);
     let z1: f64 = d.z_lower.iter().chain(&d.z_upper).map(|v| v.abs()).sum();
     let y1: f64 = d.lambda.iter().map(|v| v.abs()).sum();
     let s_max = s.s_max;
@@ -100,12 +106,12 @@ pub(super) fn errors(nlp: &dyn Nlp, p: &Point, d: &Duals, s: &Settings) -> Error
     let compl_scaling = s_max.max(z1 / bounds.max(1) as f64) / s_max;
     let (_, violation) = violation(&p.c, &info.constraint_bounds);
     // Dual feasibility includes the signs: z_L, z_U ≥ 0 (the QP's multipliers are, but a
-    // blend or a recovered multiplier may not be).
+    // blend or a recovered multiplier may not be), and the inequality rows' λ.
     let wrong_sign = d
         .z_lower
         .iter()
         .chain(&d.z_upper)
-        .fold(0.0f64, |a, &z| a.max(-z));
+        .fold(row_wrong_sign, |a, &z| a.max(-z));
     let dual_inf = max_abs(&dual).max(wrong_sign);
     Errors {
         dual_infeasibility: dual_inf,
@@ -118,5 +124,57 @@ pub(super) fn errors(nlp: &dyn Nlp, p: &Point, d: &Duals, s: &Settings) -> Error
         scaled_complementarity: complementarity,
         dual_scaling,
         compl_scaling,
+    }
+}
+
+/// For the inequality rows (c_L < c_U): the largest complementarity product of λ_i with the
+/// slack of the side its sign names, and the largest |λ_i| whose sign names an infinite side.
+fn row_conditions(p: &Point, d: &Duals, b: &Bounds) -> (f64, f64) {
+    let mut complementarity: f64 = 0.0;
+    let mut wrong_sign: f64 = 0.0;
+    for (i, &lambda) in d.lambda.iter().enumerate() {
+        let (lo, up) = (b.lower[i], b.upper[i]);
+        if lo == up || lambda == 0.0 {
+            continue;
+        }
+        let side = if lambda > 0.0 { up } else { lo };
+        if side.is_finite() {
+            complementarity = complementarity.max((lambda * (side - p.c[i])).abs());
+        } else {
+            wrong_sign = wrong_sign.max(lambda.abs());
+        }
+    }
+    (complementarity, wrong_sign)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::Hs071;
+    use crate::nlp::ModelNlp;
+
+    /// hs071's row 0 is x₁x₂x₃x₄ ≥ 25 (c_U = ∞); at its start (1, 5, 5, 1) it is 25, active.
+    /// A positive λ₀ pushes against the infinite upper side: dual infeasible by at least
+    /// |λ₀|. A negative one is right there, and at a point where the row is inactive it is a
+    /// complementarity error of |λ₀| times the slack.
+    #[test]
+    fn an_inequality_multiplier_needs_the_right_sign_and_an_active_row() {
+        let nlp = ModelNlp::exact(Hs071).unwrap();
+        let s = Settings::default();
+        let duals = |l0: f64| Duals {
+            lambda: vec![l0, 0.0],
+            z_lower: vec![0.0; 4],
+            z_upper: vec![0.0; 4],
+        };
+        let at = |x: Vec<f64>| evaluate(&nlp, x).unwrap();
+        let start = at(vec![1.0, 5.0, 5.0, 1.0]);
+        let right = errors(&nlp, &start, &duals(-2.0), &s);
+        let wrong = errors(&nlp, &start, &duals(2.0), &s);
+        assert_eq!(right.complementarity, 0.0);
+        assert!(wrong.dual_infeasibility >= 2.0, "{wrong:?}");
+        // x₁ = 2 makes the product 50: slack 25 on the lower side λ₀ < 0 names.
+        let inactive = at(vec![2.0, 5.0, 5.0, 1.0]);
+        let e = errors(&nlp, &inactive, &duals(-2.0), &s);
+        assert!((e.complementarity - 50.0).abs() < 1e-12, "{e:?}");
     }
 }
