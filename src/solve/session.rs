@@ -63,6 +63,12 @@ impl<'c> Session<'c> {
         self.started.elapsed().as_secs_f64()
     }
 
+    /// Seconds left before `max_wall_time` (0 once it has passed): an algorithm hands it to
+    /// an inner solver that may run long within one iteration.
+    pub fn remaining_time(&self) -> f64 {
+        (self.max_wall_time - self.elapsed()).max(0.0)
+    }
+
     /// The status a limit imposes after `iterations` iterations (all phases counted), if any;
     /// a stop requested through [`super::interrupt`] ends the solve as a user stop.
     pub fn limit(&self, iterations: usize) -> Option<Status> {

@@ -71,6 +71,11 @@ impl ElasticQp {
         })
     }
 
+    /// Limits each later solve to `seconds` of wall time.
+    pub fn set_time_limit(&mut self, seconds: f64) -> Result<(), QpFailure> {
+        self.qp.set_time_limit(seconds)
+    }
+
     /// Solves the elastic QP of `data` with weight `weight` on the elastic variables.
     pub fn solve(&mut self, data: &QpData<'_>, weight: f64) -> Result<ElasticStep, QpFailure> {
         let (n, m) = (self.n, self.m);

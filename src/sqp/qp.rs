@@ -82,6 +82,8 @@ pub enum QpFailure {
     Unbounded,
     /// Clarabel stopped without a solution: its status, in its words.
     Stopped(String),
+    /// The wall-time limit ([`QpSubproblem::set_time_limit`]) ran out during the QP.
+    TimeLimit,
     /// The data do not fit the shape (lengths), or clarabel refused them.
     Data(String),
 }
@@ -92,6 +94,7 @@ impl std::fmt::Display for QpFailure {
             Self::Infeasible => write!(f, "the QP subproblem is infeasible"),
             Self::Unbounded => write!(f, "the QP subproblem is unbounded"),
             Self::Stopped(status) => write!(f, "the QP solver stopped: {status}"),
+            Self::TimeLimit => write!(f, "the time limit ran out in the QP solver"),
             Self::Data(message) => write!(f, "the QP subproblem's data: {message}"),
         }
     }
@@ -246,6 +249,9 @@ impl QpSubproblem {
         self.a_scatter.apply(data.jacobian, &[], &mut self.a.nzval);
         let b = self.right_hand_side(data);
         let mut status = self.run_clarabel(data.gradient, &b, false)?;
+        if status == SolverStatus::MaxTime {
+            return Err(QpFailure::TimeLimit);
+        }
         if !is_conclusive(status) {
             status = self.run_clarabel(data.gradient, &b, true)?;
         }
@@ -259,6 +265,17 @@ impl QpSubproblem {
             _ => {}
         }
         self.best_solution(data, &b, status)
+    }
+
+    /// Limits each later QP solve to `seconds` of wall time (clarabel's `time_limit`).
+    pub fn set_time_limit(&mut self, seconds: f64) -> Result<(), QpFailure> {
+        self.settings.time_limit = seconds;
+        match self.solver.as_mut() {
+            Some(solver) => solver
+                .update_settings(self.settings.clone())
+                .map_err(|e| QpFailure::Data(format!("clarabel settings: {e}"))),
+            None => Ok(()),
+        }
     }
 
     /// Runs clarabel on the QP with P and A as scattered, q = `q` and b = `b`: the solver
@@ -695,6 +712,38 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_qp_out_of_time_is_a_time_limit_not_a_step() {
+        // The QP of the test above with no time left: clarabel stops at its first check.
+        let (hr, hc, h) = identity(2);
+        let c_bounds = Bounds {
+            lower: vec![0.0],
+            upper: vec![10.0],
+        };
+        let x_bounds = Bounds {
+            lower: vec![f64::NEG_INFINITY, f64::NEG_INFINITY],
+            upper: vec![1.0, f64::INFINITY],
+        };
+        let shape = QpShape {
+            n: 2,
+            hessian: (&hr, &hc),
+            jacobian: (&[0], &[1]),
+            constraint_bounds: &c_bounds,
+            variable_bounds: &x_bounds,
+        };
+        let mut qp = QpSubproblem::new(&shape, 1e-10).unwrap();
+        qp.set_time_limit(0.0).unwrap();
+        let r = qp.solve(&QpData {
+            hessian: &h,
+            diagonal: &[0.0, 0.0],
+            gradient: &[-2.0, 3.0],
+            jacobian: &[1.0],
+            constraints: &[0.5],
+            x: &[0.0, 0.0],
+        });
+        assert_eq!(r, Err(QpFailure::TimeLimit));
     }
 
     #[test]

@@ -163,6 +163,12 @@ impl Qps {
         })
     }
 
+    /// Limits each later QP solve to `seconds` of wall time.
+    fn set_time_limit(&mut self, seconds: f64) -> Result<(), QpFailure> {
+        self.regular.set_time_limit(seconds)?;
+        self.elastic.set_time_limit(seconds)
+    }
+
     /// The regular QP of `data` (lifted if B is).
     fn solve_regular(
         &mut self,
@@ -426,11 +432,15 @@ pub(super) fn run(
             x: &point.x,
         };
         let (theta, _) = violation(&point.c, &info.constraint_bounds);
+        if qps.set_time_limit(session.remaining_time()).is_err() {
+            break Status::StepComputationFailed;
+        }
         let step = qps.step(data, lifting.as_ref(), theta, search.penalty, s);
         linear_solver_seconds += clock.elapsed().as_secs_f64();
         let mut qp = match step {
             Ok(qp) => qp,
             Err(NoStep::LocallyInfeasible) => break Status::LocalInfeasibility,
+            Err(NoStep::Qp(QpFailure::TimeLimit)) => break Status::TimeLimit,
             Err(NoStep::Qp(failure)) => {
                 if s.print_level >= 1 {
                     let _ = writeln!(session.out(), "QP failed: {failure}");
