@@ -255,6 +255,9 @@ impl QpSubproblem {
         if !is_conclusive(status) {
             status = self.run_clarabel(data.gradient, &b, true)?;
         }
+        if !is_conclusive(status) && self.settings.tol_feas < RELAXED_TOLERANCE {
+            status = self.with_relaxed_tolerance(|qp| qp.run_clarabel(data.gradient, &b, false))?;
+        }
         match status {
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
                 return Err(QpFailure::Infeasible);
@@ -267,15 +270,37 @@ impl QpSubproblem {
         self.best_solution(data, &b, status)
     }
 
-    /// Limits each later QP solve to `seconds` of wall time (clarabel's `time_limit`).
-    pub fn set_time_limit(&mut self, seconds: f64) -> Result<(), QpFailure> {
-        self.settings.time_limit = seconds;
+    /// Runs `solve` with clarabel's tolerances relaxed to [`RELAXED_TOLERANCE`], then
+    /// restores them.
+    fn with_relaxed_tolerance<T>(
+        &mut self,
+        solve: impl FnOnce(&mut Self) -> Result<T, QpFailure>,
+    ) -> Result<T, QpFailure> {
+        let strict = self.settings.clone();
+        self.settings.tol_feas = RELAXED_TOLERANCE;
+        self.settings.tol_gap_abs = RELAXED_TOLERANCE;
+        self.settings.tol_gap_rel = RELAXED_TOLERANCE;
+        self.apply_settings()?;
+        let result = solve(self);
+        self.settings = strict;
+        self.apply_settings()?;
+        result
+    }
+
+    /// Hands the settings to the clarabel solver, if there is one.
+    fn apply_settings(&mut self) -> Result<(), QpFailure> {
         match self.solver.as_mut() {
             Some(solver) => solver
                 .update_settings(self.settings.clone())
                 .map_err(|e| QpFailure::Data(format!("clarabel settings: {e}"))),
             None => Ok(()),
         }
+    }
+
+    /// Limits each later QP solve to `seconds` of wall time (clarabel's `time_limit`).
+    pub fn set_time_limit(&mut self, seconds: f64) -> Result<(), QpFailure> {
+        self.settings.time_limit = seconds;
+        self.apply_settings()
     }
 
     /// Runs clarabel on the QP with P and A as scattered, q = `q` and b = `b`: the solver
@@ -427,6 +452,12 @@ impl QpSubproblem {
         }
     }
 }
+
+/// Clarabel's default tolerances, tried when the strict ones end without an answer: on
+/// badly scaled QPs (the gait's MCOT cases) clarabel stops with `InsufficientProgress` short
+/// of 10⁻¹⁰, and its solution at 10⁻⁸ still reveals the active set that the polish makes
+/// exact.
+const RELAXED_TOLERANCE: f64 = 1e-8;
 
 /// Whether clarabel's `status` is an answer: a solution or a certificate of infeasibility
 /// or unboundedness.
