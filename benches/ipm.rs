@@ -5,7 +5,8 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use stride::ipm::{Settings, Status, solve};
+use stride::algorithms::solve;
+use stride::ipm::{Settings, Status};
 use stride::models::hs::{Hs035, Hs071, Hs100, Hs118};
 use stride::models::{Brachistochrone, EllipticControl, MinimalSurface};
 use stride::nlp::{Model, ModelNlp};

@@ -5,8 +5,9 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use stride::algorithms::solve;
 use stride::gait::{CostKind, GaitOptions, GaitProblem, Leg, LegKind, gait_settings, solve_gait};
-use stride::ipm::{Settings, Status, solve};
+use stride::ipm::{Settings, Status};
 use stride::models::hs::{Hs071, Hs118};
 use stride::nlp::{Model, ModelNlp};
 

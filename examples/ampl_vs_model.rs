@@ -6,8 +6,9 @@
 //! `stride::models::ChainedRosenbrock { n: N }`); both solves stop after ITERATIONS (default 40).
 
 use std::time::Instant;
+use stride::algorithms::solve;
 use stride::ampl::{AmplNlp, read_nl};
-use stride::ipm::{Settings, SolveReport, solve};
+use stride::ipm::{Settings, SolveReport};
 use stride::models::ChainedRosenbrock;
 use stride::nlp::{ModelNlp, Nlp};
 

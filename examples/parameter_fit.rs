@@ -5,10 +5,11 @@
 //! Run with `cargo run --release --example parameter_fit`.
 
 use stride::ad::Scalar;
+use stride::algorithms::solve;
 use stride::nlp::Bounds;
 use stride::ocp::{Guess, Horizon, Measurement, Ocp, OcpModel, OcpNlp, Transcription, fit};
 use stride::ode::{Dop853, Options};
-use stride::solve::{Settings, solve};
+use stride::solve::Settings;
 
 /// ẋ = αx − βxy, ẏ = δxy − γy from (10, 5); both populations counted at the data's times.
 struct PredatorPrey {

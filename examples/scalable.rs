@@ -5,7 +5,8 @@
 //! (SIZE variables), `chain` (SIZE segments); any further arguments are options,
 //! `NAME=VALUE` (e.g. `algorithm=sqp`).
 
-use stride::ipm::{Settings, SolveReport, solve};
+use stride::algorithms::solve;
+use stride::ipm::{Settings, SolveReport};
 use stride::models::{
     Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, MinimalSurface,
 };

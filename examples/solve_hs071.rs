@@ -2,7 +2,8 @@
 //!
 //! Run with `cargo run --release --example solve_hs071`.
 
-use stride::ipm::{Settings, solve};
+use stride::algorithms::solve;
+use stride::ipm::Settings;
 use stride::models::Hs071;
 use stride::nlp::ModelNlp;
 

@@ -7,9 +7,10 @@
 //! (default `multiple-shooting:N=60`).
 
 use stride::ad::Scalar;
+use stride::algorithms::solve;
 use stride::nlp::Bounds;
 use stride::ocp::{Horizon, Ocp, OcpModel, OcpNlp, Transcription};
-use stride::solve::{Settings, solve};
+use stride::solve::Settings;
 
 struct SwingUp;
 

@@ -5,6 +5,7 @@
 // does; their modules are re-exported here under their own names.
 pub use stride_core::{ad, models, nlp, ocp, ode, variables};
 
+pub mod algorithms;
 pub mod ampl;
 #[cfg(feature = "app")]
 pub mod bench;

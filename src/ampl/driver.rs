@@ -11,9 +11,10 @@ use super::sol::{
     INTERNAL_ERROR, INVALID_OPTION, INVALID_PROBLEM, SolFile, SolSuffix, solve_result,
 };
 use super::tee::Tee;
+use crate::algorithms::solve_controlled;
 use crate::nlp::Nlp;
 use crate::nlp::{CheckOptions, CheckPoint, check_derivatives};
-use crate::solve::{SolveControl, SolveError, SolveReport, Status, WarmStart, solve_controlled};
+use crate::solve::{SolveControl, SolveError, SolveReport, Status, WarmStart};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

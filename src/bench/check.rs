@@ -220,9 +220,10 @@ pub fn check_claim(nlp: &dyn Nlp, solution: &Solution) -> Result<Checked, String
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algorithms::solve;
     use crate::models::Hs071;
     use crate::nlp::ModelNlp;
-    use crate::solve::{Settings, Status, solve};
+    use crate::solve::{Settings, Status};
 
     #[test]
     fn the_published_value_is_met_within_the_registry_tolerance() {

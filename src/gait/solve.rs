@@ -5,9 +5,10 @@ use super::problem::{GaitError, GaitProblem, Transcription};
 use super::profile::GaitProfile;
 use super::start::guess;
 use super::trajectory::NodeTrajectory;
+use crate::algorithms::solve_with_output;
 use crate::nlp::Nlp;
 use crate::ocp::OcpNlp;
-use crate::solve::{MuStrategy, Settings, SolveReport, Status, solve_with_output};
+use crate::solve::{MuStrategy, Settings, SolveReport, Status};
 use serde::Serialize;
 use std::io::Write;
 

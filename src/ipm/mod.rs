@@ -3,7 +3,8 @@
 //! [`Ipm`] (`algorithm=ipm`, the default) of the framework in [`crate::solve`].
 //!
 //! ```
-//! use stride::ipm::{Settings, Status, solve};
+//! use stride::ipm::{Settings, Status};
+//! use stride::algorithms::solve;
 //! use stride::models::Hs071;
 //! use stride::nlp::ModelNlp;
 //! let nlp = ModelNlp::exact(Hs071).unwrap();
@@ -32,8 +33,7 @@ mod warm_start;
 pub use crate::solve::{
     Callback, Errors, EvalCounts, Flow, HessianApproximation, IterationRecord, KktStats,
     LinearSolver, MuStrategy, NlpScalingMethod, PhaseKind, Scaling, Settings, SettingsError,
-    Snapshot, Solution, SolveControl, SolveError, SolveReport, Status, Timings, WarmStart, solve,
-    solve_controlled, solve_with_output,
+    Snapshot, Solution, SolveControl, SolveError, SolveReport, Status, Timings, WarmStart,
 };
 
 use crate::nlp::Nlp;

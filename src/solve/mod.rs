@@ -4,20 +4,9 @@
 //! ([`Session`]), and the [`Solution`] and [`SolveReport`] built from what the algorithm
 //! returns ([`Outcome`]), with IPOPT's final summary.
 //!
-//! An algorithm is chosen by name with the `algorithm` option (`ipm` or `sqp`), from the Rust API,
-//! `--option algorithm=...` or `stride_options="algorithm=..."`.
-//!
-//! ```
-//! use stride::models::Hs071;
-//! use stride::nlp::ModelNlp;
-//! use stride::solve::{Settings, Status, solve};
-//! let nlp = ModelNlp::exact(Hs071).unwrap();
-//! let mut settings = Settings { print_level: 0, ..Settings::default() };
-//! settings.set("algorithm", "ipm").unwrap();
-//! let (solution, report) = solve(&nlp, &settings).unwrap();
-//! assert_eq!(report.status, Status::Optimal);
-//! assert!((solution.objective - 17.0140173).abs() < 1e-6);
-//! ```
+//! The framework runs the [`Algorithm`] it is given ([`solve_by`]) and names none: the
+//! `algorithm` option is resolved above it, in [`crate::algorithms`], whose `solve` is the
+//! usual entry point.
 
 mod callback;
 pub(crate) mod convergence;
@@ -27,7 +16,6 @@ pub(crate) mod filter;
 mod fixed;
 pub(crate) mod format;
 pub mod interrupt;
-mod multi_start;
 mod push;
 mod report;
 mod scaling;
@@ -41,7 +29,6 @@ pub use callback::{Callback, Flow, PhaseKind, Snapshot};
 pub(crate) use counted::Counted;
 pub use counted::EvalCounts;
 pub use errors::Errors;
-pub use multi_start::{ContinuationStep, FromStart, MultiStart, Run, continuation, multi_start};
 pub(crate) use push::push_into;
 pub use report::{IterationRecord, KktStats, Solution, SolveReport, Timings};
 pub use scaling::Scaling;
@@ -133,14 +120,6 @@ pub trait Algorithm: Sync {
     ) -> Result<Outcome, SolveError>;
 }
 
-/// The algorithm the `algorithm` option names.
-pub fn algorithm(kind: AlgorithmKind) -> &'static dyn Algorithm {
-    match kind {
-        AlgorithmKind::Ipm => &crate::ipm::Ipm,
-        AlgorithmKind::Sqp => &crate::sqp::Sqp,
-    }
-}
-
 /// What a solve may be given beyond the problem and the settings.
 #[derive(Default)]
 pub struct SolveControl<'c> {
@@ -152,29 +131,13 @@ pub struct SolveControl<'c> {
     pub warm_start: Option<&'c WarmStart>,
 }
 
-/// Solves `nlp` with `settings`, printing the log to standard output (per `print_level`).
-pub fn solve(nlp: &dyn Nlp, settings: &Settings) -> Result<(Solution, SolveReport), SolveError> {
-    solve_controlled(nlp, settings, SolveControl::default())
-}
-
-/// Solves `nlp` with `settings`, writing the log to `out` (per `print_level`).
-pub fn solve_with_output(
-    nlp: &dyn Nlp,
-    settings: &Settings,
-    out: &mut dyn Write,
-) -> Result<(Solution, SolveReport), SolveError> {
-    let control = SolveControl {
-        out: Some(out),
-        ..SolveControl::default()
-    };
-    solve_controlled(nlp, settings, control)
-}
-
-/// Solves `nlp` with the algorithm `settings.algorithm` names, with the log destination,
-/// callback and warm start of `control`: validates the settings, the problem and the warm
-/// start, takes fixed variables out of the problem (per `fixed_variable_treatment`), runs the
-/// algorithm on the counted problem, and builds the report.
-pub fn solve_controlled(
+/// Solves `nlp` with `algorithm` and `settings`, with the log destination, callback and
+/// warm start of `control`: validates the settings, the problem and the warm start, takes
+/// fixed variables out of the problem (per `fixed_variable_treatment`), runs the algorithm
+/// on the counted problem, and builds the report. The framework knows no algorithm: the one
+/// the `algorithm` option names is chosen above it ([`crate::algorithms`]).
+pub fn solve_by(
+    algorithm: &dyn Algorithm,
     nlp: &dyn Nlp,
     settings: &Settings,
     control: SolveControl<'_>,
@@ -191,8 +154,8 @@ pub fn solve_controlled(
         _ => fixed::WithoutFixed::new(nlp),
     };
     let (mut solution, report) = match &reduced {
-        None => run(nlp, info, settings, control)?,
-        Some(reduced) => solve_reduced(reduced, info, settings, control)?,
+        None => run(algorithm, nlp, info, settings, control)?,
+        Some(reduced) => solve_reduced(algorithm, reduced, info, settings, control)?,
     };
     let moved = honor_bounds(
         &mut solution.x,
@@ -208,6 +171,7 @@ pub fn solve_controlled(
 /// Solves the problem without its fixed variables: the warm start restricted to the free
 /// ones, the callback's snapshots and the solution expanded to the full problem.
 fn solve_reduced(
+    algorithm: &dyn Algorithm,
     reduced: &fixed::WithoutFixed<'_>,
     info: &crate::nlp::ProblemInfo,
     settings: &Settings,
@@ -226,14 +190,15 @@ fn solve_reduced(
         callback: has_callback.then_some(&mut expanding as &mut Callback<'_>),
         warm_start: warm.as_ref(),
     };
-    let (solution, report) = run(reduced, info, settings, control)?;
+    let (solution, report) = run(algorithm, reduced, info, settings, control)?;
     let duals = settings.fixed_variable_treatment == FixedVariableTreatment::MakeParameter;
     Ok((reduced.expand_solution(solution, duals), report))
 }
 
-/// Runs the algorithm on the counted `nlp` and builds the report; prints the final summary
+/// Runs `algorithm` on the counted `nlp` and builds the report; prints the final summary
 /// for the problem `info` describes.
 fn run(
+    algorithm: &dyn Algorithm,
     nlp: &dyn Nlp,
     info: &crate::nlp::ProblemInfo,
     settings: &Settings,
@@ -241,7 +206,7 @@ fn run(
 ) -> Result<(Solution, SolveReport), SolveError> {
     let counted = Counted::new(nlp);
     let mut session = Session::new(settings, control.out, control.callback, control.warm_start);
-    let outcome = algorithm(settings.algorithm).run(&counted, settings, &mut session)?;
+    let outcome = algorithm.run(&counted, settings, &mut session)?;
     let timings = Timings {
         total: session.elapsed(),
         evaluation: counted.seconds(),

@@ -3,7 +3,8 @@
 //! their discretisations. (The elliptic control QP is cross-checked against clarabel in
 //! `tests/convex_qp.rs`; the large sizes run in `examples/scalable.rs`.)
 
-use stride::ipm::{Settings, Solution, Status, solve};
+use stride::algorithms::solve;
+use stride::ipm::{Settings, Solution, Status};
 use stride::models::{Brachistochrone, MinimalSurface};
 use stride::nlp::{Model, ModelNlp};
 

@@ -4,8 +4,9 @@
 
 use std::collections::HashMap;
 use std::path::PathBuf;
+use stride::algorithms::solve;
 use stride::ampl::{AmplNlp, read_nl, text_to_binary};
-use stride::ipm::{NlpScalingMethod, Settings, Solution, Status, solve};
+use stride::ipm::{NlpScalingMethod, Settings, Solution, Status};
 use stride::models::ChainedRosenbrock;
 use stride::models::hs::{Hs001, Hs005, Hs006, Hs035, Hs046, Hs076, Hs080};
 use stride::nlp::{CheckOptions, CheckPoint, check_derivatives};

@@ -7,7 +7,8 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
 };
 use stride::ad::{EvalResult, Scalar};
-use stride::ipm::{Settings, Solution, Status, solve};
+use stride::algorithms::solve;
+use stride::ipm::{Settings, Solution, Status};
 use stride::models::EllipticControl;
 use stride::models::hs::{Hs021, Hs028, Hs035, Hs048, Hs051, Hs052, Hs053, Hs076, Hs118};
 use stride::nlp::{Bounds, Model, ModelNlp, Nlp};

@@ -8,7 +8,8 @@
 //! The reference beside each reason is IPOPT 3.14 (casadi 3.6.7, MUMPS) on the independent
 //! Pyomo transcription of `benches/cops/cops_pyomo.py` (`benches/cops/ipopt_reference.json`).
 
-use stride::ipm::{Settings, Status, solve};
+use stride::algorithms::solve;
+use stride::ipm::{Settings, Status};
 use stride_hs::cops::{self, Cops};
 
 /// Instances that do not reach the COPS value, and why.

@@ -7,7 +7,8 @@
 //! test fails if one of them starts to pass (so the list cannot go stale) and if any other
 //! problem fails.
 
-use stride::ipm::{Settings, Status, solve};
+use stride::algorithms::solve;
+use stride::ipm::{Settings, Status};
 use stride_hs::{self as hs, Problem};
 
 /// Problems whose published f* is not reached, and why. "Same local optimum as IPOPT" means

@@ -2,7 +2,8 @@
 //! bad input.
 
 use stride::ad::{EvalResult, Scalar};
-use stride::ipm::{MuStrategy, Settings, Status, solve};
+use stride::algorithms::solve;
+use stride::ipm::{MuStrategy, Settings, Status};
 use stride::models::{ChainedRosenbrock, HangingChain, Hs071};
 use stride::nlp::{Bounds, Model, ModelNlp};
 
@@ -138,7 +139,8 @@ fn log_has_ipopt_columns_and_exit_line() {
         print_level: 5,
         ..Settings::default()
     };
-    stride::ipm::solve_with_output(&ModelNlp::exact(Hs071).unwrap(), &settings, &mut out).unwrap();
+    stride::algorithms::solve_with_output(&ModelNlp::exact(Hs071).unwrap(), &settings, &mut out)
+        .unwrap();
     let text = String::from_utf8(out).unwrap();
     assert!(text.contains(
         "iter    objective    inf_pr   inf_du lg(mu)  ||d||  lg(rg) alpha_du alpha_pr  ls"
@@ -174,9 +176,9 @@ fn bad_settings_are_rejected_with_the_option_named() {
         "invalid value 'snopt' for option 'algorithm': must be one of: ipm, sqp"
     );
     s.set("algorithm", "sqp").unwrap();
-    assert_eq!(stride::solve::algorithm(s.algorithm).name(), "sqp");
+    assert_eq!(stride::algorithms::algorithm(s.algorithm).name(), "sqp");
     s.set("algorithm", "ipm").unwrap();
-    assert_eq!(stride::solve::algorithm(s.algorithm).name(), "ipm");
+    assert_eq!(stride::algorithms::algorithm(s.algorithm).name(), "ipm");
     let dir = std::env::temp_dir().join(format!("stride-opt-{}", std::process::id()));
     std::fs::write(&dir, "tol 1e-9  # tighter\n\nmax_iter abc\n").unwrap();
     let e = s.apply_options_file(&dir).unwrap_err().to_string();

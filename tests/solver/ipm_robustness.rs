@@ -3,9 +3,9 @@
 //! starts.
 
 use stride::ad::{EvalResult, Scalar};
+use stride::algorithms::{solve, solve_controlled};
 use stride::ipm::{
-    Flow, LinearSolver, PhaseKind, Settings, Snapshot, SolveControl, Status, WarmStart, solve,
-    solve_controlled,
+    Flow, LinearSolver, PhaseKind, Settings, Snapshot, SolveControl, Status, WarmStart,
 };
 use stride::models::Hs071;
 use stride::models::hs::Hs065;
@@ -847,9 +847,9 @@ impl Model for FixedInConstraint {
 
 #[test]
 fn make_parameter_removes_fixed_variables_and_recovers_their_multipliers() {
+    use stride::algorithms::solve_controlled;
     use stride::solve::{
         AlgorithmKind, FixedVariableTreatment as T, Flow, Snapshot, SolveControl, WarmStart,
-        solve_controlled,
     };
     let nlp = ModelNlp::exact(FixedInConstraint).unwrap();
     for algorithm in [AlgorithmKind::Ipm, AlgorithmKind::Sqp] {

@@ -3,10 +3,8 @@
 //! errors, callback snapshots) is in the original problem's terms.
 
 use stride::ad::{EvalResult, Scalar};
-use stride::ipm::{
-    Flow, NlpScalingMethod, Settings, Snapshot, SolveControl, Status, WarmStart, solve,
-    solve_controlled,
-};
+use stride::algorithms::{solve, solve_controlled};
+use stride::ipm::{Flow, NlpScalingMethod, Settings, Snapshot, SolveControl, Status, WarmStart};
 use stride::nlp::{Bounds, Model, ModelNlp};
 
 fn quiet() -> Settings {

@@ -122,3 +122,44 @@ fn ad_imports_no_problem_solver_or_application_module() {
         }
     }
 }
+
+/// The layering of issue 47: the framework (`solve`) names no algorithm, the SQP method
+/// imports nothing of the interior-point method (what they share — the filter, the
+/// convergence tests, the start's push into the bounds — lives in `solve`), and only the
+/// registry (`algorithms`) names both methods.
+#[test]
+fn the_framework_knows_no_algorithm_and_the_methods_know_each_other_not() {
+    let code_of = |dir: &str| -> Vec<(PathBuf, String)> {
+        module_dirs(dir)
+            .iter()
+            .flat_map(|root| std::fs::read_dir(root).unwrap())
+            .map(|entry| entry.unwrap().path())
+            .filter(|path| path.extension().is_some_and(|e| e == "rs"))
+            .map(|path| {
+                let text = std::fs::read_to_string(&path).unwrap();
+                (path, text)
+            })
+            .collect()
+    };
+    let rules = [
+        (
+            "solve",
+            ["crate::ipm", "crate::sqp", "crate::algorithms"].as_slice(),
+        ),
+        ("sqp", ["crate::ipm", "crate::algorithms"].as_slice()),
+        ("ipm", ["crate::sqp", "crate::algorithms"].as_slice()),
+    ];
+    for (dir, forbidden) in rules {
+        let files = code_of(dir);
+        assert!(files.len() > 3, "{dir}: only {} files read", files.len());
+        for (path, text) in files {
+            for layer in forbidden {
+                assert!(
+                    !text.contains(&format!("{layer}::")) && !text.contains(&format!("{layer};")),
+                    "{} names {layer}",
+                    path.display()
+                );
+            }
+        }
+    }
+}

@@ -3,8 +3,9 @@
 //! failed run and not the end, and the result does not depend on the number of threads.
 
 use stride::ad::{EvalResult, Scalar};
+use stride::algorithms::multi_start;
 use stride::nlp::{Model, ModelNlp};
-use stride::solve::{Settings, multi_start};
+use stride::solve::Settings;
 
 /// f(x) = (x² − 1)² + 0.2x: minima near −1.02 (the lower) and 0.97.
 struct TwoWells;

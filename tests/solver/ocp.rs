@@ -4,13 +4,14 @@
 //! seeded noisy data.
 
 use stride::ad::Scalar;
+use stride::algorithms::solve;
 use stride::nlp::{Bounds, Model, ModelNlp, Nlp};
 use stride::ocp::{
     CondensedNlp, Controls, GaussNewtonNlp, Horizon, Integrator, Measurement, Ocp, OcpError,
     OcpModel, OcpNlp, Transcription,
 };
 use stride::ode::{Dop853, Options};
-use stride::solve::{Settings, Solution, Status, solve};
+use stride::solve::{Settings, Solution, Status};
 
 /// ẍ = u from rest at 0 to rest at 1 in unit time, minimising ∫u²: u* = 6 − 12t, J* = 12,
 /// costates λ = (−24, 24t − 12) for H = u² + λ₁v + λ₂u.
@@ -538,7 +539,7 @@ fn continuation_warm_starts_each_step_and_reaches_every_optimum() {
             .map_err(|e| stride::solve::SolveError::Problem(e.to_string()))?;
         ModelNlp::exact(model).map_err(|e| stride::solve::SolveError::Problem(e.to_string()))
     };
-    let steps = stride::solve::continuation(&values, build, &quiet());
+    let steps = stride::algorithms::continuation(&values, build, &quiet());
     assert_eq!(steps.len(), values.len());
     for (k, step) in steps.iter().enumerate() {
         let (s, report) = step.run.as_ref().unwrap();

@@ -4,10 +4,11 @@
 //! interior-point method.
 
 use stride::ad::{EvalResult, Scalar};
-use stride::ipm::{Flow, Settings, Snapshot, SolveControl, Status, solve, solve_controlled};
+use stride::algorithms::solve_with_output;
+use stride::algorithms::{solve, solve_controlled};
+use stride::ipm::{Flow, Settings, Snapshot, SolveControl, Status};
 use stride::models::Hs071;
 use stride::nlp::{Bounds, Model, ModelNlp};
-use stride::solve::solve_with_output;
 use stride_hs as hs;
 
 fn sqp(options: &[(&str, &str)]) -> Settings {

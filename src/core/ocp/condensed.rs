@@ -62,7 +62,7 @@ use super::solution::Costates;
 ///
 /// let model = OcpModel::new(Move, Transcription::single_shooting(10)).unwrap();
 /// let nlp = CondensedNlp::new(model).unwrap();
-/// let (solution, _) = stride::solve::solve(&nlp, &Default::default()).unwrap();
+/// let (solution, _) = stride::algorithms::solve(&nlp, &Default::default()).unwrap();
 /// assert!((solution.objective - 1.0).abs() < 1e-6);
 /// ```
 pub struct CondensedNlp {

@@ -45,7 +45,7 @@ use super::transcription::{Method, Transcription};
 ///
 /// let model = OcpModel::new(DoubleIntegrator, Transcription::collocation(40, 3)).unwrap();
 /// let nlp = OcpNlp::new(model).unwrap();
-/// let (solution, _) = stride::solve::solve(&nlp, &Default::default()).unwrap();
+/// let (solution, _) = stride::algorithms::solve(&nlp, &Default::default()).unwrap();
 /// assert!((solution.objective - 12.0).abs() < 0.01);
 /// ```
 pub struct OcpModel {

@@ -3,11 +3,10 @@
 
 use rayon::prelude::*;
 
-use super::{
-    Settings, Solution, SolveControl, SolveError, SolveReport, WarmStart, solve_controlled,
-};
+use super::solve_controlled;
 use crate::ad::{EvalResult, SparsityPattern};
 use crate::nlp::{Nlp, ProblemInfo};
+use crate::solve::{Settings, Solution, SolveControl, SolveError, SolveReport, WarmStart};
 
 /// An NLP seen from another start point: a cold start there.
 pub struct FromStart<'a> {
