@@ -249,9 +249,6 @@ impl QpSubproblem {
         self.a_scatter.apply(data.jacobian, &[], &mut self.a.nzval);
         let b = self.right_hand_side(data);
         let mut status = self.run_clarabel(data.gradient, &b, false)?;
-        if status == SolverStatus::MaxTime {
-            return Err(QpFailure::TimeLimit);
-        }
         if !is_conclusive(status) {
             status = self.run_clarabel(data.gradient, &b, true)?;
         }
@@ -305,6 +302,7 @@ impl QpSubproblem {
 
     /// Runs clarabel on the QP with P and A as scattered, q = `q` and b = `b`: the solver
     /// of the last QP with its data updated, or (`fresh`, or on the first QP) a new one.
+    /// Running out of time is [`QpFailure::TimeLimit`].
     /// Clarabel's data update keeps the equilibration of the QP it was built on, which a QP
     /// of other scales can leave so badly scaled that clarabel stops with
     /// `InsufficientProgress`; a new solver equilibrates afresh (and pays a symbolic
@@ -337,7 +335,10 @@ impl QpSubproblem {
             }
         };
         solver.solve();
-        Ok(solver.solution.status)
+        match solver.solution.status {
+            SolverStatus::MaxTime => Err(QpFailure::TimeLimit),
+            status => Ok(status),
+        }
     }
 
     /// The more accurate of clarabel's solution and its polish ([`Polisher`]); a clarabel
@@ -747,7 +748,8 @@ mod tests {
 
     #[test]
     fn a_qp_out_of_time_is_a_time_limit_not_a_step() {
-        // The QP of the test above with no time left: clarabel stops at its first check.
+        // The QP of `active_bounds_and_ranges_have_multipliers_of_ipopts_signs` with no time
+        // left: clarabel stops at its first check.
         let (hr, hc, h) = identity(2);
         let c_bounds = Bounds {
             lower: vec![0.0],

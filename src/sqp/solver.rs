@@ -15,8 +15,9 @@
 //! 6. (λ, z)_{k+1} = (λ, z)_k + α((λ̂, ẑ) − (λ, z)_k), and the BFGS update if used.
 //!
 //! The iterates stay inside the variable bounds: the start is pushed inside them (as the
-//! interior-point method's) and every QP step keeps x + d inside. The optimality error is the interior-point method's at μ = 0
-//! (Wächter & Biegler 2006, eq. (5)) on the unscaled problem, with its tests.
+//! interior-point method's) and every QP step keeps x + d inside. The optimality error is the
+//! interior-point method's at μ = 0 (Wächter & Biegler 2006, eq. (5)) on the unscaled problem,
+//! with the tests both share ([`crate::solve`]'s convergence module).
 
 use super::elastic::{ElasticQp, ElasticStep};
 use super::hessian::{ActiveSet, HessianModel, NotMade, recover_multipliers};
