@@ -644,12 +644,10 @@ mod tests {
         assert!((s.objective - 0.25).abs() < 1e-8);
     }
 
-    #[test]
-    fn active_bounds_and_ranges_have_multipliers_of_ipopts_signs() {
-        // min ½d₀² − 2d₀ + ½d₁² + 3d₁ at x = (0, 0), x₀ ≤ 1, and 0 ≤ x₁ + c with c = 0.5:
-        // d₀ = 1 with z_U = 1 (−2 + 1 + z_U = 0); d₁ = −0.5 on the constraint's lower side,
-        // −0.5 + 3 + λ = 0 gives λ = −2.5 (a lower side pushes with λ < 0).
-        let (hr, hc, h) = identity(2);
+    /// `f` on the shape of two variables with the identity Hessian, x₀ ≤ 1, and one range row
+    /// 0 ≤ c ≤ 10 on x₁.
+    fn on_bound_and_range<T>(f: impl FnOnce(&QpShape<'_>) -> T) -> T {
+        let (hr, hc, _) = identity(2);
         let c_bounds = Bounds {
             lower: vec![0.0],
             upper: vec![10.0],
@@ -658,14 +656,24 @@ mod tests {
             lower: vec![f64::NEG_INFINITY, f64::NEG_INFINITY],
             upper: vec![1.0, f64::INFINITY],
         };
-        let shape = QpShape {
+        f(&QpShape {
             n: 2,
             hessian: (&hr, &hc),
             jacobian: (&[0], &[1]),
             constraint_bounds: &c_bounds,
             variable_bounds: &x_bounds,
-        };
-        let s = solve(&shape, &h, &[-2.0, 3.0], &[1.0], &[0.5], &[0.0, 0.0]).unwrap();
+        })
+    }
+
+    #[test]
+    fn active_bounds_and_ranges_have_multipliers_of_ipopts_signs() {
+        // min ½d₀² − 2d₀ + ½d₁² + 3d₁ at x = (0, 0), x₀ ≤ 1, and 0 ≤ x₁ + c with c = 0.5:
+        // d₀ = 1 with z_U = 1 (−2 + 1 + z_U = 0); d₁ = −0.5 on the constraint's lower side,
+        // −0.5 + 3 + λ = 0 gives λ = −2.5 (a lower side pushes with λ < 0).
+        let s = on_bound_and_range(|shape| {
+            let (_, _, h) = identity(2);
+            solve(shape, &h, &[-2.0, 3.0], &[1.0], &[0.5], &[0.0, 0.0]).unwrap()
+        });
         assert!(
             (s.step[0] - 1.0).abs() < 1e-7 && (s.step[1] + 0.5).abs() < 1e-7,
             "{:?}",
@@ -750,23 +758,8 @@ mod tests {
     fn a_qp_out_of_time_is_a_time_limit_not_a_step() {
         // The QP of `active_bounds_and_ranges_have_multipliers_of_ipopts_signs` with no time
         // left: clarabel stops at its first check.
-        let (hr, hc, h) = identity(2);
-        let c_bounds = Bounds {
-            lower: vec![0.0],
-            upper: vec![10.0],
-        };
-        let x_bounds = Bounds {
-            lower: vec![f64::NEG_INFINITY, f64::NEG_INFINITY],
-            upper: vec![1.0, f64::INFINITY],
-        };
-        let shape = QpShape {
-            n: 2,
-            hessian: (&hr, &hc),
-            jacobian: (&[0], &[1]),
-            constraint_bounds: &c_bounds,
-            variable_bounds: &x_bounds,
-        };
-        let mut qp = QpSubproblem::new(&shape, 1e-10).unwrap();
+        let (_, _, h) = identity(2);
+        let mut qp = on_bound_and_range(|shape| QpSubproblem::new(shape, 1e-10).unwrap());
         qp.set_time_limit(0.0).unwrap();
         let r = qp.solve(&QpData {
             hessian: &h,
