@@ -15,7 +15,7 @@
 //! machine precision if S is right. Whether it is is checked, not assumed: the polished point
 //! is kept only if it satisfies the inactive rows and its inequality multipliers are ≥ 0, and
 //! then it is a KKT point of a convex QP, so its minimiser (the active-set refinement of
-//! interior-point QP solutions; e.g. OSQP's solution polishing, Stellato et al. 2020, Sec. 4).
+//! approximate QP solutions; e.g. the solution polishing of OSQP, Stellato et al. 2020).
 //!
 //! The KKT matrix is factorised by `linsol` regularised to quasi-definite form, ±ε on the
 //! two diagonal blocks, and the solve refined against the unregularised matrix; a singular
@@ -26,10 +26,10 @@ use crate::linsol::{FaerLdlt, SymmetricPattern, SymmetricSolver, refine_from};
 
 /// ε of the regularised factorisation, relative to max(1, the largest entry of P and A).
 const REGULARIZATION: f64 = 1e-10;
-/// The refined solve's residual ratio below which refinement stops (it also stops when a
-/// step no longer reduces the residual), and the one it must reach for the face to count as
-/// nonsingular.
+/// The refined solve's residual ratio below which refinement stops: below rounding, so it
+/// runs until a step no longer reduces the residual.
 const RESIDUAL: f64 = 1e-17;
+/// The residual ratio the refined solve must reach for the face to count as nonsingular.
 const NONSINGULAR: f64 = 1e-10;
 /// Refinement steps against the unregularised matrix.
 const REFINEMENT_STEPS: usize = 10;
