@@ -225,6 +225,17 @@ mod tests {
     use crate::nlp::ModelNlp;
     use crate::solve::{Settings, Status};
 
+    /// hs071 and its solution by the default solver.
+    fn hs071_solved() -> (ModelNlp<Hs071>, Solution) {
+        let nlp = ModelNlp::exact(Hs071).unwrap();
+        let settings = Settings {
+            print_level: 0,
+            ..Settings::default()
+        };
+        let (solution, _) = solve(&nlp, &settings).unwrap();
+        (nlp, solution)
+    }
+
     #[test]
     fn the_published_value_is_met_within_the_registry_tolerance() {
         // "-1.5482e-1": 1e-4 relative (1.5482e-5) is more than half a unit (5e-6).
@@ -246,12 +257,7 @@ mod tests {
 
     #[test]
     fn an_equality_row_has_no_complementarity() {
-        let nlp = ModelNlp::exact(Hs071).unwrap();
-        let settings = Settings {
-            print_level: 0,
-            ..Settings::default()
-        };
-        let (solution, _) = solve(&nlp, &settings).unwrap();
+        let (nlp, solution) = hs071_solved();
         // Row 1 is the equality Σ x² = 40: violated by 1e-9 (within the primal tolerance)
         // with a large multiplier, it is a primal error of 1e-9 and no complementarity error.
         let scale = (1.0f64 - 1e-9 / 40.0).sqrt();
@@ -267,12 +273,7 @@ mod tests {
 
     #[test]
     fn a_true_optimum_passes_and_a_planted_false_claim_fails() {
-        let nlp = ModelNlp::exact(Hs071).unwrap();
-        let settings = Settings {
-            print_level: 0,
-            ..Settings::default()
-        };
-        let (solution, _) = solve(&nlp, &settings).unwrap();
+        let (nlp, solution) = hs071_solved();
         let checked = check_claim(&nlp, &solution).unwrap();
         assert!(checked.passes(), "{checked:?}");
         // The start point with the optimum's multipliers, claimed optimal.

@@ -5,26 +5,16 @@
 
 /// `v` moved into [l, u] by the absolute push κ₁ max(1, |bound|) and the relative push κ₂ (u − l).
 pub(crate) fn push_into(v: f64, l: f64, u: f64, k1: f64, k2: f64) -> f64 {
-    let pl = if l.is_finite() {
-        let p = k1 * l.abs().max(1.0);
-        if u.is_finite() {
-            p.min(k2 * (u - l))
-        } else {
-            p
+    // The push off `bound`, relative to the width when the `other` bound is finite too.
+    let push = |bound: f64, other: f64| {
+        let absolute = k1 * bound.abs().max(1.0);
+        match (bound.is_finite(), other.is_finite()) {
+            (false, _) => 0.0,
+            (true, false) => absolute,
+            (true, true) => absolute.min(k2 * (u - l)),
         }
-    } else {
-        0.0
     };
-    let pu = if u.is_finite() {
-        let p = k1 * u.abs().max(1.0);
-        if l.is_finite() {
-            p.min(k2 * (u - l))
-        } else {
-            p
-        }
-    } else {
-        0.0
-    };
+    let (pl, pu) = (push(l, u), push(u, l));
     if l.is_finite() && u.is_finite() && l + pl > u - pu {
         return 0.5 * (l + u);
     }

@@ -22,6 +22,7 @@
 //! face (dependent active rows) shows as a refinement that does not converge, and then the
 //! polish is declined.
 
+use super::point::max_abs;
 use crate::linsol::{FaerLdlt, SymmetricPattern, SymmetricSolver, refine_from};
 
 /// ε of the regularised factorisation, relative to max(1, the largest entry of P and A).
@@ -54,7 +55,7 @@ impl Columns<'_> {
     }
 
     fn max_abs(&self) -> f64 {
-        self.values.iter().fold(0.0, |a, v| a.max(v.abs()))
+        max_abs(self.values)
     }
 }
 
@@ -85,6 +86,15 @@ impl ConicQp<'_> {
         quadratic + self.q.iter().zip(d).map(|(q, d)| q * d).sum::<f64>()
     }
 
+    /// The rows' slacks b − A d.
+    fn slack(&self, d: &[f64]) -> Vec<f64> {
+        let mut slack = self.b.to_vec();
+        for (k, j, v) in self.a.entries() {
+            slack[k] -= v * d[j];
+        }
+        slack
+    }
+
     /// The KKT error of (d, z): the largest of the stationarity residual
     /// ‖P d + q + Aᵀz‖∞, the rows' violations, the duals' sign violations and the
     /// complementarity products |z_k (b − A d)_k|. It ranks two solutions of the same QP.
@@ -96,12 +106,11 @@ impl ConicQp<'_> {
                 stationarity[c] += v * d[r];
             }
         }
-        let mut slack = self.b.to_vec();
         for (k, j, v) in self.a.entries() {
             stationarity[j] += v * z[k];
-            slack[k] -= v * d[j];
         }
-        let mut error = stationarity.iter().fold(0.0f64, |a, r| a.max(r.abs()));
+        let slack = self.slack(d);
+        let mut error = max_abs(&stationarity);
         for (k, (&sk, &zk)) in slack.iter().zip(z).enumerate() {
             let row = if k < self.equalities {
                 sk.abs()
@@ -254,13 +263,10 @@ fn positions(rows: usize, active: &[usize]) -> Vec<Option<usize>> {
 /// inequality dual ≥ 0, up to [`FEASIBILITY`] (stationarity and the active rows hold by
 /// construction). Duals within the tolerance below 0 are set to 0.
 fn is_optimal(qp: &ConicQp<'_>, d: &[f64], z: &mut [f64]) -> bool {
-    let mut slack = qp.b.to_vec();
-    for (k, j, v) in qp.a.entries() {
-        slack[k] -= v * d[j];
-    }
+    let slack = qp.slack(d);
     let primal = (qp.equalities..qp.b.len())
         .all(|k| z[k] != 0.0 || slack[k] >= -FEASIBILITY * (1.0 + qp.b[k].abs()));
-    let z_scale = 1.0 + z.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let z_scale = 1.0 + max_abs(z);
     let dual = z[qp.equalities..]
         .iter()
         .all(|&zk| zk >= -FEASIBILITY * z_scale);
