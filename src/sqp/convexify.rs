@@ -9,10 +9,10 @@
 //!    the reduced Hessian is (Debreu's lemma). The multipliers λ̃, z̃ of the modified QP give
 //!    λ_i = λ̃_i + ρ (J d)_i, and z_U,j = z̃_U,j + ρ d_j or z_L,j = z̃_L,j − ρ d_j. Only rows
 //!    within a fill budget can be in A (a dense row would make the QP dense).
-//! 2. Failing that, B = ∇²L + ρ(…) + δI with a moderate ρ and the smallest δ of IPOPT's δ_w
-//!    schedule (Wächter & Biegler 2006, Algorithm IC) and its settings
-//!    (`first_hessian_perturbation`, `perturb_inc_fact*`, `perturb_dec_fact`,
-//!    `min/max_hessian_perturbation`).
+//! 2. Failing that, B = ∇²L + ρ(…) + δI with the smallest δ of IPOPT's δ_w schedule
+//!    (Wächter & Biegler 2006, Algorithm IC) and its settings (`first_hessian_perturbation`,
+//!    `perturb_inc_fact*`, `perturb_dec_fact`, `min/max_hessian_perturbation`), a large ρ on
+//!    the equality rows and a moderate one on the inequalities and bounds ([`Weights`]).
 //!
 //! Positive definiteness is read from the inertia of `linsol`'s LDLᵀ factorisation, the
 //! interior-point method's machinery.
@@ -31,10 +31,19 @@ pub struct Active<'a> {
 
 /// The values of ρ tried, relative to max(1, ‖∇²L‖∞ / max_i ‖J_i‖²).
 const PENALTIES: [f64; 5] = [1.0, 1e2, 1e4, 1e6, 1e8];
-/// ρ kept beside δI when no ρ alone makes B positive definite (the reduced Hessian is not):
-/// it removes the negative curvature across the active constraints, so δ only needs to
-/// cover the reduced Hessian's, as the interior-point method's δ_w does.
-const SHIFTED_PENALTY: f64 = 1e2;
+/// ρ kept beside δI on the equality rows when no ρ alone makes B positive definite (the
+/// reduced Hessian is not): it removes the negative curvature across the active
+/// constraints, so δ only needs to cover the reduced Hessian's, as the interior-point
+/// method's δ_w does. The larger ρ, the less of that curvature is left to δ (on the robot
+/// arm, robot-200, the δ needed fell from 0.16 at ρ = 10² to 5·10⁻⁴ at 10⁴, and the solve
+/// from a crawl of more than 600 iterations of steps shortened by δ to 8 iterations), but the
+/// worse B is conditioned: where clarabel cannot solve a QP shifted beside the large ρ
+/// (catmix: NumericalError at ρ/δ ≈ 10¹⁰), the iteration is repeated with the moderate one
+/// ([`Convexifier::moderate_shifted_penalty`]).
+const LARGE_SHIFTED_PENALTY: f64 = 1e4;
+/// ρ beside δI on the inequality rows and bounds, and on the equality rows of a QP the
+/// large one makes too ill-conditioned.
+const MODERATE_SHIFTED_PENALTY: f64 = 1e2;
 
 /// The most entries the rows' products JᵢᵀJᵢ may add to B's pattern:
 /// max(`FILL_FLOOR`, `FILL_FACTOR` · (n + nnz ∇²L + nnz J)). A row with a dense gradient would
@@ -65,6 +74,11 @@ pub struct Convexifier {
     diagonal: Vec<f64>,
     solver: FaerLdlt,
     last_delta: f64,
+    /// The ρ of the shift stage on equality rows, relative to
+    /// [`Convexifier::penalty_scale`].
+    shifted_penalty: f64,
+    /// `equalities[i]`: row i is an equality.
+    equalities: Vec<bool>,
 }
 
 /// (row, column) of an entry of B's lower triangle.
@@ -145,17 +159,47 @@ pub struct Convexified<'a> {
     pub diagonal: &'a [f64],
     /// δ ≥ 0 of the shift δI.
     pub delta: f64,
-    /// ρ ≥ 0 of the active-set term.
-    pub rho: f64,
+    /// The weights ρ ≥ 0 of the active-set term.
+    pub rho: Weights,
+    /// δ > 0 was found beside the large ρ of the shift stage on an equality row, so a QP
+    /// solver failing on B may be failing on its conditioning
+    /// ([`Convexifier::moderate_shifted_penalty`]).
+    pub shifted_beside_large_penalty: bool,
+}
+
+/// The weights ρ of the active-set term: on the equality rows, and on the inequality rows
+/// and bounds predicted active. They differ beside δI, where an equality row takes the
+/// large ρ ([`LARGE_SHIFTED_PENALTY`]) and the others the moderate one: an equality is
+/// active at every step, so its term never changes the step, while an inequality or bound
+/// that the step should leave is held back by ρ (J_i d)² or ρ d_j² (on the glider, the
+/// large ρ there too made 120 iterations 795).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Weights {
+    /// ρ on the equality rows.
+    pub equalities: f64,
+    /// ρ on the inequality rows and the bounds.
+    pub others: f64,
+}
+
+impl Weights {
+    /// ρ on every row and bound.
+    fn uniform(rho: f64) -> Self {
+        Self {
+            equalities: rho,
+            others: rho,
+        }
+    }
 }
 
 impl Convexifier {
     /// A convexifier for Hessians on the lower-triangle pattern `hessian` and Jacobians on
-    /// the pattern `jacobian` (rows, columns) of an NLP with n variables.
+    /// the pattern `jacobian` (rows, columns) of an NLP with n variables whose rows i with
+    /// `equalities[i]` are equalities.
     pub fn new(
         n: usize,
         hessian: (&[usize], &[usize]),
         jacobian: (&[usize], &[usize]),
+        equalities: &[bool],
     ) -> Result<Self, LinsolError> {
         let hessian_nnz = hessian.0.len();
         let products = Products::new(n, hessian_nnz, jacobian);
@@ -183,6 +227,8 @@ impl Convexifier {
             cols,
             solver,
             last_delta: 0.0,
+            shifted_penalty: LARGE_SHIFTED_PENALTY,
+            equalities: equalities.to_vec(),
         })
     }
 
@@ -211,12 +257,26 @@ impl Convexifier {
         for (d, &e) in self.diagonal.iter_mut().zip(&self.extra) {
             *d = delta + e;
         }
+        let equality_active = (active.rows.iter().zip(&self.equalities)).any(|(&a, &e)| a && e);
         Ok(Convexified {
             values: &self.values[..b],
             diagonal: &self.diagonal,
             delta,
             rho,
+            shifted_beside_large_penalty: delta > 0.0
+                && equality_active
+                && self.shifted_penalty == LARGE_SHIFTED_PENALTY,
         })
+    }
+
+    /// Whether the shift stage keeps the moderate ρ beside δI (for a QP the QP solver could
+    /// not solve with B shifted beside the large one) or the large one.
+    pub fn moderate_shifted_penalty(&mut self, moderate: bool) {
+        self.shifted_penalty = if moderate {
+            MODERATE_SHIFTED_PENALTY
+        } else {
+            LARGE_SHIFTED_PENALTY
+        };
     }
 
     fn find(
@@ -225,21 +285,24 @@ impl Convexifier {
         jacobian: &[f64],
         active: Active<'_>,
         s: &Settings,
-    ) -> Result<(f64, f64), NotConvexifiable> {
-        self.fill(hessian, jacobian, active, 0.0);
+    ) -> Result<(Weights, f64), NotConvexifiable> {
+        let mut rho = Weights::default();
+        self.fill(hessian, jacobian, active, rho);
         if self.positive_definite(0.0) {
-            return Ok((0.0, 0.0));
+            return Ok((rho, 0.0));
         }
-        let mut rho = 0.0;
         if active.rows.iter().chain(active.bounds).any(|&a| a) {
             let scale = self.penalty_scale(hessian, jacobian);
-            for penalty in PENALTIES.map(|p| p * scale) {
+            for penalty in PENALTIES.map(|p| Weights::uniform(p * scale)) {
                 self.fill(hessian, jacobian, active, penalty);
                 if self.positive_definite(0.0) {
                     return Ok((penalty, 0.0));
                 }
             }
-            rho = SHIFTED_PENALTY * scale;
+            rho = Weights {
+                equalities: self.shifted_penalty * scale,
+                others: MODERATE_SHIFTED_PENALTY * scale,
+            };
             self.fill(hessian, jacobian, active, rho);
         }
         self.shift(s).map(|delta| (rho, delta))
@@ -258,18 +321,23 @@ impl Convexifier {
         if j > 0.0 { (h / j).max(1.0) } else { 1.0 }
     }
 
-    fn fill(&mut self, hessian: &[f64], jacobian: &[f64], active: Active<'_>, rho: f64) {
+    fn fill(&mut self, hessian: &[f64], jacobian: &[f64], active: Active<'_>, rho: Weights) {
         self.values[..self.hessian_nnz].copy_from_slice(hessian);
         let products = &mut self.values[self.hessian_nnz..self.rows.len()];
         for (v, &(k1, k2, i)) in products.iter_mut().zip(&self.products) {
+            let weight = if self.equalities[i] {
+                rho.equalities
+            } else {
+                rho.others
+            };
             *v = if active.rows[i] {
-                rho * jacobian[k1] * jacobian[k2]
+                weight * jacobian[k1] * jacobian[k2]
             } else {
                 0.0
             };
         }
         for (e, &a) in self.extra.iter_mut().zip(active.bounds) {
-            *e = if a { rho } else { 0.0 };
+            *e = if a { rho.others } else { 0.0 };
         }
     }
 
@@ -344,14 +412,14 @@ mod tests {
     fn a_definite_hessian_is_kept_and_an_indefinite_one_is_shifted_past_its_eigenvalue() {
         // [[2, 1], [1, 2]] has eigenvalues 1 and 3; [[1, 2], [2, 1]] has −1 and 3.
         let (rows, cols) = ([0, 1, 1], [0, 0, 1]);
-        let mut c = Convexifier::new(2, (&rows, &cols), (&[], &[])).unwrap();
+        let mut c = Convexifier::new(2, (&rows, &cols), (&[], &[]), &[]).unwrap();
         let s = Settings::default();
         let none = Active {
             rows: &[],
             bounds: &[false, false],
         };
         let b = c.convexify(&[2.0, 1.0, 2.0], &[], none, &s).unwrap();
-        assert_eq!((b.delta, b.rho), (0.0, 0.0));
+        assert_eq!((b.delta, b.rho), (0.0, Weights::default()));
         let delta = c.convexify(&[1.0, 2.0, 1.0], &[], none, &s).unwrap().delta;
         assert!(delta > 1.0, "δ = {delta} must exceed the eigenvalue −1");
         assert!(
@@ -366,7 +434,7 @@ mod tests {
         // [[1, 1.01], [1.01, 1]] (eigenvalue −0.01) is definite with δ₁₀₀₀₀ / 3 too, but needs
         // far less.
         let (rows, cols) = ([0, 1, 1], [0, 0, 1]);
-        let mut c = Convexifier::new(2, (&rows, &cols), (&[], &[])).unwrap();
+        let mut c = Convexifier::new(2, (&rows, &cols), (&[], &[]), &[]).unwrap();
         let s = Settings::default();
         let none = Active {
             rows: &[],
@@ -386,11 +454,44 @@ mod tests {
     }
 
     #[test]
+    fn beside_the_shift_an_equality_row_takes_the_large_weight_and_an_inequality_the_moderate() {
+        // H = [[−100, 100], [100, −0.01]] with the active row J = (1, 0): the reduced Hessian
+        // (on x₁) is −0.01, so no ρ alone makes B definite. Beside ρ, B + δI is definite for
+        // δ > 0.01 + 100² / (ρ − 100), with ρ relative to ‖H‖∞ / ‖J‖² = 100: δ > 1.02 with the
+        // moderate weight 10², δ > 0.02 with the large 10⁴ (the schedule tries 10⁻⁴, 10⁻², 1,
+        // 10², …).
+        let (rows, cols) = ([0, 1, 1], [0, 0, 1]);
+        let h = [-100.0, 100.0, -0.01];
+        let row = Active {
+            rows: &[true],
+            bounds: &[false, false],
+        };
+        let s = Settings::default();
+        let delta = |equality: bool| {
+            let mut c = Convexifier::new(2, (&rows, &cols), (&[0], &[0]), &[equality]).unwrap();
+            let b = c.convexify(&h, &[1.0], row, &s).unwrap();
+            (b.delta, b.rho)
+        };
+        let (on_equality, rho) = delta(true);
+        assert_eq!(rho.equalities, LARGE_SHIFTED_PENALTY * 100.0);
+        assert!(
+            (0.02..1.02).contains(&on_equality),
+            "δ = {on_equality} beside ρ = {rho:?}"
+        );
+        let (on_inequality, rho) = delta(false);
+        assert_eq!(rho.others, MODERATE_SHIFTED_PENALTY * 100.0);
+        assert!(
+            on_inequality > 1.02,
+            "δ = {on_inequality} beside ρ = {rho:?}"
+        );
+    }
+
+    #[test]
     fn a_hessian_definite_on_the_constraints_null_space_gets_the_constraint_term() {
         // H = diag(1, −1) with the active row J = (0, 1): positive on J's null space, so
         // H + ρJᵀJ = diag(1, ρ − 1) is definite for ρ > 1 without any shift.
         let (rows, cols) = ([0, 1], [0, 1]);
-        let mut c = Convexifier::new(2, (&rows, &cols), (&[0], &[1])).unwrap();
+        let mut c = Convexifier::new(2, (&rows, &cols), (&[0], &[1]), &[false]).unwrap();
         let row = Active {
             rows: &[true],
             bounds: &[false, false],
@@ -399,8 +500,8 @@ mod tests {
             .convexify(&[1.0, -1.0], &[1.0], row, &Settings::default())
             .unwrap();
         assert_eq!(b.delta, 0.0);
-        assert!(b.rho > 1.0);
-        assert_eq!(b.values, &[1.0, -1.0, b.rho]);
+        assert!(b.rho.others > 1.0);
+        assert_eq!(b.values, &[1.0, -1.0, b.rho.others]);
         // The same with the bound of x₁ active instead: ρ on the diagonal.
         let bound = Active {
             rows: &[false],
@@ -423,7 +524,7 @@ mod tests {
         let mut jc: Vec<usize> = (0..n).collect();
         jr.extend([1, 1]);
         jc.extend([3, 7]);
-        let c = Convexifier::new(n, (&diagonal, &diagonal), (&jr, &jc)).unwrap();
+        let c = Convexifier::new(n, (&diagonal, &diagonal), (&jr, &jc), &[true, true]).unwrap();
         assert_eq!(c.penalised(), &[false, true]);
         assert_eq!(c.pattern().0.len(), n + 3);
     }

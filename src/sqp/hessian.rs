@@ -4,7 +4,7 @@
 //! ([`LimitedBfgs`], `hessian_approximation=limited-memory`).
 
 use super::bfgs::{self, DampedBfgs};
-use super::convexify::{Active, Convexifier};
+use super::convexify::{Active, Convexifier, Weights};
 use super::lbfgs::{Lifting, LimitedBfgs};
 use super::point::{Duals, Point, add_jacobian_transpose_times, jacobian_times, max_abs};
 use super::qp::QpSolution;
@@ -85,6 +85,15 @@ impl ActiveSet {
     }
 }
 
+/// `equalities(cb)[i]`: row i is an equality (c_L = c_U).
+fn equalities(cb: &Bounds) -> Vec<bool> {
+    cb.lower
+        .iter()
+        .zip(&cb.upper)
+        .map(|(lo, up)| lo == up)
+        .collect()
+}
+
 /// Whether `v` lies on the bound `b` (to the QP solver's accuracy).
 fn on(v: f64, b: f64) -> bool {
     b.is_finite() && (v - b).abs() <= 1e-8 * b.abs().max(1.0)
@@ -99,10 +108,10 @@ pub(super) fn recover_multipliers(
     nlp: &dyn Nlp,
     p: &Point,
     active: &ActiveSet,
-    rho: f64,
+    rho: Weights,
     solution: &mut QpSolution,
 ) {
-    if rho == 0.0 {
+    if rho == Weights::default() {
         return;
     }
     let info = nlp.info();
@@ -111,15 +120,20 @@ pub(super) fn recover_multipliers(
     for (i, &a) in active.rows.iter().enumerate() {
         let next = p.c[i] + jd[i];
         if a && (on(next, cb.lower[i]) || on(next, cb.upper[i])) {
-            solution.lambda[i] += rho * jd[i];
+            let weight = if cb.lower[i] == cb.upper[i] {
+                rho.equalities
+            } else {
+                rho.others
+            };
+            solution.lambda[i] += weight * jd[i];
         }
     }
     for (j, &a) in active.bounds.iter().enumerate() {
         let (d, next) = (solution.step[j], p.x[j] + solution.step[j]);
         if a && on(next, xb.upper[j]) {
-            solution.z_upper[j] += rho * d;
+            solution.z_upper[j] += rho.others * d;
         } else if a && on(next, xb.lower[j]) {
-            solution.z_lower[j] -= rho * d;
+            solution.z_lower[j] -= rho.others * d;
         }
     }
 }
@@ -130,7 +144,10 @@ pub(super) struct Made<'a> {
     pub values: &'a [f64],
     pub diagonal: &'a [f64],
     pub delta: f64,
-    pub rho: f64,
+    pub rho: Weights,
+    /// A QP solver failing on B may be failing on its conditioning
+    /// ([`Convexified::shifted_beside_large_penalty`](super::convexify::Convexified)).
+    pub shifted_beside_large_penalty: bool,
 }
 
 /// Why no B could be made.
@@ -170,6 +187,7 @@ impl HessianModel {
                         n,
                         (hess.rows(), hess.cols()),
                         (jac.rows(), jac.cols()),
+                        &equalities(&info.constraint_bounds),
                     )?),
                     hessian: vec![0.0; hess.nnz()],
                 })
@@ -253,20 +271,31 @@ impl HessianModel {
                     diagonal: b.diagonal,
                     delta: b.delta,
                     rho: b.rho,
+                    shifted_beside_large_penalty: b.shifted_beside_large_penalty,
                 })
             }
             Self::Bfgs { bfgs, zeros } => Ok(Made {
                 values: bfgs.values(),
                 diagonal: zeros,
                 delta: 0.0,
-                rho: 0.0,
+                rho: Weights::default(),
+                shifted_beside_large_penalty: false,
             }),
             Self::LimitedMemory { zeros, .. } => Ok(Made {
                 values: &[],
                 diagonal: zeros,
                 delta: 0.0,
-                rho: 0.0,
+                rho: Weights::default(),
+                shifted_beside_large_penalty: false,
             }),
+        }
+    }
+
+    /// Whether the exact model's shift stage keeps the moderate active-set weight
+    /// ([`Convexifier::moderate_shifted_penalty`]).
+    pub fn moderate_shifted_penalty(&mut self, moderate: bool) {
+        if let Self::Exact { convexifier, .. } = self {
+            convexifier.moderate_shifted_penalty(moderate);
         }
     }
 

@@ -381,7 +381,13 @@ struct Step {
 }
 
 /// Builds B, solves the QP (or its elastic form) and searches along its step; the status
-/// that ends the phase when there is no step.
+/// that ends the phase when there is no step. In the regular phase B is first made with the
+/// large active-set weight on the equality rows beside its shift; if the QP solver fails on
+/// that B, the iteration starts over with the moderate one
+/// ([`HessianModel::moderate_shifted_penalty`]). The restoration phase keeps the moderate
+/// one: its rows c(x) − p + n are all equalities, but the elastic p, n make them as free as
+/// inequalities (with the large weight the 10-tray column's local infeasibility became a
+/// failed restoration).
 #[allow(clippy::too_many_arguments)]
 fn step_at(
     nlp: &dyn Nlp,
@@ -393,15 +399,64 @@ fn step_at(
     qps: &mut Qps,
     search: &mut LineSearch,
     active: ActiveSet,
+    kind: PhaseKind,
 ) -> Result<Step, Status> {
     let info = nlp.info();
-    let active_here = active
+    let active = active
         .at(point, &info.constraint_bounds, &info.variable_bounds)
         .restricted_to(hessian.penalised_rows());
+    if hessian.evaluate(nlp, point, duals).is_err() {
+        return Err(Status::EvaluationError);
+    }
+    let mut attempt = |hessian: &mut HessianModel, retry: bool| {
+        let at = At {
+            nlp,
+            s,
+            point,
+            active: &active,
+        };
+        attempt_step(&at, session, hessian, qps, search, retry)
+    };
+    let large = kind == PhaseKind::Regular;
+    hessian.moderate_shifted_penalty(!large);
+    match attempt(hessian, large)? {
+        Some(step) => Ok(step),
+        None => {
+            hessian.moderate_shifted_penalty(true);
+            attempt(hessian, false).map(|step| step.expect("a last attempt has no retry"))
+        }
+    }
+}
+
+/// What one iteration's step is computed at.
+struct At<'a> {
+    nlp: &'a dyn Nlp,
+    s: &'a Settings,
+    point: &'a Point,
+    /// The rows and bounds predicted active.
+    active: &'a ActiveSet,
+}
+
+/// One try of [`step_at`] on the evaluated Hessian: `None` if `retry` and the QP solver
+/// failed on a B shifted beside the large active-set weight.
+fn attempt_step(
+    at: &At<'_>,
+    session: &mut Session<'_>,
+    hessian: &mut HessianModel,
+    qps: &mut Qps,
+    search: &mut LineSearch,
+    retry: bool,
+) -> Result<Option<Step>, Status> {
+    let At {
+        nlp,
+        s,
+        point,
+        active,
+    } = *at;
+    let info = nlp.info();
     let lifting = hessian.lifting();
-    let made = hessian.evaluate(nlp, point, duals);
     let clock = std::time::Instant::now();
-    let b = match made.and_then(|()| hessian.make(point, &active_here, s)) {
+    let b = match hessian.make(point, active, s) {
         Ok(b) => b,
         Err(NotMade::Evaluation) => return Err(Status::EvaluationError),
         Err(NotMade::NotConvexifiable) => return Err(Status::StepComputationFailed),
@@ -420,6 +475,17 @@ fn step_at(
     }
     let step = qps.step(data, lifting.as_ref(), theta, search.penalty, s);
     let mut seconds = clock.elapsed().as_secs_f64();
+    let conditioning_failed = b.shifted_beside_large_penalty
+        && match &step {
+            Ok(qp) => qp.shift > 0.0,
+            Err(NoStep::Qp(failure)) => {
+                matches!(failure, QpFailure::Unbounded | QpFailure::Stopped(_))
+            }
+            Err(NoStep::LocallyInfeasible) => false,
+        };
+    if retry && conditioning_failed {
+        return Ok(None);
+    }
     let mut qp = match step {
         Ok(qp) => qp,
         Err(NoStep::LocallyInfeasible) => return Err(Status::LocalInfeasibility),
@@ -431,7 +497,7 @@ fn step_at(
             return Err(Status::StepComputationFailed);
         }
     };
-    recover_multipliers(nlp, point, &active_here, b.rho, &mut qp.solution);
+    recover_multipliers(nlp, point, active, b.rho, &mut qp.solution);
     let largest = max_abs(&qp.solution.lambda);
     if search.penalty < largest {
         search.penalty = PENALTY_MARGIN * largest;
@@ -459,14 +525,14 @@ fn step_at(
     };
     let accepted = search.search(nlp, s, point, &direction, &mut correct);
     seconds += soc_seconds;
-    Ok(Step {
+    Ok(Some(Step {
         delta: b.delta + qp.shift,
         made_delta: b.delta,
         seconds,
         qp_log: (qp.solution.iterations, qp.elastic),
         active: ActiveSet::of(&qp.solution, &info.constraint_bounds),
         accepted: accepted.map(|a| (a, qp.solution)),
-    })
+    }))
 }
 
 /// The restoration phase's return test: true at the variables of an iterate that ends it.
@@ -707,6 +773,7 @@ fn iterate(
             &mut qps,
             &mut search,
             active,
+            phase.kind,
         );
         let failed = match step {
             Ok(step) => {

@@ -471,20 +471,21 @@ fn columns_that_cannot_reach_their_purity_are_locally_infeasible() {
 
 #[test]
 fn the_sqp_restores_feasibility_where_its_qps_fail() {
-    // On the 30-tray column the multipliers grow to 10¹⁶ and the QP of iteration 19 is
+    // On the columns that cannot meet their specification the QPs become inconsistent or
     // unbounded however B is shifted: the restoration phase (least violation near the point,
-    // as the interior-point method's) returns to a point the filter accepts, and the method
-    // ends at IPOPT's optimum (without the phase: Error in step computation). On the columns
-    // that cannot meet their specification the phase converges to a minimiser of the
-    // violation: local infeasibility (without it: Error in step computation; the 4-tray
-    // column still ends at max_iter).
+    // as the interior-point method's) runs, returns to the regular phase where the filter
+    // accepts its point (eight times on the 8-tray column), and at last converges to a
+    // minimiser of the violation: local infeasibility (without it: Error in step
+    // computation; the 4-tray column still ends at max_iter). The 30-tray column needed the
+    // phase too until the equality rows kept the large active-set weight beside B's shift
+    // (its multipliers grew to 10¹⁶ and the QP of iteration 19 was unbounded); it now ends
+    // at IPOPT's optimum in the regular phase.
     let sqp = Settings {
         algorithm: "sqp".parse().unwrap(),
         ..quiet()
     };
     let (sol, report) = solve(&load_unlabelled("column30"), &sqp).unwrap();
     assert_eq!(report.status, Status::Optimal);
-    assert!(report.restoration_iterations > 0);
     assert!((sol.objective - 3_391.941_971_471_177).abs() < 1e-6 * 3_391.94);
     for name in [
         "column8_purity99",
@@ -492,6 +493,7 @@ fn the_sqp_restores_feasibility_where_its_qps_fail() {
         "column20_vapour60",
     ] {
         let (_, report) = solve(&load_unlabelled(name), &sqp).unwrap();
+        assert!(report.restoration_iterations > 0, "{name}");
         assert_eq!(report.status, Status::LocalInfeasibility, "{name}");
     }
 }

@@ -59,6 +59,36 @@ fn solve_instance(instance: &'static Cops) -> Outcome {
     }
 }
 
+/// The robot arm's reduced Hessian is indefinite for most of the SQP's path, by little (its
+/// most negative eigenvalue about −5·10⁻⁴) beside much negative curvature across the
+/// dynamics rows: with the active-set weight on those rows as small as on the bounds, the
+/// shift δ had to cover both, and 600 iterations of steps shortened by δ ≈ 0.2 did not
+/// reach the optimum in 30 s (issue 47).
+#[test]
+fn the_sqp_takes_newton_like_steps_on_the_robot_arm() {
+    let robot = cops::find("robot-200").unwrap();
+    let nlp = robot.nlp_with(stride::nlp::DerivativeMode::Exact).unwrap();
+    let mut settings = Settings {
+        print_level: 0,
+        max_iter: 40,
+        ..Settings::default()
+    };
+    settings.set("algorithm", "sqp").unwrap();
+    let (solution, report) = solve(&*nlp, &settings).unwrap();
+    let published = robot.published_value().unwrap();
+    assert_eq!(
+        solution.status,
+        Status::Optimal,
+        "{} iterations",
+        report.iterations
+    );
+    assert!(
+        (solution.objective - published).abs() <= robot.published_tolerance().unwrap(),
+        "t_f = {} against the published {published}",
+        solution.objective
+    );
+}
+
 #[test]
 fn every_cops_problem_reaches_its_published_value() {
     let outcomes: Vec<Outcome> = cops::published().into_iter().map(solve_instance).collect();
