@@ -117,11 +117,7 @@ impl LineSearch {
                 slope,
             },
         };
-        let tiny = d
-            .iter()
-            .zip(&p.x)
-            .all(|(d, x)| d.abs() <= 10.0 * f64::EPSILON * (1.0 + x.abs()));
-        if tiny {
+        if below_rounding(d, 1.0, &p.x) {
             let t = now.trial(d, 1.0)?;
             return Some(accepted(t, d, 1.0, 0, 't'));
         }
@@ -225,6 +221,12 @@ impl LineSearch {
         rule.filter.clear();
         Some(accepted(t, d, alpha, trials, 'm'))
     }
+}
+
+/// Whether the step α d leaves x as it is up to rounding: |α d_j| ≤ 10 ε (1 + |x_j|) for
+/// every j.
+pub(super) fn below_rounding(d: &[f64], alpha: f64, x: &[f64]) -> bool {
+    (d.iter().zip(x)).all(|(d, x)| (alpha * d).abs() <= 10.0 * f64::EPSILON * (1.0 + x.abs()))
 }
 
 fn accepted(t: Trial, d: &[f64], alpha: f64, trials: usize, tag: char) -> Accepted {

@@ -22,7 +22,7 @@
 use super::elastic::{ElasticQp, ElasticStep};
 use super::hessian::{ActiveSet, HessianModel, NotMade, recover_multipliers};
 use super::lbfgs::{Lift, Lifting};
-use super::line_search::{Accepted, Direction, Globalization, LineSearch};
+use super::line_search::{Accepted, Direction, Globalization, LineSearch, below_rounding};
 use super::point::{Duals, Point, errors, evaluate, max_abs, violation, with_derivatives};
 use super::qp::{QpData, QpFailure, QpShape, QpSolution, QpSubproblem};
 use super::restoration::FeasibilityNlp;
@@ -793,7 +793,11 @@ fn iterate(
                         };
                         blend(&mut duals, &qp, accepted.alpha);
                         hessian.after_step(nlp, &point, &new, &duals.lambda);
-                        tiny_steps = if accepted.tag == 't' {
+                        // A step the merit fallback cut below rounding leaves x where it
+                        // was, and the next iteration would repeat it (an MCOT gait start ran
+                        // 2950 such iterations to max_iter): a tiny step too.
+                        let stalled = below_rounding(&qp.step, accepted.alpha, &point.x);
+                        tiny_steps = if accepted.tag == 't' || stalled {
                             tiny_steps + 1
                         } else {
                             0

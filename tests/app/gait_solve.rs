@@ -199,3 +199,29 @@ fn sqp_reaches_the_interior_point_optimum_of_the_gait() {
         );
     }
 }
+
+/// MCOT, parallel-as-printed leg, r = 2, V = 0.4, N = 40, guess 1, by the SQP: from about
+/// iteration 50 the filter rejects every trial and the merit fallback takes α ≈ 10⁻¹⁰, which
+/// leaves x as it is up to rounding, so the next iteration was the same one: 2950 of them to
+/// max_iter (100 s of the full paper study's 183). Such a step now counts as a tiny step, and
+/// two in a row end the start.
+#[test]
+fn an_sqp_start_whose_steps_no_longer_move_x_ends_instead_of_repeating_its_iterate() {
+    let leg = Leg::new(LegKind::ParallelAsPrinted, 2.0).unwrap();
+    let mut problem = GaitProblem::paper(leg, CostKind::Mcot);
+    problem.speed = 0.4;
+    let mut settings = Settings {
+        print_level: 0,
+        ..gait_settings()
+    };
+    settings.set("algorithm", "sqp").unwrap();
+    let options = GaitOptions {
+        starts: 1,
+        settings,
+        ..GaitOptions::default()
+    };
+    let start = stride::gait::solve_guess(&problem, &options, 1, &mut std::io::sink()).unwrap();
+    let result = stride::gait::best_of(&problem, &options, vec![start]).unwrap();
+    assert_eq!(result.status, Status::TinyStep);
+    assert!(result.iterations < 300, "{} iterations", result.iterations);
+}
