@@ -423,7 +423,8 @@ fn step_at(
         Some(step) => Ok(step),
         None => {
             hessian.moderate_shifted_penalty(true);
-            attempt(hessian, false).map(|step| step.expect("a last attempt has no retry"))
+            // Without a retry an attempt always ends in a step or a status.
+            attempt(hessian, false)?.ok_or(Status::StepComputationFailed)
         }
     }
 }
