@@ -191,14 +191,12 @@ impl Nlp for RestorationNlp<'_, '_> {
     }
 
     fn hessian(&self, v: &[f64], sigma: f64, lambda: &[f64], values: &mut [f64]) -> EvalResult<()> {
-        let h = &self.hessian;
-        let mut model = h.model_values.borrow_mut();
-        self.p
-            .hessian(&v[..self.nw()], 0.0, lambda, &mut model)
-            .map_err(eval_error)?;
-        drop(model);
-        h.merge(sigma, &self.proximity.weights, values);
-        Ok(())
+        let weights = &self.proximity.weights;
+        self.hessian.evaluate(sigma, weights, values, |model| {
+            self.p
+                .hessian(&v[..self.nw()], 0.0, lambda, model)
+                .map_err(eval_error)
+        })
     }
 }
 

@@ -53,7 +53,7 @@ pub(crate) struct MergedHessian {
     /// For each w_i, the slot of (i, i).
     pub diagonal_slots: Vec<usize>,
     /// The model's Hessian values at the last evaluation.
-    pub model_values: RefCell<Vec<f64>>,
+    model_values: RefCell<Vec<f64>>,
 }
 
 impl MergedHessian {
@@ -90,19 +90,24 @@ impl MergedHessian {
         }
     }
 
-    /// The merged values from the model's (in `model_values`, evaluated with σ = 0) and
-    /// σ times the proximity weights on the diagonal.
-    pub fn merge(&self, sigma: f64, weights: &[f64], values: &mut [f64]) {
+    /// The merged values: the model's, which `model` evaluates (with σ = 0) into the slice it
+    /// is given, and σ times the proximity weights on the diagonal.
+    pub fn evaluate<E>(
+        &self,
+        sigma: f64,
+        weights: &[f64],
+        values: &mut [f64],
+        model: impl FnOnce(&mut [f64]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let mut model_values = self.model_values.borrow_mut();
+        model(&mut model_values)?;
         values.fill(0.0);
-        for (&slot, &value) in self
-            .model_slots
-            .iter()
-            .zip(self.model_values.borrow().iter())
-        {
+        for (&slot, &value) in self.model_slots.iter().zip(model_values.iter()) {
             values[slot] = value;
         }
         for (&slot, w) in self.diagonal_slots.iter().zip(weights) {
             values[slot] += sigma * w;
         }
+        Ok(())
     }
 }

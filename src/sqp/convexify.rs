@@ -189,6 +189,15 @@ impl Weights {
             others: rho,
         }
     }
+
+    /// ρ on a row that is an equality or not.
+    pub fn on_row(&self, equality: bool) -> f64 {
+        if equality {
+            self.equalities
+        } else {
+            self.others
+        }
+    }
 }
 
 impl Convexifier {
@@ -325,13 +334,8 @@ impl Convexifier {
         self.values[..self.hessian_nnz].copy_from_slice(hessian);
         let products = &mut self.values[self.hessian_nnz..self.rows.len()];
         for (v, &(k1, k2, i)) in products.iter_mut().zip(&self.products) {
-            let weight = if self.equalities[i] {
-                rho.equalities
-            } else {
-                rho.others
-            };
             *v = if active.rows[i] {
-                weight * jacobian[k1] * jacobian[k2]
+                rho.on_row(self.equalities[i]) * jacobian[k1] * jacobian[k2]
             } else {
                 0.0
             };

@@ -120,12 +120,7 @@ pub(super) fn recover_multipliers(
     for (i, &a) in active.rows.iter().enumerate() {
         let next = p.c[i] + jd[i];
         if a && (on(next, cb.lower[i]) || on(next, cb.upper[i])) {
-            let weight = if cb.lower[i] == cb.upper[i] {
-                rho.equalities
-            } else {
-                rho.others
-            };
-            solution.lambda[i] += weight * jd[i];
+            solution.lambda[i] += rho.on_row(cb.lower[i] == cb.upper[i]) * jd[i];
         }
     }
     for (j, &a) in active.bounds.iter().enumerate() {

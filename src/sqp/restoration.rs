@@ -157,12 +157,10 @@ impl Nlp for FeasibilityNlp<'_> {
     }
 
     fn hessian(&self, v: &[f64], sigma: f64, lambda: &[f64], values: &mut [f64]) -> EvalResult<()> {
-        let h = &self.hessian;
-        let mut model = h.model_values.borrow_mut();
-        self.nlp.hessian(&v[..self.n()], 0.0, lambda, &mut model)?;
-        drop(model);
-        h.merge(sigma, &self.proximity.weights, values);
-        Ok(())
+        let weights = &self.proximity.weights;
+        self.hessian.evaluate(sigma, weights, values, |model| {
+            self.nlp.hessian(&v[..self.n()], 0.0, lambda, model)
+        })
     }
 }
 
