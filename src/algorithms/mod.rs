@@ -19,13 +19,15 @@
 //! ```
 
 mod multi_start;
+pub mod stop;
 
 pub use multi_start::{ContinuationStep, FromStart, MultiStart, Run, continuation, multi_start};
 
 use crate::ipm::Ipm;
 use crate::nlp::Nlp;
 use crate::solve::{
-    Algorithm, AlgorithmKind, Settings, Solution, SolveControl, SolveError, SolveReport, solve_by,
+    Algorithm, AlgorithmKind, Flow, Settings, Snapshot, Solution, SolveControl, SolveError,
+    SolveReport, solve_by,
 };
 use crate::sqp::Sqp;
 use std::io::Write;
@@ -57,11 +59,35 @@ pub fn solve_with_output(
 }
 
 /// Solves `nlp` with the algorithm `settings.algorithm` names and the log destination,
-/// callback and warm start of `control` ([`solve_by`]).
+/// callback and warm start of `control` ([`solve_by`]). While a [`stop::Watch`] is alive the
+/// solve also stops at the first iterate after [`stop::request`].
 pub fn solve_controlled(
     nlp: &dyn Nlp,
     settings: &Settings,
     control: SolveControl<'_>,
 ) -> Result<(Solution, SolveReport), SolveError> {
-    solve_by(algorithm(settings.algorithm), nlp, settings, control)
+    let algorithm = algorithm(settings.algorithm);
+    if !stop::armed() {
+        return solve_by(algorithm, nlp, settings, control);
+    }
+    let SolveControl {
+        out,
+        mut callback,
+        warm_start,
+    } = control;
+    let mut watched = |s: &Snapshot<'_>| {
+        if stop::requested() {
+            return Flow::Stop;
+        }
+        match callback.as_deref_mut() {
+            Some(user) => user(s),
+            None => Flow::Continue,
+        }
+    };
+    let control = SolveControl {
+        out: out.map(|o| o as &mut dyn Write),
+        callback: Some(&mut watched),
+        warm_start,
+    };
+    solve_by(algorithm, nlp, settings, control)
 }

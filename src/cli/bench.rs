@@ -75,10 +75,7 @@ fn invalid(arg: &'static str) -> impl Fn(String) -> CliError {
 
 /// Runs `stride bench`.
 pub fn run(args: &Args) -> Result<ExitCode, CliError> {
-    let command = std::iter::once("stride".to_string())
-        .chain(std::env::args().skip(1))
-        .collect::<Vec<_>>()
-        .join(" ");
+    let command = super::command_line();
     check_out(&args.out, args.overwrite)?;
     if let Some(paths) = &args.compare {
         return compare(&paths[0], &paths[1], &args.out, &command);

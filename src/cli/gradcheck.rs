@@ -208,6 +208,37 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
 /// on the frozen step sequence — which [`tolerance_study`] shows and explains.
 const GAIT_NAMES: [&str; 2] = ["gait", "gait-single"];
 
+/// The check `stride gradcheck --model NAME` runs on one model: a built-in model name, `gait`,
+/// `gait-single` or the path of an `.nl` file, with `n` its size and `options` the check's
+/// (for the gait models the FD step is the gait's unless `step_given`). For programs that run
+/// the checker as the command does (the Python package's `stride.gradcheck`).
+pub fn check(
+    name: &str,
+    n: usize,
+    options: &CheckOptions,
+    step_given: bool,
+) -> Result<CheckReport, CliError> {
+    let known = models::NAMES.contains(&name) || GAIT_NAMES.contains(&name);
+    if !known && !name.ends_with(".nl") {
+        let names = [&models::NAMES[..], &GAIT_NAMES[..]].concat().join(", ");
+        return Err(CliError::Invalid {
+            arg: "model",
+            message: format!("unknown model '{name}' (known: {names}, or an .nl file)"),
+        });
+    }
+    if !(3..=2000).contains(&n) {
+        return Err(CliError::Invalid {
+            arg: "n",
+            message: format!("{n} is outside 3..=2000"),
+        });
+    }
+    let mut options = options.clone();
+    if name.starts_with("gait") && !step_given {
+        options.step = GAIT_STEP;
+    }
+    check_named(name, n, &options)
+}
+
 /// Central-difference step for the gait models when `--step` is not given. Near full extension
 /// the ε_acos = 1e-4 smoothing gives the gait functions curvature on a 1e-4 scale, so the
 /// default step (6e-6) leaves an O(h²) error of ~1e-5; the step sweep of `--model gait` shows

@@ -12,6 +12,8 @@ mod paper;
 mod solve;
 mod sweep;
 
+pub use gradcheck::check as gradcheck_model;
+
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -109,10 +111,18 @@ pub fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args_os()
         .map(|a| a.to_string_lossy().into_owned())
         .collect();
-    if let Some(code) = ampl::intercept(&argv) {
+    run(&argv)
+}
+
+/// Runs the command line `argv` (program name first) as [`main`] does, for a program that
+/// carries the `stride` command itself: the Python package's `stride` script runs it
+/// in-process. Installs the Ctrl-C handler of `solve`, `sweep` and `paper` as the binary does.
+pub fn run(argv: &[String]) -> ExitCode {
+    let _ = ARGV.set(argv.to_vec());
+    if let Some(code) = ampl::intercept(argv) {
         return code;
     }
-    let cli = match Cli::try_parse_from(&argv) {
+    let cli = match Cli::try_parse_from(argv) {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
@@ -138,6 +148,21 @@ pub fn main() -> ExitCode {
         Command::Bench(args) => bench::run(&args),
     };
     exit_code(outcome)
+}
+
+/// The command line [`run`] was given (the process's own when it was not called).
+static ARGV: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+
+/// The command line as a report quotes it: `stride` and the arguments [`run`] was given.
+pub(crate) fn command_line() -> String {
+    let args: Vec<String> = match ARGV.get() {
+        Some(argv) => argv.iter().skip(1).cloned().collect(),
+        None => std::env::args().skip(1).collect(),
+    };
+    std::iter::once("stride".to_string())
+        .chain(args)
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The exit status of a command's outcome; an error is reported on stderr with status 2.

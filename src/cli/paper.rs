@@ -92,10 +92,7 @@ fn options(args: &Args) -> Result<PaperOptions, CliError> {
 
 /// The command line as typed, quoted in the reports.
 fn command_line() -> String {
-    std::iter::once("stride".to_string())
-        .chain(std::env::args().skip(1))
-        .collect::<Vec<_>>()
-        .join(" ")
+    super::command_line()
 }
 
 /// `stride paper --fd-vs-ad`: exit 0 when the study ran (its findings are in the report,

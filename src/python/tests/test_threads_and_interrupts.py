@@ -1,0 +1,82 @@
+"""The GIL is released during solves, and Ctrl-C stops a solve at the next iteration."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import stride
+
+
+def slow_problem(n=400):
+    """A chained Rosenbrock with a differenced gradient (n + 1 Python calls per gradient) and
+    a tolerance it cannot reach: a solve that would run for minutes."""
+
+    def f(x):
+        return float(np.sum(100.0 * (x[1:] - x[:-1] ** 2) ** 2 + (1 - x[:-1]) ** 2))
+
+    x0 = np.tile([-1.2, 1.0], n // 2)
+    return f, x0
+
+
+def test_a_second_thread_runs_during_a_solve():
+    done = threading.Event()
+    result = {}
+
+    def solve():
+        result["sol"] = stride.gait.solve(nodes=40, starts=12)
+        done.set()
+
+    worker = threading.Thread(target=solve)
+    ticks = 0
+    started = time.perf_counter()
+    worker.start()
+    while not done.is_set():
+        ticks += 1
+        sum(range(200))  # pure Python work: needs the GIL
+    elapsed = time.perf_counter() - started
+    worker.join()
+    assert result["sol"].success
+    assert elapsed > 0.2, "the solve was too short to tell"
+    # With the GIL held by the solve this loop could not run at all while it lasted.
+    assert ticks > 1000 * elapsed, (ticks, elapsed)
+
+
+def test_keyboard_interrupt_stops_a_long_minimize_and_the_next_solve_runs():
+    f, x0 = slow_problem()
+    timer = threading.Timer(1.0, os.kill, args=(os.getpid(), signal.SIGINT))
+    started = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        stride.minimize(f, x0, options={"max_iter": 100000, "tol": 1e-14, "acceptable_iter": 0})
+    elapsed = time.perf_counter() - started
+    timer.join()
+    assert elapsed < 20.0
+    # The stop request is cleared: the next solve runs to its optimum.
+    res = stride.minimize(lambda x: (x[0] - 1) ** 2, [0.0])
+    assert res.success
+
+
+def test_keyboard_interrupt_stops_a_gait_solve():
+    timer = threading.Timer(0.5, os.kill, args=(os.getpid(), signal.SIGINT))
+    started = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        stride.gait.solve(nodes=40, starts=200)
+    timer.join()
+    assert time.perf_counter() - started < 10.0
+    assert stride.gait.solve(nodes=10, starts=1).success
+
+
+def test_python_sigint_handler_is_restored():
+    before = signal.getsignal(signal.SIGINT)
+    stride.minimize(lambda x: (x[0] - 1) ** 2, [0.0])
+    assert signal.getsignal(signal.SIGINT) is before
+    with pytest.raises(KeyboardInterrupt):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(1.0)
