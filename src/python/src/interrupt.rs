@@ -13,8 +13,24 @@
 use pyo3::prelude::*;
 use stride::algorithms::stop;
 
+/// Python's own SIGINT handler while ours is in place (0: none to forward to).
 #[cfg(unix)]
-extern "C" fn on_sigint(_: libc::c_int) {
+static PYTHON_HANDLER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// The first Ctrl-C asks the solves to stop at their next iterate; a second one (a solve stuck
+/// inside one long evaluation of a Python function) goes to Python's handler too, so that the
+/// Python code running raises `KeyboardInterrupt` at once.
+#[cfg(unix)]
+extern "C" fn on_sigint(signal: libc::c_int) {
+    if stop::requested() {
+        let python = PYTHON_HANDLER.load(std::sync::atomic::Ordering::SeqCst);
+        if python != 0 {
+            // SAFETY: a plain `sa_handler` Python installed for SIGINT (checked in
+            // `install`), itself a signal handler, so callable from one.
+            let handler: extern "C" fn(libc::c_int) = unsafe { std::mem::transmute(python) };
+            handler(signal);
+        }
+    }
     stop::request();
 }
 
@@ -51,6 +67,14 @@ impl Handler {
             if libc::sigaction(libc::SIGINT, &ours, &mut previous) != 0 {
                 return Self { previous: None };
             }
+            let plain = previous.sa_flags & libc::SA_SIGINFO == 0;
+            let handler = previous.sa_sigaction;
+            let forward = if plain && handler != libc::SIG_IGN && handler != libc::SIG_DFL {
+                handler
+            } else {
+                0
+            };
+            PYTHON_HANDLER.store(forward, std::sync::atomic::Ordering::SeqCst);
             Self {
                 previous: Some(previous),
             }
@@ -67,6 +91,7 @@ impl Drop for Handler {
     fn drop(&mut self) {
         #[cfg(unix)]
         if let Some(previous) = self.previous.take() {
+            PYTHON_HANDLER.store(0, std::sync::atomic::Ordering::SeqCst);
             // SAFETY: restores the action saved by `install`.
             unsafe {
                 libc::sigaction(libc::SIGINT, &previous, std::ptr::null_mut());

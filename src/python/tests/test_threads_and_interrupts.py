@@ -80,3 +80,20 @@ def test_python_sigint_handler_is_restored():
     with pytest.raises(KeyboardInterrupt):
         os.kill(os.getpid(), signal.SIGINT)
         time.sleep(1.0)
+
+
+def test_second_ctrl_c_interrupts_a_python_function_that_does_not_return():
+    def f(x):
+        if x[0] != 0.0:
+            time.sleep(60)  # one evaluation that would hold the solve for a minute
+        return float((x[0] - 1) ** 2)
+
+    timers = [threading.Timer(t, os.kill, args=(os.getpid(), signal.SIGINT)) for t in (0.5, 1.0)]
+    started = time.perf_counter()
+    for t in timers:
+        t.start()
+    with pytest.raises(KeyboardInterrupt):
+        stride.minimize(f, [0.0], jac=lambda x: [2 * (x[0] - 1)])
+    for t in timers:
+        t.join()
+    assert time.perf_counter() - started < 10.0
