@@ -144,9 +144,31 @@ def test_bounds_hold_the_minimiser():
 
 def test_callback_sees_iterates_and_can_stop():
     seen = []
-    res = stride.minimize(rosen, [-1.2, 1.0], jac=rosen_der,
-                          callback=lambda r: seen.append(r.fun) or len(seen) >= 3)
+
+    def watch(intermediate_result):
+        seen.append(intermediate_result.fun)
+        return len(seen) >= 3
+
+    res = stride.minimize(rosen, [-1.2, 1.0], jac=rosen_der, callback=watch)
     assert len(seen) == 3 and res.status == "user_stop" and not res.success
+    assert seen[0] == pytest.approx(rosen(np.array([-1.2, 1.0])))
+    xs = []
+
+    def old_style(xk):
+        xs.append(xk.copy())
+        if len(xs) == 4:
+            raise StopIteration
+
+    res = stride.minimize(rosen, [-1.2, 1.0], jac=rosen_der, callback=old_style)
+    assert len(xs) == 4 and isinstance(xs[0], np.ndarray) and res.status == "user_stop"
+
+
+def test_objective_hessian_with_constraints_lacking_hessians_warns():
+    f, grad, cons = hs071_problem()
+    with pytest.warns(UserWarning, match="quasi-Newton"):
+        res = stride.minimize(f, [1.0, 5.0, 5.0, 1.0], jac=grad, hess=lambda x: np.eye(4),
+                              bounds=[(1, 5)] * 4, constraints=cons)
+    assert res.success and res.hessian_approximation == "limited-memory"
 
 
 def test_options_and_tol():

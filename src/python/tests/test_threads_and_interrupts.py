@@ -97,3 +97,13 @@ def test_second_ctrl_c_interrupts_a_python_function_that_does_not_return():
     for t in timers:
         t.join()
     assert time.perf_counter() - started < 10.0
+
+
+def test_keyboard_interrupt_during_the_paper_study_writes_nothing(tmp_path):
+    out = tmp_path / "paper"
+    timer = threading.Timer(1.0, os.kill, args=(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        stride.paper(out=out, quick=True)
+    timer.join()
+    assert not out.exists()  # the folders the run created are removed, as `stride paper` does

@@ -11,7 +11,9 @@ SQP); ``bounds`` a sequence of ``(lo, hi)`` (``None`` for none) or ``scipy.optim
 
 from __future__ import annotations
 
+import inspect
 import json
+import warnings
 from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 from . import _native
@@ -199,8 +201,10 @@ def minimize(
     ``method`` is ``"ipm"`` (the interior-point method, default) or ``"sqp"``. ``options``
     takes scipy's ``maxiter`` and ``disp`` and any stride option by IPOPT's name
     (``{"mu_strategy": "adaptive", "print_level": 5}``); ``tol`` is stride's ``tol``.
-    ``callback(intermediate_result)`` is called at each iterate with an ``OptimizeResult``
-    holding ``x`` and ``fun``; returning ``True`` or raising ``StopIteration`` stops the solve.
+    ``callback`` is called at each iterate, as scipy calls it: with an ``OptimizeResult``
+    holding ``x`` and ``fun`` when its one parameter is named ``intermediate_result``, else
+    with ``x``; returning ``True`` or raising ``StopIteration`` stops the solve. ``hess`` is
+    used when every constraint has a Hessian too (else a quasi-Newton one, with a warning).
 
     Returns an ``OptimizeResult`` with ``x``, ``fun``, ``success``, ``status`` (stride's
     status name), ``message``, ``nit``, ``nfev``, ``njev``, ``nhev``, ``constr`` (the stacked
@@ -243,6 +247,13 @@ def minimize(
                 return np.vstack([np.asarray(b.jac(x)).reshape(s, n) for b, s in zip(blocks, sizes)]).ravel().tolist()
 
     exact_hessian = objective.hess is not None and all(b.hess is not None for b in blocks)
+    if objective.hess is not None and not exact_hessian:
+        warnings.warn(
+            "stride.minimize: hess is used only when every constraint has a Hessian "
+            "(NonlinearConstraint(hess=...) or LinearConstraint); solving with a "
+            "quasi-Newton Hessian",
+            stacklevel=2,
+        )
     if exact_hessian:
 
         def lag_hess(x, sigma, lam):
@@ -267,10 +278,18 @@ def minimize(
 
     watcher = None
     if callback is not None:
+        # As scipy: a callback whose one parameter is named `intermediate_result` gets an
+        # OptimizeResult, any other gets x.
+        try:
+            params = list(inspect.signature(callback).parameters)
+        except (TypeError, ValueError):
+            params = []
+        wants_result = params == ["intermediate_result"]
 
         def watcher(x, f):
+            x = np.asarray(x, dtype=float)
             try:
-                stop = callback(OptimizeResult(x=np.asarray(x, dtype=float), fun=f))
+                stop = callback(OptimizeResult(x=x, fun=f) if wants_result else x)
             except StopIteration:
                 return True
             return bool(stop)
