@@ -236,8 +236,20 @@ impl LineSearch {
 
     /// Backtracks from the fraction-to-the-boundary step along `d`, trying second-order
     /// corrections (on the factorised `kkt`) after the first rejected trial, and accepts the
-    /// first acceptable point; augments the filter for an h-type step.
+    /// first acceptable point; augments the filter for an h-type step, and an accepted step
+    /// ends the search's bookkeeping for the filter reset heuristic
+    /// ([`FilterRule::end_search`]).
     pub fn search(&mut self, at: &At<'_, '_>, d: &Direction, kkt: &mut Kkt) -> Search {
+        self.rule.begin_search();
+        let search = self.backtrack(at, d, kkt);
+        if matches!(search, Search::Accepted(_)) {
+            self.rule.end_search(at.s);
+        }
+        search
+    }
+
+    /// The backtracking of [`Self::search`].
+    fn backtrack(&mut self, at: &At<'_, '_>, d: &Direction, kkt: &mut Kkt) -> Search {
         let (p, s, mu, tau) = (at.p, at.s, at.barrier.mu, at.barrier.tau);
         let phi = p.barrier_objective(&at.it.w, at.ev.f, mu, s.kappa_d);
         let mut grad_phi = vec![0.0; p.nw()];

@@ -41,12 +41,20 @@ pub(crate) struct Reference {
     pub slope: f64,
 }
 
-/// The filter with the infeasibility bounds θ_max and θ_min of its acceptance rule.
+/// The filter with the infeasibility bounds θ_max and θ_min of its acceptance rule, and the
+/// state of the filter reset heuristic ([`FilterRule::end_search`]).
 #[derive(Debug, Clone)]
 pub(crate) struct FilterRule {
     pub filter: Filter,
     theta_max: f64,
     theta_min: f64,
+    /// A trial of the current line search was acceptable to the current point but not to
+    /// the filter.
+    rejected_by_filter: bool,
+    /// Successive line searches with such a trial.
+    successive_rejections: usize,
+    /// Times the filter was emptied by the heuristic.
+    resets: usize,
 }
 
 impl FilterRule {
@@ -56,7 +64,38 @@ impl FilterRule {
             filter: Filter::default(),
             theta_max: s.theta_max_fact * theta0.max(1.0),
             theta_min: s.theta_min_fact * theta0.max(1.0),
+            rejected_by_filter: false,
+            successive_rejections: 0,
+            resets: 0,
         }
+    }
+
+    /// Starts a line search's bookkeeping of filter rejections.
+    pub fn begin_search(&mut self) {
+        self.rejected_by_filter = false;
+    }
+
+    /// Ends a line search that accepted a step; empties the filter when the filter alone
+    /// rejected a trial in each of the last `filter_reset_trigger` searches, at most
+    /// `max_filter_resets` times a solve (IPOPT's reset heuristic). Near a solution the
+    /// filter's corners from earlier iterates can lie within rounding of the optimum and
+    /// then cut every later step to a sliver (rocket-400 under the SQP: 40 iterations with
+    /// α between 10⁻¹ and 2·10⁻⁶ at θ ≈ 3·10⁻¹⁰, each trial acceptable to the current
+    /// point). Returns whether the filter was emptied.
+    pub fn end_search(&mut self, s: &Settings) -> bool {
+        if !self.rejected_by_filter {
+            self.successive_rejections = 0;
+            return false;
+        }
+        self.successive_rejections += 1;
+        if self.successive_rejections < s.filter_reset_trigger || self.resets >= s.max_filter_resets
+        {
+            return false;
+        }
+        self.filter.clear();
+        self.resets += 1;
+        self.successive_rejections = 0;
+        true
     }
 
     /// α_min of eq. (23): below it the line search gives up. Never below machine epsilon:
@@ -82,8 +121,10 @@ impl FilterRule {
     /// an f-type step: the switching condition (19) and the Armijo condition (20) hold, so
     /// the filter is not augmented (Algorithm A, step A-7). A step accepted by sufficient
     /// decrease at θ > θ_min is f-type too when both hold, as in IPOPT.
+    /// A trial acceptable to the current point that the filter rejects is recorded for the
+    /// reset heuristic ([`Self::end_search`]).
     pub fn acceptable(
-        &self,
+        &mut self,
         r: &Reference,
         theta: f64,
         phi: f64,
@@ -96,18 +137,21 @@ impl FilterRule {
         // IPOPT compares the barrier objectives with a slack of 10 ε relative to the current
         // one, so that rounding error near a stationary point does not reject every step.
         let phi = phi - ROUNDING * r.phi.abs();
-        if !self.filter.accepts(theta, phi) {
-            return None;
-        }
         let switching =
             r.slope < 0.0 && alpha * (-r.slope).powf(s.s_phi) > s.delta * r.theta.powf(s.s_theta);
         let armijo = phi <= r.phi + s.eta_phi * alpha * r.slope;
-        if r.theta <= self.theta_min && switching {
-            return armijo.then_some(true);
+        let f_type = if r.theta <= self.theta_min && switching {
+            armijo.then_some(true)
+        } else {
+            let decrease =
+                theta <= (1.0 - s.gamma_theta) * r.theta || phi <= r.phi - s.gamma_phi * r.theta;
+            decrease.then_some(switching && armijo)
+        };
+        if f_type.is_some() && !self.filter.accepts(theta, phi) {
+            self.rejected_by_filter = true;
+            return None;
         }
-        let decrease =
-            theta <= (1.0 - s.gamma_theta) * r.theta || phi <= r.phi - s.gamma_phi * r.theta;
-        decrease.then_some(switching && armijo)
+        f_type
     }
 
     /// Adds the corner of an h-type step to the filter (eq. (22)).
@@ -148,5 +192,43 @@ mod tests {
         assert_eq!(f_type, Some(false));
         rule.augment(&r, false, &s);
         assert!(!rule.filter.accepts(0.6, 11.0));
+    }
+
+    /// A trial acceptable to the current point (θ falls by half) but dominated by a filter
+    /// corner, in `filter_reset_trigger` successive searches, empties the filter; a search
+    /// without such a rejection starts the count again; `max_filter_resets` bounds the resets.
+    #[test]
+    fn the_filter_is_emptied_after_successive_searches_it_alone_rejected() {
+        let s = Settings {
+            filter_reset_trigger: 3,
+            max_filter_resets: 1,
+            ..Settings::default()
+        };
+        let r = Reference {
+            theta: 1.0,
+            phi: 10.0,
+            slope: 0.0,
+        };
+        let mut rule = FilterRule::new(1.0, &s);
+        let blocked = |rule: &mut FilterRule| {
+            rule.filter.add(0.1, 0.0);
+            rule.begin_search();
+            let verdict = rule.acceptable(&r, 0.5, 10.0, 1.0, &s);
+            (verdict, rule.end_search(&s))
+        };
+        assert_eq!(blocked(&mut rule), (None, false));
+        assert_eq!(blocked(&mut rule), (None, false));
+        // A search whose trials the filter did not reject restarts the count.
+        rule.begin_search();
+        assert_eq!(rule.acceptable(&r, 2.0, 11.0, 1.0, &s), None);
+        assert!(!rule.end_search(&s));
+        assert_eq!(blocked(&mut rule), (None, false));
+        assert_eq!(blocked(&mut rule), (None, false));
+        assert_eq!(blocked(&mut rule), (None, true));
+        assert!(rule.filter.accepts(0.5, 10.0));
+        // The one reset allowed is spent.
+        for _ in 0..3 {
+            assert_eq!(blocked(&mut rule), (None, false));
+        }
     }
 }

@@ -234,6 +234,12 @@ settings! {
     alpha_min_frac: f64 = 0.05, [0.0, 1.0];
     /// Maximum number of second-order corrections per iteration.
     max_soc: usize = 4, [0, 100];
+    /// Most times a solve's filter is emptied because it alone kept rejecting trial steps
+    /// (IPOPT's heuristic; 0 turns it off).
+    max_filter_resets: usize = 5, [0, usize::MAX];
+    /// Successive iterations whose line search had a trial rejected by the filter alone
+    /// that empty the filter (while `max_filter_resets` allows).
+    filter_reset_trigger: usize = 5, [1, usize::MAX];
     /// κ_soc: required infeasibility reduction between corrections.
     kappa_soc: f64 = 0.99, [0.0, f64::INFINITY];
     /// κ_Σ: bound-multiplier safeguard factor.

@@ -93,7 +93,28 @@ pub(super) struct LineSearch {
 impl LineSearch {
     /// Finds an acceptable step along `dir` from `p`; `correct` solves the QP again with the
     /// given constraint values (for second-order corrections). `None`: no acceptable step.
+    /// Under the filter, an accepted step ends the search's bookkeeping for the filter reset
+    /// heuristic ([`FilterRule::end_search`]).
     pub fn search(
+        &mut self,
+        nlp: &dyn Nlp,
+        s: &Settings,
+        p: &Point,
+        dir: &Direction<'_>,
+        correct: &mut dyn FnMut(&[f64]) -> Option<Vec<f64>>,
+    ) -> Option<Accepted> {
+        if let Globalization::Filter(rule) = &mut self.globalization {
+            rule.begin_search();
+        }
+        let accepted = self.backtrack(nlp, s, p, dir, correct);
+        if let (Some(_), Globalization::Filter(rule)) = (&accepted, &mut self.globalization) {
+            rule.end_search(s);
+        }
+        accepted
+    }
+
+    /// Backtracking from α = 1 ([`Self::search`]).
+    fn backtrack(
         &mut self,
         nlp: &dyn Nlp,
         s: &Settings,

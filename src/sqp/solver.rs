@@ -21,12 +21,14 @@
 
 use super::elastic::{ElasticQp, ElasticStep};
 use super::hessian::{ActiveSet, HessianModel, NotMade, recover_multipliers};
+use super::initial_multipliers::least_squares_multipliers;
 use super::lbfgs::{Lift, Lifting};
 use super::line_search::{Accepted, Direction, Globalization, LineSearch, below_rounding};
+use super::pinned::{clip_to_bounds, qp_variable_bounds};
 use super::point::{Duals, Point, errors, evaluate, max_abs, violation, with_derivatives};
 use super::qp::{QpData, QpFailure, QpShape, QpSolution, QpSubproblem};
 use super::restoration::FeasibilityNlp;
-use crate::nlp::Nlp;
+use crate::nlp::{Bounds, Nlp};
 use crate::solve::convergence::{is_acceptable, is_optimal};
 use crate::solve::filter::{Filter, FilterRule};
 use crate::solve::phase::failed_phase_status;
@@ -72,12 +74,13 @@ fn start(nlp: &dyn Nlp, session: &Session<'_>, s: &Settings) -> (Vec<f64>, Duals
             },
         ),
     };
-    let x = x
-        .iter()
-        .zip(b.lower.iter().zip(&b.upper))
-        .map(|(&v, (&lo, &up))| match session.warm_start() {
-            Some(_) => v.clamp(lo, up),
-            None => push_into(v, lo, up, s.bound_push, s.bound_frac),
+    // A pinned variable's row fixes it (it may be on its bound), so it is not pushed.
+    let free = qp_variable_bounds(nlp);
+    let x = (x.iter().enumerate())
+        .map(|(j, &v)| match session.warm_start() {
+            Some(_) => v.clamp(b.lower[j], b.upper[j]),
+            None => push_into(v, free.lower[j], free.upper[j], s.bound_push, s.bound_frac)
+                .clamp(b.lower[j], b.upper[j]),
         })
         .collect();
     (x, duals)
@@ -142,6 +145,8 @@ struct Qps {
     regular: QpSubproblem,
     elastic: ElasticQp,
     lift: Option<Lift>,
+    /// The regular QP's variable bounds, in the NLP's variables ([`qp_variable_bounds`]).
+    bounds: Bounds,
 }
 
 impl Qps {
@@ -162,12 +167,21 @@ impl Qps {
         };
         let lift = lifting_width.map(|width| Lift::new(&shape, width));
         let shape = lift.as_ref().map_or(shape, Lift::shape);
+        let bounds = qp_variable_bounds(nlp);
+        let mut regular_bounds = shape.variable_bounds.clone();
+        regular_bounds.lower[..info.n()].copy_from_slice(&bounds.lower);
+        regular_bounds.upper[..info.n()].copy_from_slice(&bounds.upper);
+        let regular_shape = QpShape {
+            variable_bounds: &regular_bounds,
+            ..shape
+        };
         let tolerance = (s.tol * 1e-2).clamp(1e-12, 1e-8);
         let problem = |e: QpFailure| SolveError::Problem(e.to_string());
         Ok(Self {
-            regular: QpSubproblem::new(&shape, tolerance).map_err(problem)?,
+            regular: QpSubproblem::new(&regular_shape, tolerance).map_err(problem)?,
             elastic: ElasticQp::new(&shape, info.m(), tolerance).map_err(problem)?,
             lift,
+            bounds,
         })
     }
 
@@ -403,7 +417,7 @@ fn step_at(
 ) -> Result<Step, Status> {
     let info = nlp.info();
     let active = active
-        .at(point, &info.constraint_bounds, &info.variable_bounds)
+        .at(point, &info.constraint_bounds, &qps.bounds)
         .restricted_to(hessian.penalised_rows());
     if hessian.evaluate(nlp, point, duals).is_err() {
         return Err(Status::EvaluationError);
@@ -498,6 +512,7 @@ fn attempt_step(
             return Err(Status::StepComputationFailed);
         }
     };
+    clip_to_bounds(&point.x, &mut qp.solution.step, &info.variable_bounds);
     recover_multipliers(nlp, point, active, b.rho, &mut qp.solution);
     let largest = max_abs(&qp.solution.lambda);
     if search.penalty < largest {
@@ -520,7 +535,10 @@ fn attempt_step(
         let step = qps
             .solve_regular(&corrected, lifting.as_ref())
             .ok()
-            .map(|q| q.step);
+            .map(|mut q| {
+                clip_to_bounds(&point.x, &mut q.step, &info.variable_bounds);
+                q.step
+            });
         soc_seconds += clock.elapsed().as_secs_f64();
         step
     };
@@ -706,6 +724,9 @@ fn iterate(
         what: "objective, constraints or their derivatives",
         reason: e.to_string(),
     })?;
+    if phase.kind == PhaseKind::Regular && session.warm_start().is_none() {
+        duals.lambda = least_squares_multipliers(nlp, &point, s);
+    }
     let mut hessian = HessianModel::new(nlp, s)?;
     let mut qps = Qps::new(nlp, hessian.pattern(), hessian.lifting_width(), s)?;
     let (theta0, _) = violation(&point.c, &info.constraint_bounds);
@@ -716,7 +737,7 @@ fn iterate(
         },
         penalty: 0.0,
     };
-    let mut active = ActiveSet::initial(&point, &info.constraint_bounds, &info.variable_bounds);
+    let mut active = ActiveSet::initial(&point, &info.constraint_bounds, &qps.bounds);
     let mut history = Vec::new();
     let mut kkt = KktStats::default();
     let (mut last, mut delta, mut qp_log) = (None::<Accepted>, 0.0, (0u32, false));
@@ -861,7 +882,7 @@ fn iterate(
             z_lower: vec![0.0; info.n()],
             z_upper: vec![0.0; info.n()],
         };
-        active = ActiveSet::initial(&point, &info.constraint_bounds, &info.variable_bounds);
+        active = ActiveSet::initial(&point, &info.constraint_bounds, &qps.bounds);
         last = None;
     };
     // Every exit leaves `point` and `duals` as they were when `last_errors` was measured.

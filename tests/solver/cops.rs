@@ -89,6 +89,45 @@ fn the_sqp_takes_newton_like_steps_on_the_robot_arm() {
     );
 }
 
+/// The Goddard rocket's rows v(0) = 0, h(0) = 1, m(0) = 1 and m(t_f) = 0.6 pin variables on
+/// their bounds, and its objective, the final height, is linear. With λ₀ = 0 the first QP
+/// was an LP up to B's shift, whose step raised the final height from 1 to 59; the QP's
+/// multipliers split between the pinning rows and the bounds grew to ±10⁴ and beyond, and the
+/// SQP ended in a failed restoration at −1.00966 (issue 47). With least-squares multipliers
+/// at the start and the pinned bounds left out of the QP it reaches the published optimum,
+/// its multipliers of the size of the interior-point method's (‖λ‖∞ ≈ 4.6, ‖z‖∞ < 10⁻²).
+#[test]
+fn the_sqp_reaches_the_goddard_rockets_optimum_with_bounded_multipliers() {
+    let rocket = cops::find("rocket-400").unwrap();
+    let nlp = rocket.nlp_with(stride::nlp::DerivativeMode::Exact).unwrap();
+    let mut settings = Settings {
+        print_level: 0,
+        max_iter: 100,
+        ..Settings::default()
+    };
+    settings.set("algorithm", "sqp").unwrap();
+    let (solution, report) = solve(&*nlp, &settings).unwrap();
+    assert_eq!(
+        solution.status,
+        Status::Optimal,
+        "{} iterations",
+        report.iterations
+    );
+    let published = rocket.published_value().unwrap();
+    assert!(
+        (solution.objective - published).abs() <= rocket.published_tolerance().unwrap(),
+        "h(t_f) = {} against the published {published}",
+        -solution.objective
+    );
+    let largest = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let z = largest(&solution.z_lower).max(largest(&solution.z_upper));
+    assert!(
+        largest(&solution.lambda) < 10.0 && z < 1.0,
+        "‖λ‖∞ = {}, ‖z‖∞ = {z}",
+        largest(&solution.lambda)
+    );
+}
+
 #[test]
 fn every_cops_problem_reaches_its_published_value() {
     let outcomes: Vec<Outcome> = cops::published().into_iter().map(solve_instance).collect();

@@ -8,7 +8,7 @@ use stride::algorithms::solve_with_output;
 use stride::algorithms::{solve, solve_controlled};
 use stride::ipm::{Flow, Settings, Snapshot, SolveControl, Status};
 use stride::models::Hs071;
-use stride::nlp::{Bounds, Model, ModelNlp};
+use stride::nlp::{Block, Bounds, Model, ModelNlp, Structure};
 use stride_hs as hs;
 
 fn sqp(options: &[(&str, &str)]) -> Settings {
@@ -293,4 +293,76 @@ fn a_qp_solution_polished_on_its_active_set_lets_the_dual_infeasibility_converge
 fn a_qp_the_reused_clarabel_solver_cannot_conclude_is_solved_afresh() {
     let iterations = solves_hs_to_f_star("hs081");
     assert!(iterations <= 40, "{iterations} iterations");
+}
+
+/// min x₂² + 3x₁ + x₁x₂ s.t. x₁ = 0 (a row of one entry), x₁ + x₂ ≥ 1, x₁ ≥ 0: the row pins
+/// x₁ on its bound. The solution is (0, 1) with f* = 1, λ₂ = −2 on the inequality, and only
+/// λ₁ − z₁ = −2 determined: the set of multipliers is unbounded (z₁ ≥ 0 free), and an
+/// interior-point QP solver heads for large z₁ (rocket-400: ±10⁴). The SQP's QP leaves the
+/// pinned bound out, so the row's multiplier carries the sum: λ₁ = −2, z₁ = 0.
+struct PinnedOnItsBound;
+
+impl Model for PinnedOnItsBound {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn num_constraints(&self) -> usize {
+        2
+    }
+    fn variable_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![0.0, f64::NEG_INFINITY],
+            upper: vec![f64::INFINITY; 2],
+        }
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![0.0, 1.0],
+            upper: vec![0.0, f64::INFINITY],
+        }
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![0.5, 3.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x[1] * x[1] + x[0] * 3.0 + x[0] * x[1])
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = x[0];
+        g[1] = x[0] + x[1];
+        Ok(())
+    }
+    /// A block per row: the Jacobian's pattern shows row 0 with one entry (a model without a
+    /// structure has a dense pattern).
+    fn structure(&self) -> Option<Structure> {
+        let block = |vars: Vec<usize>, row: usize| Block {
+            vars,
+            rows: row..row + 1,
+            objective: false,
+        };
+        Some(Structure {
+            objective_terms: vec![vec![0, 1]],
+            constraint_blocks: vec![block(vec![0], 0), block(vec![0, 1], 1)],
+        })
+    }
+    fn constraint_block<D: Scalar>(&self, k: usize, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        g[0] = if k == 0 { x[0] } else { x[0] + x[1] };
+        Ok(())
+    }
+}
+
+#[test]
+fn a_row_that_pins_a_variable_on_its_bound_carries_the_whole_multiplier() {
+    let nlp = ModelNlp::exact(PinnedOnItsBound).unwrap();
+    let (sol, report) = solve(&nlp, &sqp(&[])).unwrap();
+    assert_eq!(report.status, Status::Optimal);
+    assert!((sol.objective - 1.0).abs() < 1e-10, "f = {}", sol.objective);
+    assert!(
+        sol.x[0] == 0.0 && (sol.x[1] - 1.0).abs() < 1e-10,
+        "{:?}",
+        sol.x
+    );
+    assert_eq!(sol.z_lower[0], 0.0);
+    assert!((sol.lambda[0] + 2.0).abs() < 1e-8, "λ = {:?}", sol.lambda);
+    assert!((sol.lambda[1] + 2.0).abs() < 1e-8, "λ = {:?}", sol.lambda);
 }
