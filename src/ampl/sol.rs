@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 /// The `solve_result_num` and message IPOPT's AMPL driver reports for a status:
 /// 0 optimal, 1 acceptable (solved with a caveat would be 100–199), 200 infeasible,
 /// 300 unbounded/diverging, 400 iteration limit, 402 time limit, 500+ failures (503, a user stop,
-/// is our choice inside that range).
+/// and 504, a stalled SQP solve, are our choices inside that range).
 pub fn solve_result(status: Status) -> (i32, &'static str) {
     match status {
         Status::Optimal => (0, "Optimal Solution Found"),
@@ -27,6 +27,7 @@ pub fn solve_result(status: Status) -> (i32, &'static str) {
             "Stopping optimization at current point as requested by user.",
         ),
         Status::StepComputationFailed => (502, "Error in step computation!"),
+        Status::Stalled => (504, "Stopped making progress."),
         Status::EvaluationError => (
             550,
             "Invalid number in NLP function or derivative detected.",

@@ -29,6 +29,9 @@ pub enum Status {
     EvaluationError,
     /// The search direction became too small to make progress.
     TinyStep,
+    /// The iterates stopped making progress: many iterations without lowering the best
+    /// optimality error (the SQP method's test).
+    Stalled,
 }
 
 impl Status {
@@ -63,6 +66,9 @@ impl Status {
                 "Invalid number in NLP function or derivative detected. (The model returned NaN/Inf or failed to evaluate.)"
             }
             Status::TinyStep => "Search Direction is becoming Too Small.",
+            Status::Stalled => {
+                "Stopped making progress. (The optimality error has not fallen for many iterations: a point without multipliers, such as a cusp of the constraints, or degenerate constraints.)"
+            }
         }
     }
 }

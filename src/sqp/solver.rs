@@ -49,6 +49,15 @@ const ELASTIC_TRIES: usize = 4;
 const SHIFT_TRIES: usize = 3;
 /// An elastic step is taken once it removes this fraction of the linearised violation.
 const ELASTIC_REDUCTION: f64 = 0.1;
+/// A phase whose best optimality error has not fallen below this fraction of itself for
+/// [`STALL_ITERATIONS`] iterations has stalled ([`Status::Stalled`]).
+const STALL_PROGRESS: f64 = 0.9;
+/// See [`STALL_PROGRESS`]. At hs013's cusp, where no multipliers exist, the QP steps cycle
+/// about (1, 0) with the dual infeasibility between 1 and 2 and the multipliers at 10⁷, and
+/// the solve ran to max_iter; the interior-point method ends there Acceptable.
+const STALL_ITERATIONS: usize = 100;
+/// The relative decrease of the best feasible objective that counts as progress.
+const STALL_OBJECTIVE: f64 = 1e-6;
 
 /// The start: the warm start's point projected onto the bounds, or the problem's pushed
 /// inside them by `bound_push` and `bound_frac` as the interior-point method's is
@@ -118,6 +127,42 @@ fn with_shift<T>(
             }
             Err(e) => return Err(e),
         }
+    }
+}
+
+/// The best optimality error and feasible objective a phase has reached, and since when.
+struct Progress {
+    error: f64,
+    objective: f64,
+    since: usize,
+}
+
+impl Progress {
+    fn new(iteration: usize) -> Self {
+        Self {
+            error: f64::INFINITY,
+            objective: f64::INFINITY,
+            since: iteration,
+        }
+    }
+
+    /// Whether an iterate with errors `e` and objective `f` is progress: its optimality
+    /// error below [`STALL_PROGRESS`] times the best, or, feasible to `constr_viol_tol`, its
+    /// objective below the best feasible one by more than [`STALL_OBJECTIVE`] relative (an
+    /// unbounded objective's iterates keep a constant error while f falls).
+    fn made(&mut self, e: &Errors, f: f64, s: &Settings) -> bool {
+        let error = e.overall() < STALL_PROGRESS * self.error;
+        let feasible = e.constraint_violation <= s.constr_viol_tol;
+        let margin = STALL_OBJECTIVE * self.objective.abs().max(1.0);
+        let objective =
+            feasible && (self.objective == f64::INFINITY || f < self.objective - margin);
+        if error {
+            self.error = e.overall();
+        }
+        if objective {
+            self.objective = f;
+        }
+        error || objective
     }
 }
 
@@ -743,6 +788,7 @@ fn iterate(
     let (mut last, mut delta, mut qp_log) = (None::<Accepted>, 0.0, (0u32, false));
     let mut iteration = phase.first_iteration;
     let (mut acceptable_iterations, mut tiny_steps, mut restoration_iterations) = (0, 0, 0);
+    let mut progress = Progress::new(phase.first_iteration);
     let mut linear_solver_seconds = 0.0;
     let mut last_errors;
     let status = loop {
@@ -781,6 +827,11 @@ fn iterate(
         }
         if tiny_steps >= 2 {
             break Some(Status::TinyStep);
+        }
+        if progress.made(&e, point.f, s) {
+            progress.since = iteration;
+        } else if iteration - progress.since >= STALL_ITERATIONS {
+            break Some(Status::Stalled);
         }
         if let Some(limit) = session.limit(iteration) {
             break Some(limit);

@@ -366,3 +366,17 @@ fn a_row_that_pins_a_variable_on_its_bound_carries_the_whole_multiplier() {
     assert!((sol.lambda[0] + 2.0).abs() < 1e-8, "λ = {:?}", sol.lambda);
     assert!((sol.lambda[1] + 2.0).abs() < 1e-8, "λ = {:?}", sol.lambda);
 }
+
+/// hs013 (min (x₁ − 2)² + x₂² s.t. (1 − x₁)³ ≥ x₂, x ≥ 0) has its minimiser (1, 0) at a cusp
+/// of the feasible set, where no multipliers exist. The QP steps cycle about it with the
+/// dual infeasibility between 1 and 2, and the SQP ran to max_iter (3000); it now ends
+/// Stalled once 100 iterations have not lowered its best optimality error, near the
+/// minimiser, and does not claim success.
+#[test]
+fn an_sqp_solve_that_stops_making_progress_ends_stalled() {
+    let problem = hs::find("hs013").unwrap();
+    let (sol, report) = solve(&*problem.nlp(), &sqp(&[])).unwrap();
+    assert_eq!(report.status, Status::Stalled);
+    assert!(report.iterations < 300, "{} iterations", report.iterations);
+    assert!((sol.objective - 1.0).abs() < 1e-2, "f = {}", sol.objective);
+}
