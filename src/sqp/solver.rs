@@ -2,11 +2,14 @@
 //! Algorithm 18.3, with the filter of Wächter & Biegler in place of the merit function by
 //! default):
 //!
-//! 1. at x_k with multipliers (λ_k, z_k), stop when the optimality error is below `tol` (or
-//!    acceptable for `acceptable_iter` iterations);
+//! 1. at x_k with multipliers (λ_k, z_k) (λ₀ the least-squares estimate,
+//!    [`least_squares_multipliers`]), stop when the optimality error is below `tol` (or
+//!    acceptable for `acceptable_iter` iterations), or when the iterates have stopped making
+//!    progress ([`Status::Stalled`]);
 //! 2. B_k from the Hessian model ([`HessianModel`]): the exact ∇²L(x_k, λ_k) made positive
 //!    definite on the active set A of the last QP, or damped BFGS;
-//! 3. the QP min ½dᵀB_k d + ∇fᵀd s.t. c_L ≤ c + J d ≤ c_U, x_L ≤ x + d ≤ x_U gives the step d
+//! 3. the QP min ½dᵀB_k d + ∇fᵀd s.t. c_L ≤ c + J d ≤ c_U, x_L ≤ x + d ≤ x_U (without the
+//!    bounds of pinned variables, [`qp_variable_bounds`]) gives the step d
 //!    and the QP multipliers (λ̂, ẑ); when it is infeasible, the elastic QP does ([`Qps`]),
 //!    and when even that cannot reduce the linearised violation the point is locally
 //!    infeasible;
@@ -50,7 +53,7 @@ const SHIFT_TRIES: usize = 3;
 /// An elastic step is taken once it removes this fraction of the linearised violation.
 const ELASTIC_REDUCTION: f64 = 0.1;
 /// A phase whose best optimality error has not fallen below this fraction of itself for
-/// [`STALL_ITERATIONS`] iterations has stalled ([`Status::Stalled`]).
+/// [`STALL_ITERATIONS`] feasible iterations has stalled ([`Status::Stalled`], [`Progress`]).
 const STALL_PROGRESS: f64 = 0.9;
 /// See [`STALL_PROGRESS`]. At hs013's cusp, where no multipliers exist, the QP steps cycle
 /// about (1, 0) with the dual infeasibility between 1 and 2 and the multipliers at 10⁷, and
@@ -130,39 +133,44 @@ fn with_shift<T>(
     }
 }
 
-/// The best optimality error and feasible objective a phase has reached, and since when.
+/// The best optimality error and feasible objective a phase has reached, and how many
+/// feasible iterates since then made no progress.
+#[derive(Default)]
 struct Progress {
-    error: f64,
-    objective: f64,
-    since: usize,
+    error: Option<f64>,
+    objective: Option<f64>,
+    idle: usize,
 }
 
 impl Progress {
-    fn new(iteration: usize) -> Self {
-        Self {
-            error: f64::INFINITY,
-            objective: f64::INFINITY,
-            since: iteration,
-        }
-    }
-
-    /// Whether an iterate with errors `e` and objective `f` is progress: its optimality
-    /// error below [`STALL_PROGRESS`] times the best, or, feasible to `constr_viol_tol`, its
-    /// objective below the best feasible one by more than [`STALL_OBJECTIVE`] relative (an
-    /// unbounded objective's iterates keep a constant error while f falls).
-    fn made(&mut self, e: &Errors, f: f64, s: &Settings) -> bool {
-        let error = e.overall() < STALL_PROGRESS * self.error;
+    /// Records an iterate with errors `e` and objective `f`; true once [`STALL_ITERATIONS`]
+    /// feasible iterates (to `constr_viol_tol`) in a row have made no progress. Progress is
+    /// an optimality error below [`STALL_PROGRESS`] times the best, or a feasible objective
+    /// below the best feasible one by more than [`STALL_OBJECTIVE`] relative (an unbounded
+    /// objective's iterates keep a constant error while f falls). Infeasible iterates do not
+    /// count: an excursion the filter allows may come back (COPS chain-3200 left feasibility
+    /// for 150 iterations, its objective at −1.5·10³, and was solved after 413).
+    fn stalled(&mut self, e: &Errors, f: f64, s: &Settings) -> bool {
+        let error = self
+            .error
+            .is_none_or(|best| e.overall() < STALL_PROGRESS * best);
         let feasible = e.constraint_violation <= s.constr_viol_tol;
-        let margin = STALL_OBJECTIVE * self.objective.abs().max(1.0);
-        let objective =
-            feasible && (self.objective == f64::INFINITY || f < self.objective - margin);
+        let objective = feasible
+            && self
+                .objective
+                .is_none_or(|best| f < best - STALL_OBJECTIVE * best.abs().max(1.0));
         if error {
-            self.error = e.overall();
+            self.error = Some(e.overall());
         }
         if objective {
-            self.objective = f;
+            self.objective = Some(f);
         }
-        error || objective
+        if error || objective {
+            self.idle = 0;
+        } else if feasible {
+            self.idle += 1;
+        }
+        self.idle >= STALL_ITERATIONS
     }
 }
 
@@ -788,7 +796,7 @@ fn iterate(
     let (mut last, mut delta, mut qp_log) = (None::<Accepted>, 0.0, (0u32, false));
     let mut iteration = phase.first_iteration;
     let (mut acceptable_iterations, mut tiny_steps, mut restoration_iterations) = (0, 0, 0);
-    let mut progress = Progress::new(phase.first_iteration);
+    let mut progress = Progress::default();
     let mut linear_solver_seconds = 0.0;
     let mut last_errors;
     let status = loop {
@@ -828,9 +836,7 @@ fn iterate(
         if tiny_steps >= 2 {
             break Some(Status::TinyStep);
         }
-        if progress.made(&e, point.f, s) {
-            progress.since = iteration;
-        } else if iteration - progress.since >= STALL_ITERATIONS {
+        if progress.stalled(&e, point.f, s) {
             break Some(Status::Stalled);
         }
         if let Some(limit) = session.limit(iteration) {

@@ -204,7 +204,8 @@ fn sqp_reaches_the_interior_point_optimum_of_the_gait() {
 /// iteration 50 the filter rejects every trial and the merit fallback takes α ≈ 10⁻¹⁰, which
 /// leaves x as it is up to rounding, so the next iteration was the same one: 2950 of them to
 /// max_iter (100 s of the full paper study's 183). Such a step now counts as a tiny step, and
-/// two in a row end the start.
+/// two in a row end the start. That path starts from λ₀ = 0 (`constr_mult_init_max=0`); from
+/// the least-squares multipliers the SQP now starts with, this start converges instead.
 #[test]
 fn an_sqp_start_whose_steps_no_longer_move_x_ends_instead_of_repeating_its_iterate() {
     let leg = Leg::new(LegKind::ParallelAsPrinted, 2.0).unwrap();
@@ -215,6 +216,7 @@ fn an_sqp_start_whose_steps_no_longer_move_x_ends_instead_of_repeating_its_itera
         ..gait_settings()
     };
     settings.set("algorithm", "sqp").unwrap();
+    settings.set("constr_mult_init_max", "0").unwrap();
     let options = GaitOptions {
         starts: 1,
         settings,
