@@ -9,7 +9,7 @@
 //! Pyomo transcription of `benches/cops/cops_pyomo.py` (`benches/cops/ipopt_reference.json`).
 
 use stride::algorithms::solve;
-use stride::ipm::{Settings, Status};
+use stride::solve::{Settings, Solution, Status};
 use stride_hs::cops::{self, Cops};
 
 /// Instances that do not reach the COPS value, and why.
@@ -59,6 +59,34 @@ fn solve_instance(instance: &'static Cops) -> Outcome {
     }
 }
 
+/// `name` solved by the SQP within `max_iter` iterations, Optimal at its published value.
+fn sqp_solves_to_the_published_value(name: &str, max_iter: usize) -> Solution {
+    let instance = cops::find(name).unwrap();
+    let nlp = instance
+        .nlp_with(stride::nlp::DerivativeMode::Exact)
+        .unwrap();
+    let mut settings = Settings {
+        print_level: 0,
+        max_iter,
+        ..Settings::default()
+    };
+    settings.set("algorithm", "sqp").unwrap();
+    let (solution, report) = solve(&*nlp, &settings).unwrap();
+    assert_eq!(
+        solution.status,
+        Status::Optimal,
+        "{name}: {} iterations",
+        report.iterations
+    );
+    let published = instance.published_value().unwrap();
+    assert!(
+        (solution.objective - published).abs() <= instance.published_tolerance().unwrap(),
+        "{name}: f = {} against the published {published}",
+        solution.objective
+    );
+    solution
+}
+
 /// The robot arm's reduced Hessian is indefinite for most of the SQP's path, by little (its
 /// most negative eigenvalue about −5·10⁻⁴) beside much negative curvature across the
 /// dynamics rows: with the active-set weight on those rows as small as on the bounds, the
@@ -66,27 +94,7 @@ fn solve_instance(instance: &'static Cops) -> Outcome {
 /// reach the optimum in 30 s (issue 47).
 #[test]
 fn the_sqp_takes_newton_like_steps_on_the_robot_arm() {
-    let robot = cops::find("robot-200").unwrap();
-    let nlp = robot.nlp_with(stride::nlp::DerivativeMode::Exact).unwrap();
-    let mut settings = Settings {
-        print_level: 0,
-        max_iter: 40,
-        ..Settings::default()
-    };
-    settings.set("algorithm", "sqp").unwrap();
-    let (solution, report) = solve(&*nlp, &settings).unwrap();
-    let published = robot.published_value().unwrap();
-    assert_eq!(
-        solution.status,
-        Status::Optimal,
-        "{} iterations",
-        report.iterations
-    );
-    assert!(
-        (solution.objective - published).abs() <= robot.published_tolerance().unwrap(),
-        "t_f = {} against the published {published}",
-        solution.objective
-    );
+    sqp_solves_to_the_published_value("robot-200", 40);
 }
 
 /// The Goddard rocket's rows v(0) = 0, h(0) = 1, m(0) = 1 and m(t_f) = 0.6 pin variables on
@@ -98,27 +106,7 @@ fn the_sqp_takes_newton_like_steps_on_the_robot_arm() {
 /// its multipliers of the size of the interior-point method's (‖λ‖∞ ≈ 4.6, ‖z‖∞ < 10⁻²).
 #[test]
 fn the_sqp_reaches_the_goddard_rockets_optimum_with_bounded_multipliers() {
-    let rocket = cops::find("rocket-400").unwrap();
-    let nlp = rocket.nlp_with(stride::nlp::DerivativeMode::Exact).unwrap();
-    let mut settings = Settings {
-        print_level: 0,
-        max_iter: 100,
-        ..Settings::default()
-    };
-    settings.set("algorithm", "sqp").unwrap();
-    let (solution, report) = solve(&*nlp, &settings).unwrap();
-    assert_eq!(
-        solution.status,
-        Status::Optimal,
-        "{} iterations",
-        report.iterations
-    );
-    let published = rocket.published_value().unwrap();
-    assert!(
-        (solution.objective - published).abs() <= rocket.published_tolerance().unwrap(),
-        "h(t_f) = {} against the published {published}",
-        -solution.objective
-    );
+    let solution = sqp_solves_to_the_published_value("rocket-400", 100);
     let largest = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     let z = largest(&solution.z_lower).max(largest(&solution.z_upper));
     assert!(
