@@ -797,6 +797,7 @@ fn iterate(
     let mut iteration = phase.first_iteration;
     let (mut acceptable_iterations, mut tiny_steps, mut restoration_iterations) = (0, 0, 0);
     let mut progress = Progress::default();
+    let mut multipliers_reset_at = None;
     let mut linear_solver_seconds = 0.0;
     let mut last_errors;
     let status = loop {
@@ -894,6 +895,30 @@ fn iterate(
             }
             Err(status) => status,
         };
+        // A QP that fails at a feasible point, where there is nothing to restore, may have
+        // failed on multipliers grown huge (the 30-tray column: 10¹⁶, and clarabel stopped
+        // with InsufficientProgress): once per iterate the multipliers restart from their
+        // least-squares estimate there, the restoration phase's reset without the phase.
+        let feasible = e.constraint_violation <= s.constr_viol_tol;
+        if failed == Status::StepComputationFailed
+            && feasible
+            && multipliers_reset_at != Some(iteration)
+        {
+            multipliers_reset_at = Some(iteration);
+            duals = Duals {
+                lambda: least_squares_multipliers(nlp, &point, s),
+                z_lower: vec![0.0; info.n()],
+                z_upper: vec![0.0; info.n()],
+            };
+            active = ActiveSet::initial(&point, &info.constraint_bounds, &qps.bounds);
+            if s.print_level >= 1 {
+                let _ = writeln!(
+                    session.out(),
+                    "The multipliers restart from their least-squares estimate."
+                );
+            }
+            continue;
+        }
         let Globalization::Filter(rule) = &mut search.globalization else {
             break Some(failed);
         };

@@ -479,7 +479,9 @@ fn the_sqp_restores_feasibility_where_its_qps_fail() {
     // computation; the 4-tray column still ends at max_iter). The 30-tray column needed the
     // phase too until the equality rows kept the large active-set weight beside B's shift
     // (its multipliers grew to 10¹⁶ and the QP of iteration 19 was unbounded); it now ends
-    // at IPOPT's optimum in the regular phase.
+    // at IPOPT's optimum in the regular phase. From least-squares start multipliers they grew
+    // to 10¹⁶ again and a QP failed at a feasible point; the multipliers then restart from
+    // their least-squares estimate there (17 iterations).
     let sqp = Settings {
         algorithm: "sqp".parse().unwrap(),
         ..quiet()

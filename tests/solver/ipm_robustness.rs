@@ -18,6 +18,17 @@ fn quiet() -> Settings {
     }
 }
 
+/// Without the filter reset heuristic (`max_filter_resets=0`): from hs065's infeasible start
+/// the filter then blocks the regular phase and the restoration phase runs, which the tests
+/// of that phase need; with the heuristic (IPOPT's default) the regular phase reaches the
+/// optimum by itself (28 iterations against 27).
+fn without_filter_resets() -> Settings {
+    Settings {
+        max_filter_resets: 0,
+        ..quiet()
+    }
+}
+
 fn run<M: Model>(model: M) -> (stride::ipm::Solution, stride::ipm::SolveReport) {
     solve(&ModelNlp::exact(model).unwrap(), &quiet()).unwrap()
 }
@@ -205,7 +216,7 @@ fn waechter_biegler_example_ends_where_ipopt_does() {
 
 #[test]
 fn hs065_from_its_infeasible_start_is_solved_through_restoration() {
-    let (sol, report) = run(Hs065);
+    let (sol, report) = solve(&ModelNlp::exact(Hs065).unwrap(), &without_filter_resets()).unwrap();
     assert_eq!(report.status, Status::Optimal);
     assert!(report.restoration_iterations > 0, "no restoration");
     // f* = 0.9535288567 (Hock & Schittkowski 1981, problem 65).
@@ -651,7 +662,7 @@ fn the_callback_runs_in_the_restoration_phase_with_original_variables() {
         callback: Some(&mut callback),
         ..SolveControl::default()
     };
-    let (_, report) = solve_controlled(&nlp, &quiet(), control).unwrap();
+    let (_, report) = solve_controlled(&nlp, &without_filter_resets(), control).unwrap();
     assert_eq!(report.status, Status::Optimal);
     let resto = phases
         .iter()
@@ -1170,13 +1181,19 @@ fn a_start_where_the_jacobian_vanishes_is_left_by_the_regular_step() {
 /// steps raise the residuals of the collocation rows by an order of magnitude, a first
 /// second-order correction lowers them again but not below the current θ, and a second one
 /// is acceptable. The corrections go on while each lowers the θ of the point it corrects (as
-/// IPOPT does); stopping after the first left the method to backtrack along the step.
+/// IPOPT does); stopping after the first left the method to backtrack along the step. (The
+/// filter reset heuristic rescues the one-correction path too, 18 iterations, so it is off
+/// here: the test is of the corrections.)
 #[test]
 fn second_order_corrections_continue_while_they_lower_the_trials_infeasibility() {
     use stride::models::cops::estimation::Gasoil;
     let solve_with = |max_soc| {
         let nlp = ModelNlp::exact(Gasoil::new(20)).unwrap();
-        let (sol, report) = solve(&nlp, &Settings { max_soc, ..quiet() }).unwrap();
+        let settings = Settings {
+            max_soc,
+            ..without_filter_resets()
+        };
+        let (sol, report) = solve(&nlp, &settings).unwrap();
         assert_eq!(report.status, Status::Optimal, "max_soc = {max_soc}");
         (sol.objective, report.iterations)
     };
