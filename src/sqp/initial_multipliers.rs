@@ -27,6 +27,9 @@ use crate::solve::Settings;
 const REGULARIZATION: f64 = 1e-10;
 /// Refinement steps against the unregularised matrix.
 const REFINEMENT_STEPS: usize = 10;
+/// The residual ratio below which refinement stops: below rounding, so it runs until a step
+/// no longer reduces the residual.
+const RESIDUAL: f64 = 1e-17;
 /// The refined solve's residual ratio that counts as solved.
 const SOLVED: f64 = 1e-10;
 
@@ -93,7 +96,7 @@ pub(super) fn least_squares_multipliers(nlp: &dyn Nlp, point: &Point, s: &Settin
             &rhs,
             &mut solution,
             REFINEMENT_STEPS,
-            1e-17,
+            RESIDUAL,
         )
         .is_ok_and(|r| r.ratio <= SOLVED);
     let estimate = &solution[n..];

@@ -44,13 +44,6 @@ fn pinned_variables(nlp: &dyn Nlp) -> Vec<usize> {
     pinned
 }
 
-/// Clips `step` so that x + step lies within `bounds`.
-pub(super) fn clip_to_bounds(x: &[f64], step: &mut [f64], bounds: &Bounds) {
-    for (j, d) in step.iter_mut().enumerate() {
-        *d = d.min(bounds.upper[j] - x[j]).max(bounds.lower[j] - x[j]);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -114,12 +107,5 @@ mod tests {
         let b = qp_variable_bounds(&nlp);
         assert_eq!(b.lower, vec![f64::NEG_INFINITY, 0.0, 0.0]);
         assert_eq!(b.upper, vec![f64::INFINITY, 1.0, 1.0]);
-    }
-
-    #[test]
-    fn a_step_is_clipped_to_the_bounds() {
-        let mut step = vec![2.0, -2.0, 0.25];
-        clip_to_bounds(&[0.5; 3], &mut step, &Bounds::uniform(3, 0.0, 1.0));
-        assert_eq!(step, vec![0.5, -0.5, 0.25]);
     }
 }

@@ -68,6 +68,13 @@ pub(super) fn violation(c: &[f64], b: &Bounds) -> (f64, f64) {
     v.fold((0.0, 0.0), |(sum, max), vi| (sum + vi, f64::max(max, vi)))
 }
 
+/// Clips `step` so that x + step lies within `bounds`.
+pub(super) fn clip_to_bounds(x: &[f64], step: &mut [f64], bounds: &Bounds) {
+    for (j, d) in step.iter_mut().enumerate() {
+        *d = d.min(bounds.upper[j] - x[j]).max(bounds.lower[j] - x[j]);
+    }
+}
+
 pub(super) fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |a, b| a.max(b.abs()))
 }
@@ -176,5 +183,12 @@ mod tests {
         let inactive = at(vec![2.0, 5.0, 5.0, 1.0]);
         let e = errors(&nlp, &inactive, &duals(-2.0), &s);
         assert!((e.complementarity - 50.0).abs() < 1e-12, "{e:?}");
+    }
+
+    #[test]
+    fn a_step_is_clipped_to_the_bounds() {
+        let mut step = vec![2.0, -2.0, 0.25];
+        clip_to_bounds(&[0.5; 3], &mut step, &Bounds::uniform(3, 0.0, 1.0));
+        assert_eq!(step, vec![0.5, -0.5, 0.25]);
     }
 }

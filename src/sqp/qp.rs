@@ -21,6 +21,7 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
+use super::point::clip_to_bounds;
 use super::polish::{Columns, ConicQp, Polisher};
 use crate::nlp::Bounds;
 
@@ -371,7 +372,9 @@ impl QpSubproblem {
         if let Some((_, polished)) = polished {
             let objective = conic.objective(&polished.x);
             let mut step = polished.x;
-            self.keep_within_bounds(data.x, &mut step);
+            // A polished step meets an active bound up to rounding, and an inactive one up
+            // to the polish's tolerance.
+            clip_to_bounds(data.x, &mut step, &self.variable_bounds);
             return Ok(self.multipliers(step, &polished.z, objective, iterations));
         }
         if !solved {
@@ -379,15 +382,6 @@ impl QpSubproblem {
         }
         let (step, z, objective) = (solution.x.clone(), solution.z.clone(), solution.obj_val);
         Ok(self.multipliers(step, &z, objective, iterations))
-    }
-
-    /// Clips `step` so that x + step is within the variable bounds: a polished step meets an
-    /// active bound up to rounding, and an inactive one up to the polish's tolerance.
-    fn keep_within_bounds(&self, x: &[f64], step: &mut [f64]) {
-        let b = &self.variable_bounds;
-        for (j, d) in step.iter_mut().enumerate() {
-            *d = d.min(b.upper[j] - x[j]).max(b.lower[j] - x[j]);
-        }
     }
 
     fn check_data(&self, data: &QpData<'_>) -> Result<(), QpFailure> {

@@ -27,8 +27,10 @@ use super::hessian::{ActiveSet, HessianModel, NotMade, recover_multipliers};
 use super::initial_multipliers::least_squares_multipliers;
 use super::lbfgs::{Lift, Lifting};
 use super::line_search::{Accepted, Direction, Globalization, LineSearch, below_rounding};
-use super::pinned::{clip_to_bounds, qp_variable_bounds};
-use super::point::{Duals, Point, errors, evaluate, max_abs, violation, with_derivatives};
+use super::pinned::qp_variable_bounds;
+use super::point::{
+    Duals, Point, clip_to_bounds, errors, evaluate, max_abs, violation, with_derivatives,
+};
 use super::qp::{QpData, QpFailure, QpShape, QpSolution, QpSubproblem};
 use super::restoration::FeasibilityNlp;
 use crate::nlp::{Bounds, Nlp};
