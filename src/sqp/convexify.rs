@@ -278,6 +278,16 @@ impl Convexifier {
         })
     }
 
+    /// The Hessian `hessian` itself on B's pattern, the rows' products 0: the matrix of a QP
+    /// solved on its active face, where positive definiteness on the face is enough and is
+    /// read from the face's own inertia ([`super::qp::QpSubproblem::solve_on_last_face`]).
+    pub fn unmodified(&mut self, hessian: &[f64]) -> &[f64] {
+        let b = self.rows.len();
+        self.values[..self.hessian_nnz].copy_from_slice(hessian);
+        self.values[self.hessian_nnz..b].fill(0.0);
+        &self.values[..b]
+    }
+
     /// Whether the shift stage keeps the moderate ρ beside δI (for a QP the QP solver could
     /// not solve with B shifted beside the large one) or the large one.
     pub fn moderate_shifted_penalty(&mut self, moderate: bool) {

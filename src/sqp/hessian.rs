@@ -245,6 +245,18 @@ impl HessianModel {
         Ok(())
     }
 
+    /// The exact model's ∇²L from the last [`evaluate`](Self::evaluate) on B's pattern,
+    /// unconvexified ([`Convexifier::unmodified`]); `None` for the quasi-Newton models.
+    pub fn unmodified(&mut self) -> Option<&[f64]> {
+        match self {
+            Self::Exact {
+                convexifier,
+                hessian,
+            } => Some(convexifier.unmodified(hessian)),
+            Self::Bfgs { .. } | Self::LimitedMemory { .. } => None,
+        }
+    }
+
     /// B at `p` from the last [`evaluate`](Self::evaluate); the exact model adds its
     /// active-set term on `active`.
     pub fn make(

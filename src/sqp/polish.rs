@@ -19,24 +19,41 @@
 //!
 //! The KKT matrix is factorised by `linsol` regularised to quasi-definite form, ±ε on the
 //! two diagonal blocks, and the solve refined against the unregularised matrix; a singular
-//! face (dependent active rows) shows as a refinement that does not converge, and then the
-//! polish is declined.
+//! face (dependent active rows) shows as a refinement that does not converge, or as active
+//! rows left unmet, and then the polish is declined.
+//!
+//! The same face also solves the next QP outright once the active set has settled
+//! ([`Polisher::solve_on_last_face`]): there P is the exact Hessian, and the inertia of the
+//! face's KKT matrix, not convexity, tells whether the point is a minimiser.
 
 use super::point::max_abs;
 use crate::linsol::{FaerLdlt, SymmetricPattern, SymmetricSolver, refine_from};
+use crate::solve::Settings;
 
 /// ε of the regularised factorisation, relative to max(1, the largest entry of P and A).
 const REGULARIZATION: f64 = 1e-10;
 /// The refined solve's residual ratio below which refinement stops: below rounding, so it
 /// runs until a step no longer reduces the residual.
 const RESIDUAL: f64 = 1e-17;
-/// The residual ratio the refined solve must reach for the face to count as nonsingular.
+/// The backward error ‖r‖∞ / (‖K‖∞ min(‖x‖∞, [`MAX_GROWTH`] ‖b‖∞) + ‖b‖∞) the refined
+/// solve must reach for the face to count as nonsingular. Relative to ‖K‖∞, as rounding
+/// is: on pinene and rocket, whose KKT entries reach 10⁶ and more, the residual relative to
+/// ‖x‖ + ‖b‖ alone stayed near 10⁻⁴ on faces that were right.
 const NONSINGULAR: f64 = 1e-10;
+/// The cap on ‖x‖∞ relative to ‖b‖∞ in [`NONSINGULAR`]'s test, as [`crate::linsol`]'s
+/// residual ratio has it: a solution blown up by a singular face must not hide its residual.
+const MAX_GROWTH: f64 = 1e6;
 /// Refinement steps against the unregularised matrix.
 const REFINEMENT_STEPS: usize = 10;
 /// Violation of an inactive row, relative to 1 + |b_k|, and of a multiplier's sign, relative
 /// to 1 + ‖z‖∞, that a polished point may have.
 const FEASIBILITY: f64 = 1e-9;
+/// The violation of an inactive row, relative to 1 + |b_k|, that a solution on the last face
+/// ([`Polisher::solve_on_last_face`]) may have: rounding only. A row the step violates
+/// belongs on the face, and only clarabel can put it there: with [`FEASIBILITY`], camshape's
+/// convexity rows stayed violated by 4·10⁻¹⁰ over iterations of face steps, which the chain
+/// of second differences turns into an objective 6·10⁻⁶ off.
+const FACE_FEASIBILITY: f64 = 1e-13;
 
 /// A matrix in compressed-column form (clarabel's layout), read only.
 #[derive(Clone, Copy)]
@@ -140,6 +157,8 @@ struct Face {
 #[derive(Default)]
 pub(super) struct Polisher {
     face: Option<Face>,
+    /// The shift δ of the last solve on the last face ([`Polisher::solve_on_last_face`]).
+    last_shift: f64,
 }
 
 impl Polisher {
@@ -147,46 +166,31 @@ impl Polisher {
     /// (slacks `s`, duals `z`), or `None` if that set is not the optimal one or its face is
     /// singular.
     pub fn polish(&mut self, qp: &ConicQp<'_>, s: &[f64], z: &[f64]) -> Option<Polished> {
-        let n = qp.q.len();
         let active: Vec<usize> = (0..qp.b.len())
             .filter(|&k| k < qp.equalities || z[k] > s[k])
             .collect();
         let face = self.face_of(qp, active)?;
-        let scale = qp.p.max_abs().max(qp.a.max_abs()).max(1.0);
-        let (regularized, exact) = face_values(qp, &face.active, REGULARIZATION * scale);
-        let inertia = face.solver.factor(&regularized).ok()?;
-        if !inertia.is(n, face.active.len()) {
-            return None;
-        }
-        let rhs: Vec<f64> =
-            qp.q.iter()
-                .map(|q| -q)
-                .chain(face.active.iter().map(|&k| qp.b[k]))
-                .collect();
-        let mut solution = rhs.clone();
-        face.solver.solve(&mut solution).ok()?;
-        let refined = refine_from(
-            &mut face.solver,
-            &face.pattern,
-            &exact,
-            &rhs,
-            &mut solution,
-            REFINEMENT_STEPS,
-            RESIDUAL,
-        )
-        .ok()?;
-        if refined.ratio > NONSINGULAR {
-            return None;
-        }
-        let mut duals = vec![0.0; qp.b.len()];
-        for (&k, &y) in face.active.iter().zip(&solution[n..]) {
-            duals[k] = y;
-        }
-        solution.truncate(n);
-        is_optimal(qp, &solution, &mut duals).then_some(Polished {
-            x: solution,
-            z: duals,
-        })
+        solve_on(face, qp, FEASIBILITY, &[0.0]).map(|(polished, _)| polished)
+    }
+
+    /// The solution of `qp` with P + δI on the last polished face, by the same tests as
+    /// [`Self::polish`], and the δ; `None` also when there is no last face. P need not be
+    /// positive semidefinite here: the inertia test asks P + δI to be positive definite on
+    /// the face only, and then a point that passes is a strict local minimiser of the QP with
+    /// P + δI (second-order sufficiency, with the multipliers' signs and the inactive rows
+    /// checked). δ is 0 if that passes the inertia test, else the first of IPOPT's δ_w
+    /// schedule that does (Wächter & Biegler 2006, Algorithm IC, with `s`'s settings), at
+    /// most `first_hessian_perturbation`: a shift that leaves ∇L = −δd after the step must be
+    /// small for the step to be worth more than clarabel's.
+    pub fn solve_on_last_face(
+        &mut self,
+        qp: &ConicQp<'_>,
+        s: &Settings,
+    ) -> Option<(Polished, f64)> {
+        let shifts = shift_schedule(self.last_shift, s);
+        let (polished, shift) = solve_on(self.face.as_mut()?, qp, FACE_FEASIBILITY, &shifts)?;
+        self.last_shift = shift;
+        Some((polished, shift))
     }
 
     /// The face of `active`: the last one if the set is the same, else a new analysis.
@@ -204,6 +208,94 @@ impl Polisher {
         }
         self.face.as_mut()
     }
+}
+
+/// The shifts δ [`Polisher::solve_on_last_face`] tries, in order, after a last one of
+/// `last`: 0, then IPOPT's schedule up to `first_hessian_perturbation`.
+fn shift_schedule(last: f64, s: &Settings) -> Vec<f64> {
+    let (mut delta, grow) = if last == 0.0 {
+        (s.first_hessian_perturbation, s.perturb_inc_fact_first)
+    } else {
+        (
+            (s.perturb_dec_fact * last).max(s.min_hessian_perturbation),
+            s.perturb_inc_fact,
+        )
+    };
+    let mut shifts = vec![0.0];
+    while delta > 0.0 && delta <= s.first_hessian_perturbation {
+        shifts.push(delta);
+        delta *= grow;
+    }
+    shifts
+}
+
+/// The solution of `qp` with P + δI and the rows of `face` active, and the δ: the first of
+/// `shifts` that gives the face the inertia of a minimiser, if the face is nonsingular and
+/// the solution optimal ([`is_optimal`], the inactive rows met to `feasibility`).
+fn solve_on(
+    face: &mut Face,
+    qp: &ConicQp<'_>,
+    feasibility: f64,
+    shifts: &[f64],
+) -> Option<(Polished, f64)> {
+    let n = qp.q.len();
+    let scale = qp.p.max_abs().max(qp.a.max_abs()).max(1.0);
+    let epsilon = REGULARIZATION * scale;
+    let (mut regularized, mut exact) = face_values(qp, &face.active, epsilon);
+    let diagonal = qp.p.values.len()..qp.p.values.len() + n;
+    let shift = shifts.iter().copied().find(|&delta| {
+        regularized[diagonal.clone()].fill(epsilon + delta);
+        exact[diagonal.clone()].fill(delta);
+        let inertia = face.solver.factor(&regularized);
+        inertia.is_ok_and(|inertia| inertia.is(n, face.active.len()))
+    })?;
+    let rhs: Vec<f64> =
+        qp.q.iter()
+            .map(|q| -q)
+            .chain(face.active.iter().map(|&k| qp.b[k]))
+            .collect();
+    let mut solution = rhs.clone();
+    face.solver.solve(&mut solution).ok()?;
+    let refined = refine_from(
+        &mut face.solver,
+        &face.pattern,
+        &exact,
+        &rhs,
+        &mut solution,
+        REFINEMENT_STEPS,
+        RESIDUAL,
+    )
+    .ok()?;
+    let x_norm = max_abs(&solution).min(MAX_GROWTH * max_abs(&rhs));
+    let backward = refined.residual / (norm_inf(&face.pattern, &exact) * x_norm + max_abs(&rhs));
+    if backward > NONSINGULAR {
+        return None;
+    }
+    let mut duals = vec![0.0; qp.b.len()];
+    for (&k, &y) in face.active.iter().zip(&solution[n..]) {
+        duals[k] = y;
+    }
+    solution.truncate(n);
+    is_optimal(qp, &solution, &mut duals, &face.active, feasibility).then_some((
+        Polished {
+            x: solution,
+            z: duals,
+        },
+        shift,
+    ))
+}
+
+/// ‖K‖∞ of the symmetric matrix with the lower triangle `values` on `pattern`: its largest
+/// row sum of magnitudes.
+fn norm_inf(pattern: &SymmetricPattern, values: &[f64]) -> f64 {
+    let mut sums = vec![0.0; pattern.n];
+    for ((&r, &c), &v) in pattern.rows.iter().zip(&pattern.cols).zip(values) {
+        sums[r] += v.abs();
+        if r != c {
+            sums[c] += v.abs();
+        }
+    }
+    max_abs(&sums)
 }
 
 /// The lower triangle of the face's KKT matrix: P's entries (transposed), the diagonal of
@@ -259,13 +351,28 @@ fn positions(rows: usize, active: &[usize]) -> Vec<Option<usize>> {
     position
 }
 
-/// Whether (d, z) is optimal for the convex QP: every row's slack b − A d is ≥ 0 and every
-/// inequality dual ≥ 0, up to [`FEASIBILITY`] (stationarity and the active rows hold by
+/// Whether (d, z) with the rows `active` active is optimal for the QP (a KKT point; its
+/// minimiser when P is positive semidefinite): up to `feasibility` relative to 1 + |b_k|,
+/// the slack b − A d of every active row is 0 (a face whose rows are inconsistent leaves a
+/// residual the refinement's test can miss when it is small) and that of every other row
+/// ≥ 0; every inequality dual is ≥ 0 up to [`FEASIBILITY`] (stationarity holds by
 /// construction). Duals within the tolerance below 0 are set to 0.
-fn is_optimal(qp: &ConicQp<'_>, d: &[f64], z: &mut [f64]) -> bool {
+fn is_optimal(
+    qp: &ConicQp<'_>,
+    d: &[f64],
+    z: &mut [f64],
+    active: &[usize],
+    feasibility: f64,
+) -> bool {
     let slack = qp.slack(d);
-    let primal = (qp.equalities..qp.b.len())
-        .all(|k| z[k] != 0.0 || slack[k] >= -FEASIBILITY * (1.0 + qp.b[k].abs()));
+    let on_face = positions(qp.b.len(), active);
+    let primal = (0..qp.b.len()).all(|k| {
+        let tolerance = feasibility * (1.0 + qp.b[k].abs());
+        match on_face[k] {
+            Some(_) => slack[k].abs() <= tolerance,
+            None => slack[k] >= -tolerance,
+        }
+    });
     let z_scale = 1.0 + max_abs(z);
     let dual = z[qp.equalities..]
         .iter()
@@ -355,6 +462,73 @@ mod tests {
                 .polish(&loose, &[1e-6, 1e-6], &[0.5, 0.1])
                 .is_none()
         );
+    }
+
+    /// The QP min ½(p₀d₀² − d₁²) − d₀ s.t. d₁ = 0.5 (an equality) handed to `test`: P is
+    /// indefinite, and its face leaves d₀ free with curvature p₀.
+    fn on_face_of_d1(p0: f64, test: impl FnOnce(&ConicQp<'_>)) {
+        let p = Owned {
+            colptr: vec![0, 1, 2],
+            rowval: vec![0, 1],
+            values: vec![p0, -1.0],
+        };
+        let a = Owned {
+            colptr: vec![0, 0, 1],
+            rowval: vec![0],
+            values: vec![1.0],
+        };
+        let qp = ConicQp {
+            p: p.columns(),
+            q: &[-1.0, 0.0],
+            a: a.columns(),
+            b: &[0.5],
+            equalities: 1,
+        };
+        test(&qp);
+    }
+
+    #[test]
+    fn a_face_solve_needs_positive_curvature_on_the_face_only() {
+        let s = Settings::default();
+        // P = diag(1, −1) is indefinite, but positive definite on the face d₁ = 0.5, where
+        // the minimiser is d₀ = 1 with the row's dual 0.5 (stationarity −d₁ + z = 0).
+        on_face_of_d1(1.0, |qp| {
+            let mut polisher = Polisher::default();
+            assert!(polisher.solve_on_last_face(qp, &s).is_none(), "no face yet");
+            polisher.polish(qp, &[0.0], &[0.0]);
+            let (solved, shift) = polisher.solve_on_last_face(qp, &s).expect("a minimiser");
+            assert_eq!(shift, 0.0);
+            for (got, want) in solved.x.iter().chain(&solved.z).zip([1.0, 0.5, 0.5]) {
+                assert!((got - want).abs() < 1e-14, "{:?} {:?}", solved.x, solved.z);
+            }
+        });
+        // Curvature −10⁻⁵ on the face: the first shift, 10⁻⁴, makes it 9·10⁻⁵, and the
+        // minimiser of the shifted QP is d₀ = 1 / (9·10⁻⁵).
+        on_face_of_d1(-1e-5, |qp| {
+            let mut polisher = Polisher::default();
+            polisher.polish(qp, &[0.0], &[0.0]);
+            let (solved, shift) = polisher.solve_on_last_face(qp, &s).expect("shifted");
+            assert_eq!(shift, s.first_hessian_perturbation);
+            let want = 1.0 / (shift - 1e-5);
+            assert!((solved.x[0] - want).abs() < 1e-9 * want, "{:?}", solved.x);
+        });
+        // Curvature −1 needs more than the largest shift a face solve may take.
+        on_face_of_d1(-1.0, |qp| {
+            let mut polisher = Polisher::default();
+            polisher.polish(qp, &[0.0], &[0.0]);
+            assert!(polisher.solve_on_last_face(qp, &s).is_none());
+        });
+    }
+
+    #[test]
+    fn the_shifts_after_a_shifted_face_solve_start_below_the_last() {
+        let s = Settings::default();
+        assert_eq!(shift_schedule(0.0, &s), vec![0.0, 1e-4]);
+        let after = shift_schedule(1e-5, &s);
+        assert_eq!(after[0], 0.0);
+        assert!((after[1] - 1e-5 / 3.0).abs() < 1e-20);
+        assert!(after.windows(2).all(|w| w[0] < w[1]));
+        assert!(*after.last().unwrap() <= s.first_hessian_perturbation);
     }
 
     #[test]

@@ -24,6 +24,7 @@ use clarabel::solver::{
 use super::point::clip_to_bounds;
 use super::polish::{Columns, ConicQp, Polisher};
 use crate::nlp::Bounds;
+use crate::solve::Settings;
 
 /// The structure of the QPs of one NLP: its Hessian and Jacobian patterns and its bounds.
 pub struct QpShape<'a> {
@@ -266,6 +267,38 @@ impl QpSubproblem {
             _ => {}
         }
         self.best_solution(data, &b, status)
+    }
+
+    /// The QP of `data` solved on the last solution's active face alone, with one
+    /// factorisation and no clarabel run (more if B needs a shift): in an SQP's end game the
+    /// active set has settled, and each QP is an equality-constrained one on it. B =
+    /// `data`'s Hessian need not be positive semidefinite: the face's inertia tells whether
+    /// B + δI is positive definite on the face, for a small δ ≥ 0, and then the solution,
+    /// if it passes the polish's tests, is a strict local minimiser of the QP with B + δI
+    /// ([`Polisher::solve_on_last_face`]). Returns it and δ; `None` when there is no last
+    /// face or its solution is not one of this QP.
+    pub fn solve_on_last_face(
+        &mut self,
+        data: &QpData<'_>,
+        s: &Settings,
+    ) -> Option<(QpSolution, f64)> {
+        self.check_data(data).ok()?;
+        self.p_scatter
+            .apply(data.hessian, data.diagonal, &mut self.p.nzval);
+        self.a_scatter.apply(data.jacobian, &[], &mut self.a.nzval);
+        let b = self.right_hand_side(data);
+        let conic = ConicQp {
+            p: columns(&self.p),
+            q: data.gradient,
+            a: columns(&self.a),
+            b: &b,
+            equalities: self.equalities,
+        };
+        let (polished, shift) = self.polisher.solve_on_last_face(&conic, s)?;
+        let objective = conic.objective(&polished.x);
+        let mut step = polished.x;
+        clip_to_bounds(data.x, &mut step, &self.variable_bounds);
+        Some((self.multipliers(step, &polished.z, objective, 0), shift))
     }
 
     /// Runs `solve` with clarabel's tolerances relaxed to [`RELAXED_TOLERANCE`], then

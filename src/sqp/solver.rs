@@ -9,7 +9,9 @@
 //! 2. B_k from the Hessian model ([`HessianModel`]): the exact ∇²L(x_k, λ_k) made positive
 //!    definite on the active set A of the last QP, or damped BFGS;
 //! 3. the QP min ½dᵀB_k d + ∇fᵀd s.t. c_L ≤ c + J d ≤ c_U, x_L ≤ x + d ≤ x_U (without the
-//!    bounds of pinned variables, [`qp_variable_bounds`]) gives the step d
+//!    bounds of pinned variables, [`qp_variable_bounds`]) gives the step d, solved first on
+//!    the last QP's active face with the exact Hessian ([`face_step`]) and by clarabel when
+//!    that face is not the QP's,
 //!    and the QP multipliers (λ̂, ẑ); when it is infeasible, the elastic QP does ([`Qps`]),
 //!    and when even that cannot reduce the linearised violation the point is locally
 //!    infeasible;
@@ -271,6 +273,18 @@ impl Qps {
         self.elastic.set_time_limit(seconds)
     }
 
+    /// Raises the merit penalty ν above the QP's ‖λ̂‖∞ (eq. 18.32) and, for a regular QP,
+    /// the least elastic weight ([`Self::weight_floor`]).
+    fn note_multipliers(&mut self, search: &mut LineSearch, qp: &QpSolution, elastic: bool) {
+        let largest = max_abs(&qp.lambda);
+        if search.penalty < largest {
+            search.penalty = PENALTY_MARGIN * largest;
+        }
+        if !elastic {
+            self.weight_floor = self.weight_floor.max(PENALTY_MARGIN * largest);
+        }
+    }
+
     /// The regular QP of `data` (lifted if B is).
     fn solve_regular(
         &mut self,
@@ -385,13 +399,28 @@ fn log_header(out: &mut dyn Write, s: &Settings) {
     );
 }
 
-fn log_line(out: &mut dyn Write, r: &IterationRecord, qp: (u32, bool), penalty: f64) {
+/// How an iteration's QP was solved, for the log's `qp_it` column.
+#[derive(Clone, Copy)]
+enum QpKind {
+    /// By clarabel: its iterations.
+    Regular(u32),
+    /// The elastic QP, by clarabel: its iterations, marked `e`.
+    Elastic(u32),
+    /// On the last QP's active face ([`face_step`]), marked `a`.
+    Face,
+}
+
+fn log_line(out: &mut dyn Write, r: &IterationRecord, qp: QpKind, penalty: f64) {
     let rg = if r.regularization > 0.0 {
         format!("{:5.1}", r.regularization.log10())
     } else {
         "    -".into()
     };
-    let qp_iterations = format!("{}{}", qp.0, if qp.1 { "e" } else { "" });
+    let qp_iterations = match qp {
+        QpKind::Regular(iterations) => iterations.to_string(),
+        QpKind::Elastic(iterations) => format!("{iterations}e"),
+        QpKind::Face => "a".into(),
+    };
     let phase = match r.phase {
         PhaseKind::Regular => ' ',
         PhaseKind::Restoration => 'r',
@@ -482,7 +511,7 @@ struct Step {
     /// δ of B alone.
     made_delta: f64,
     seconds: f64,
-    qp_log: (u32, bool),
+    qp_log: QpKind,
     /// The QP's active set, B's prediction for the next iteration.
     active: ActiveSet,
 }
@@ -515,16 +544,19 @@ fn step_at(
     if hessian.evaluate(nlp, point, duals).is_err() {
         return Err(Status::EvaluationError);
     }
-    let mut attempt = |hessian: &mut HessianModel, retry: bool| {
-        let at = At {
-            nlp,
-            s,
-            point,
-            active: &active,
-        };
-        attempt_step(&at, session, hessian, qps, search, retry)
+    let at = At {
+        nlp,
+        s,
+        point,
+        active: &active,
     };
     let large = kind == PhaseKind::Regular;
+    if large && let Some(step) = face_step(&at, hessian, qps, search) {
+        return Ok(step);
+    }
+    let mut attempt = |hessian: &mut HessianModel, retry: bool| {
+        attempt_step(&at, session, hessian, qps, search, retry)
+    };
     hessian.moderate_shifted_penalty(!large);
     match attempt(hessian, large)? {
         Some(step) => Ok(step),
@@ -543,6 +575,66 @@ struct At<'a> {
     point: &'a Point,
     /// The rows and bounds predicted active.
     active: &'a ActiveSet,
+}
+
+/// The step of an iteration whose QP is solved on the last QP's active face with the exact
+/// Hessian ([`QpSubproblem::solve_on_last_face`]), its second-order corrections on the same
+/// face, accepted by the line search. Once the active set has settled, as it has in an end
+/// game, each QP is then one factorisation instead of a clarabel solve (15–30 interior-point
+/// iterations), and B needs no convexification: positive definiteness on the face is what
+/// the face's inertia checks, so the step is the Newton step of the KKT conditions on the
+/// face (gasoil-100: 3.1 s → 0.4 s in the same 17 iterations; polygon-100: 80 → 60
+/// iterations). `None` (the QP is solved in full) for a quasi-Newton B, when the face's
+/// solution is not the QP's, and when the line search takes no trial.
+fn face_step(
+    at: &At<'_>,
+    hessian: &mut HessianModel,
+    qps: &mut Qps,
+    search: &mut LineSearch,
+) -> Option<Step> {
+    let At { nlp, s, point, .. } = *at;
+    let info = nlp.info();
+    let clock = std::time::Instant::now();
+    let zeros = vec![0.0; info.n()];
+    let data = QpData {
+        hessian: hessian.unmodified()?,
+        diagonal: &zeros,
+        gradient: &point.grad,
+        jacobian: &point.jac,
+        constraints: &point.c,
+        x: &point.x,
+    };
+    let (mut solution, shift) = qps.regular.solve_on_last_face(&data, s)?;
+    clip_to_bounds(&point.x, &mut solution.step, &info.variable_bounds);
+    qps.note_multipliers(search, &solution, false);
+    let regular = &mut qps.regular;
+    let mut seconds = clock.elapsed().as_secs_f64();
+    let mut correct = |constraints: &[f64]| {
+        let clock = std::time::Instant::now();
+        let corrected = QpData {
+            constraints,
+            ..data
+        };
+        let step = regular.solve_on_last_face(&corrected, s).map(|(mut q, _)| {
+            clip_to_bounds(&point.x, &mut q.step, &info.variable_bounds);
+            q.step
+        });
+        seconds += clock.elapsed().as_secs_f64();
+        step
+    };
+    let direction = Direction {
+        d: &solution.step,
+        predicted_violation: 0.0,
+    };
+    let accepted = search.search(nlp, s, point, &direction, &mut correct)?;
+    Some(Step {
+        delta: shift,
+        made_delta: shift,
+        seconds,
+        qp_log: QpKind::Face,
+        active: ActiveSet::of(&solution, &info.constraint_bounds),
+        accepted: Some((accepted, solution)),
+    })
 }
 
 /// One try of [`step_at`] on the evaluated Hessian: `None` if `retry` and the QP solver
@@ -609,13 +701,7 @@ fn attempt_step(
     };
     clip_to_bounds(&point.x, &mut qp.solution.step, &info.variable_bounds);
     recover_multipliers(nlp, point, active, b.rho, &mut qp.solution);
-    let largest = max_abs(&qp.solution.lambda);
-    if search.penalty < largest {
-        search.penalty = PENALTY_MARGIN * largest;
-    }
-    if !qp.elastic {
-        qps.weight_floor = qps.weight_floor.max(PENALTY_MARGIN * largest);
-    }
+    qps.note_multipliers(search, &qp.solution, qp.elastic);
     let direction = Direction {
         d: &qp.solution.step,
         predicted_violation: qp.predicted_violation,
@@ -646,7 +732,11 @@ fn attempt_step(
         delta: b.delta + qp.shift,
         made_delta: b.delta,
         seconds,
-        qp_log: (qp.solution.iterations, qp.elastic),
+        qp_log: if qp.elastic {
+            QpKind::Elastic(qp.solution.iterations)
+        } else {
+            QpKind::Regular(qp.solution.iterations)
+        },
         active: ActiveSet::of(&qp.solution, &info.constraint_bounds),
         accepted: accepted.map(|a| (a, qp.solution)),
     }))
@@ -838,7 +928,7 @@ fn iterate(
     let mut active = ActiveSet::initial(&point, &info.constraint_bounds, &qps.bounds);
     let mut history = Vec::new();
     let mut kkt = KktStats::default();
-    let (mut last, mut delta, mut qp_log) = (None::<Accepted>, 0.0, (0u32, false));
+    let (mut last, mut delta, mut qp_log) = (None::<Accepted>, 0.0, QpKind::Regular(0));
     let mut iteration = phase.first_iteration;
     let (mut acceptable_iterations, mut tiny_steps, mut restoration_iterations) = (0, 0, 0);
     let mut progress = Progress::default();
