@@ -21,6 +21,7 @@ pub(crate) mod proximity;
 mod push;
 mod report;
 mod scaling;
+pub mod sensitivity;
 mod session;
 mod settings;
 mod status;

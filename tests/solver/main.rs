@@ -14,4 +14,5 @@ mod ipm_scaling;
 mod module_graph;
 mod multi_start;
 mod ocp;
+mod sensitivity;
 mod sqp;

@@ -1,0 +1,612 @@
+//! Parametric sensitivity of an optimum (Fiacco 1976; the sIPOPT form of Pirnay,
+//! López-Negrete & Biegler, *Math. Prog. Comp.* 4, 2012): how the solution x*(p), its
+//! multipliers and the optimal value f*(p) move with parameters p the problem's functions
+//! depend on.
+//!
+//! **Parameters are variables fixed by equal bounds**, as sIPOPT and AMPL have them: a model
+//! declares p once, as variables with x_L = x_U = p, and its functions are written in them
+//! like in any variable. Solvers take fixed variables out of the problem (IPOPT's
+//! `make_parameter`), so a parametric model solves as the problem at p, and the exact first
+//! and second derivatives in p come from the same AD as those in x: the parameter columns of
+//! the constraint Jacobian are ∂c/∂p, and the parameter rows of the Lagrangian Hessian
+//! ∂(∇ₓL)/∂p. An [`Ocp`](crate::ocp::Ocp)'s static parameters with equal bounds are fixed
+//! parameters in this sense, for every transcription.
+//!
+//! At a KKT point with the active set A (the equality rows and the inequality sides and
+//! variable bounds that hold with a positive multiplier), differentiating the stationarity
+//! ∇ₓL − z_L + z_U = 0 and the active constraints in p_k gives, on the free variables F (not
+//! parameters, not on an active bound),
+//!
+//! ```text
+//! [ H_FF  J_AFᵀ ] [ ∂x_F/∂p_k ]     [ H_F,p_k ]
+//! [ J_AF  0     ] [ ∂λ_A/∂p_k ] = − [ J_A,p_k ]
+//! ```
+//!
+//! (H = ∇²ₓₓL, J = ∂c/∂x), one factorisation for all parameters and one solve per
+//! parameter; the variables on active bounds stay there, and their bound multipliers'
+//! derivatives follow from their own stationarity rows. The optimal value's gradient is the
+//! Lagrangian's partial derivative, df*/dp_k = ∂L/∂p_k = ∂f/∂p_k + λᵀ∂c/∂p_k (the envelope
+//! theorem), and its Hessian d²f*/dp_k dp_l = (H ∂x/∂p_l + Jᵀ ∂λ/∂p_l)_{p_k} with ∂p/∂p_l =
+//! e_l.
+//!
+//! **Assumptions** (Fiacco's theorem): the linear independence of the active constraints'
+//! gradients (LICQ), strict complementarity and second-order sufficiency. Where they fail the
+//! optimum need not be differentiable in p, and this module says so instead of returning a
+//! number: a bound or row at its bound with a zero multiplier is weakly active
+//! ([`SensitivityError::WeaklyActive`]), and a KKT matrix without the inertia (|F|, |A|, 0)
+//! has dependent active gradients or a reduced Hessian that is not positive definite
+//! ([`SensitivityError::Inertia`]).
+
+use super::{Solution, Status};
+use crate::ad::EvalError;
+use crate::linsol::{
+    Inertia, LinsolError, MultifrontalLdlt, MultifrontalOptions, SymmetricPattern, SymmetricSolver,
+    refine_from, symmetric_matvec,
+};
+use crate::nlp::{Bounds, Nlp};
+use thiserror::Error;
+
+/// Slacks and multipliers below this (relative to max(1, |bound|) and to max(1, the largest
+/// multiplier)) count as zero when the active set is read from a solution: a constraint
+/// whose slack and multiplier are both below it is weakly active. An interior-point
+/// solution at `tol` = 10⁻⁸ has slack × multiplier ≈ μ ≤ 10⁻⁹ on each bound, so a strictly
+/// complementary pair has one of the two far above 10⁻⁴, a degenerate one both near √μ.
+pub const WEAKLY_ACTIVE: f64 = 1e-4;
+/// Pivots below this, relative to max(1, the KKT matrix's largest entry), count as zero
+/// eigenvalues: a dependent active row leaves a pivot at rounding level, ~10⁻¹⁶ of the
+/// entries. The factorisation pivots (`linsol`'s multifrontal LDLᵀ with threshold 1×1 and
+/// 2×2 pivots), so the matrix is factorised as it is, without a regularisation that would
+/// hide its singularity.
+const ZERO_PIVOT: f64 = 1e-12;
+/// The pivot threshold of the factorisation (IPOPT's largest, `ma27_pivtolmax`): accuracy
+/// matters more here than in an interior-point iteration.
+const PIVOT_THRESHOLD: f64 = 1e-4;
+/// Refinement steps against the exact KKT matrix, and the residual ratio that ends them.
+const REFINEMENT_STEPS: usize = 10;
+const REFINEMENT_TOLERANCE: f64 = 1e-15;
+/// The residual ratio above which the refined solve counts as failed (a singular KKT matrix
+/// whose regularised factor hid it).
+const SOLVE_ACCURACY: f64 = 1e-9;
+
+/// The derivatives of an optimum in its parameters; index k runs over the parameters in the
+/// order they were given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sensitivity {
+    /// The parameters' variable indices.
+    pub parameters: Vec<usize>,
+    /// Their names (the variables').
+    pub names: Vec<String>,
+    /// df*/dp_k.
+    pub objective: Vec<f64>,
+    /// d²f*/dp_k dp_l (symmetric up to rounding).
+    pub objective_hessian: Vec<Vec<f64>>,
+    /// dx*/dp_k (length n; 1 at the parameter itself, 0 at the others).
+    pub x: Vec<Vec<f64>>,
+    /// dλ*/dp_k (length m).
+    pub lambda: Vec<Vec<f64>>,
+    /// dz_L*/dp_k and dz_U*/dp_k (length n; 0 at the parameters, whose bound multipliers
+    /// are df*/dp rather than sensitivities).
+    pub z_lower: Vec<Vec<f64>>,
+    /// See [`Sensitivity::z_lower`].
+    pub z_upper: Vec<Vec<f64>>,
+}
+
+impl Sensitivity {
+    /// The first-order estimate x* + Σ_k (dx*/dp_k) Δp_k of the solution at p + Δp.
+    pub fn estimate(&self, x: &[f64], delta: &[f64]) -> Vec<f64> {
+        let mut estimate = x.to_vec();
+        for (dx, &dp) in self.x.iter().zip(delta) {
+            for (e, d) in estimate.iter_mut().zip(dx) {
+                *e += d * dp;
+            }
+        }
+        estimate
+    }
+}
+
+/// Why no sensitivity was computed.
+#[derive(Debug, Error)]
+pub enum SensitivityError {
+    /// A parameter is not a fixed variable.
+    #[error(
+        "'{name}' is not a parameter: a parameter is a variable fixed by equal bounds \
+         (x_L = x_U), and its bounds are [{lower}, {upper}]"
+    )]
+    NotFixed {
+        /// The variable's name.
+        name: String,
+        /// Its bounds.
+        lower: f64,
+        /// See `lower`.
+        upper: f64,
+    },
+    /// A parameter index is not a variable of the problem, or appears twice.
+    #[error("parameter index {index} is not a variable of the problem (n = {n}) or is repeated")]
+    BadIndex {
+        /// The index.
+        index: usize,
+        /// The number of variables.
+        n: usize,
+    },
+    /// The solve did not end at an optimum.
+    #[error("the solve ended '{0:?}', not at an optimum: sensitivities need a KKT point")]
+    NotSolved(Status),
+    /// Strict complementarity fails: the optimum need not be differentiable in p.
+    #[error(
+        "strict complementarity fails at the solution: {what} is at its bound (slack \
+         {slack:e}) with a zero multiplier ({multiplier:e}), so the active set may change \
+         with any change of the parameters and the optimum need not be differentiable there"
+    )]
+    WeaklyActive {
+        /// The bound or row, by name.
+        what: String,
+        /// Its slack.
+        slack: f64,
+        /// Its multiplier.
+        multiplier: f64,
+    },
+    /// The KKT matrix on the active set has the wrong inertia.
+    #[error(
+        "the KKT matrix on the active set has inertia (+{}, -{}, 0×{}) where (+{free}, \
+         -{active}, 0×0) is needed: {}",
+        inertia.positive,
+        inertia.negative,
+        inertia.zero,
+        inertia_reason(inertia, *free, *active)
+    )]
+    Inertia {
+        /// The inertia found.
+        inertia: Inertia,
+        /// The free variables |F|.
+        free: usize,
+        /// The active constraints |A|.
+        active: usize,
+    },
+    /// The model could not be evaluated at the solution.
+    #[error("evaluation at the solution: {0}")]
+    Evaluation(#[from] EvalError),
+    /// The linear solver failed.
+    #[error(transparent)]
+    Linsol(#[from] LinsolError),
+}
+
+fn inertia_reason(inertia: &Inertia, free: usize, active: usize) -> &'static str {
+    if inertia.zero > 0 || inertia.negative < active {
+        "the active constraints' gradients are linearly dependent (LICQ fails) or the reduced \
+         Hessian is singular"
+    } else if inertia.negative > active || inertia.positive < free {
+        "the reduced Hessian is not positive definite (second-order sufficiency fails)"
+    } else {
+        "the matrix is singular"
+    }
+}
+
+/// The derivatives of the optimum `solution` of `nlp` in the parameters, the variables
+/// `parameters` (each fixed by equal bounds). `nlp` is the problem as solved, parameters
+/// included, with exact derivatives.
+pub fn sensitivity(
+    nlp: &dyn Nlp,
+    solution: &Solution,
+    parameters: &[usize],
+) -> Result<Sensitivity, SensitivityError> {
+    if !solution.status.is_success() {
+        return Err(SensitivityError::NotSolved(solution.status));
+    }
+    let info = nlp.info();
+    check_parameters(&info.variable_bounds, &info.variable_names, parameters)?;
+    let active = ActiveSet::at(nlp, solution, parameters)?;
+    let x = &solution.x;
+    let mut jacobian = vec![0.0; nlp.jacobian_pattern().nnz()];
+    nlp.jacobian(x, &mut jacobian)?;
+    let mut hessian = vec![0.0; nlp.hessian_pattern().nnz()];
+    nlp.hessian(x, 1.0, &solution.lambda, &mut hessian)?;
+    let mut kkt = Kkt::new(nlp, &active, &jacobian, &hessian);
+    kkt.factor()?;
+    let mut out = Sensitivity {
+        parameters: parameters.to_vec(),
+        names: parameters
+            .iter()
+            .map(|&j| info.variable_names[j].clone())
+            .collect(),
+        objective: lagrangian_gradient(nlp, solution, &jacobian, parameters)?,
+        objective_hessian: Vec::new(),
+        x: Vec::new(),
+        lambda: Vec::new(),
+        z_lower: Vec::new(),
+        z_upper: Vec::new(),
+    };
+    for &q in parameters {
+        let (dx, dlambda) = kkt.solve(q, &jacobian, &hessian)?;
+        let stationarity = stationarity_change(nlp, &hessian, &jacobian, &dx, &dlambda);
+        let (dz_lower, dz_upper) = bound_multiplier_changes(&active, solution, &stationarity);
+        out.objective_hessian
+            .push(parameters.iter().map(|&p| stationarity[p]).collect());
+        out.x.push(dx);
+        out.lambda.push(dlambda);
+        out.z_lower.push(dz_lower);
+        out.z_upper.push(dz_upper);
+    }
+    // Column l holds (H ∂x/∂p_l + Jᵀ ∂λ/∂p_l) at the parameters; entry [k][l] is its k-th.
+    let columns = std::mem::take(&mut out.objective_hessian);
+    out.objective_hessian = (0..parameters.len())
+        .map(|k| columns.iter().map(|column| column[k]).collect())
+        .collect();
+    Ok(out)
+}
+
+/// d z_L/dp and d z_U/dp from the change of the stationarity rows (H dx + Jᵀ dλ), which
+/// the bound multipliers of the variables held at a bound must cancel: at a lower bound
+/// dz_L = its row, at an upper bound dz_U = −its row (a fixed variable that is not a
+/// parameter takes it on the side whose multiplier is the larger).
+fn bound_multiplier_changes(
+    active: &ActiveSet,
+    solution: &Solution,
+    stationarity: &[f64],
+) -> (Vec<f64>, Vec<f64>) {
+    let n = stationarity.len();
+    let (mut dz_lower, mut dz_upper) = (vec![0.0; n], vec![0.0; n]);
+    for (j, side) in active.bounds.iter().enumerate() {
+        let lower = match side {
+            Some(Side::Fixed) => solution.z_lower[j] >= solution.z_upper[j],
+            Some(side) => *side == Side::Lower,
+            None => continue,
+        };
+        if lower {
+            dz_lower[j] = stationarity[j];
+        } else {
+            dz_upper[j] = -stationarity[j];
+        }
+    }
+    (dz_lower, dz_upper)
+}
+
+/// Every parameter a distinct variable fixed by equal bounds.
+fn check_parameters(
+    bounds: &Bounds,
+    names: &[String],
+    parameters: &[usize],
+) -> Result<(), SensitivityError> {
+    let n = bounds.len();
+    for (k, &j) in parameters.iter().enumerate() {
+        if j >= n || parameters[..k].contains(&j) {
+            return Err(SensitivityError::BadIndex { index: j, n });
+        }
+        if bounds.lower[j] != bounds.upper[j] {
+            return Err(SensitivityError::NotFixed {
+                name: names[j].clone(),
+                lower: bounds.lower[j],
+                upper: bounds.upper[j],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The side of a bound or an inequality row that is active, or a variable fixed by equal
+/// bounds that is not a parameter (an OCP's initial state, say).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    Lower,
+    Upper,
+    Fixed,
+}
+
+impl Side {
+    fn name(self) -> &'static str {
+        match self {
+            Side::Lower => "lower",
+            Side::Upper => "upper",
+            Side::Fixed => "fixed",
+        }
+    }
+}
+
+/// The active set read from a solution: for each variable, the bound it is held at (none for
+/// the parameters, which are not variables of the sensitivity system), and for each row
+/// whether it is active (the equalities always).
+struct ActiveSet {
+    bounds: Vec<Option<Side>>,
+    rows: Vec<bool>,
+    parameter: Vec<bool>,
+}
+
+impl ActiveSet {
+    fn at(
+        nlp: &dyn Nlp,
+        solution: &Solution,
+        parameters: &[usize],
+    ) -> Result<Self, SensitivityError> {
+        let info = nlp.info();
+        let (xb, cb) = (&info.variable_bounds, &info.constraint_bounds);
+        let mut parameter = vec![false; info.n()];
+        for &j in parameters {
+            parameter[j] = true;
+        }
+        let largest = solution
+            .lambda
+            .iter()
+            .chain(&solution.z_lower)
+            .chain(&solution.z_upper)
+            .fold(1.0f64, |a, v| a.max(v.abs()));
+        let classify = |what: &dyn Fn() -> String,
+                        value: f64,
+                        bounds: (f64, f64),
+                        multipliers: (f64, f64)|
+         -> Result<Option<Side>, SensitivityError> {
+            let mut held = None;
+            for (side, bound, multiplier) in [
+                (Side::Lower, bounds.0, multipliers.0),
+                (Side::Upper, bounds.1, multipliers.1),
+            ] {
+                if !bound.is_finite() {
+                    continue;
+                }
+                let slack = (value - bound).abs();
+                let small_slack = slack <= WEAKLY_ACTIVE * bound.abs().max(1.0);
+                let small_multiplier = multiplier <= WEAKLY_ACTIVE * largest;
+                if small_slack && small_multiplier {
+                    return Err(SensitivityError::WeaklyActive {
+                        what: format!("{} ({} bound {bound})", what(), side.name()),
+                        slack,
+                        multiplier,
+                    });
+                }
+                if small_slack {
+                    held = Some(side);
+                }
+            }
+            Ok(held)
+        };
+        let mut bounds = vec![None; info.n()];
+        for j in (0..info.n()).filter(|&j| !parameter[j]) {
+            if xb.lower[j] == xb.upper[j] {
+                bounds[j] = Some(Side::Fixed);
+                continue;
+            }
+            bounds[j] = classify(
+                &|| format!("variable '{}'", info.variable_names[j]),
+                solution.x[j],
+                (xb.lower[j], xb.upper[j]),
+                (solution.z_lower[j], solution.z_upper[j]),
+            )?;
+        }
+        let mut rows = vec![false; info.m()];
+        for (i, row) in rows.iter_mut().enumerate() {
+            let (lo, up) = (cb.lower[i], cb.upper[i]);
+            *row = lo == up
+                || classify(
+                    &|| format!("constraint '{}'", info.constraint_names[i]),
+                    solution.constraints[i],
+                    (lo, up),
+                    ((-solution.lambda[i]).max(0.0), solution.lambda[i].max(0.0)),
+                )?
+                .is_some();
+        }
+        Ok(Self {
+            bounds,
+            rows,
+            parameter,
+        })
+    }
+
+    /// A free variable: not a parameter, not held at a bound.
+    fn free(&self, j: usize) -> bool {
+        !self.parameter[j] && self.bounds[j].is_none()
+    }
+}
+
+/// The KKT matrix on the free variables and active rows, factorised once.
+struct Kkt {
+    /// Position of each variable among the free ones.
+    free_position: Vec<Option<usize>>,
+    /// Position of each row among the active ones (after the free variables).
+    row_position: Vec<Option<usize>>,
+    free: usize,
+    active: usize,
+    pattern: SymmetricPattern,
+    values: Vec<f64>,
+    solver: MultifrontalLdlt,
+    n: usize,
+    m: usize,
+    jacobian_rows: Vec<usize>,
+    jacobian_cols: Vec<usize>,
+    hessian_rows: Vec<usize>,
+    hessian_cols: Vec<usize>,
+}
+
+impl Kkt {
+    fn new(nlp: &dyn Nlp, active: &ActiveSet, jacobian: &[f64], hessian: &[f64]) -> Self {
+        let info = nlp.info();
+        let (n, m) = (info.n(), info.m());
+        let mut free_position = vec![None; n];
+        let mut free = 0;
+        for (j, position) in free_position.iter_mut().enumerate() {
+            if active.free(j) {
+                *position = Some(free);
+                free += 1;
+            }
+        }
+        let mut row_position = vec![None; m];
+        let mut count = 0;
+        for (i, position) in row_position.iter_mut().enumerate() {
+            if active.rows[i] {
+                *position = Some(free + count);
+                count += 1;
+            }
+        }
+        let (jp, hp) = (nlp.jacobian_pattern(), nlp.hessian_pattern());
+        let (mut rows, mut cols, mut values) = (Vec::new(), Vec::new(), Vec::new());
+        for ((&r, &c), &v) in hp.rows().iter().zip(hp.cols()).zip(hessian) {
+            if let (Some(a), Some(b)) = (free_position[r], free_position[c]) {
+                rows.push(a.max(b));
+                cols.push(a.min(b));
+                values.push(v);
+            }
+        }
+        for ((&i, &j), &v) in jp.rows().iter().zip(jp.cols()).zip(jacobian) {
+            if let (Some(a), Some(b)) = (row_position[i], free_position[j]) {
+                rows.push(a);
+                cols.push(b);
+                values.push(v);
+            }
+        }
+        let dim = free + count;
+        rows.extend(0..dim);
+        cols.extend(0..dim);
+        values.extend(std::iter::repeat_n(0.0, dim));
+        Self {
+            free_position,
+            row_position,
+            free,
+            active: count,
+            pattern: SymmetricPattern::new(dim, rows, cols),
+            values,
+            solver: MultifrontalLdlt::new(),
+            n,
+            m,
+            jacobian_rows: jp.rows().to_vec(),
+            jacobian_cols: jp.cols().to_vec(),
+            hessian_rows: hp.rows().to_vec(),
+            hessian_cols: hp.cols().to_vec(),
+        }
+    }
+
+    /// Factorises the matrix and checks its inertia.
+    fn factor(&mut self) -> Result<(), SensitivityError> {
+        let dim = self.free + self.active;
+        if dim == 0 {
+            return Ok(());
+        }
+        let scale = self.values.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+        self.solver = MultifrontalLdlt::with_options(MultifrontalOptions {
+            pivot_tol: PIVOT_THRESHOLD,
+            zero_pivot_tol: ZERO_PIVOT * scale,
+            ..MultifrontalOptions::default()
+        });
+        self.solver.analyze(&self.pattern)?;
+        let inertia = self.solver.factor(&self.values)?;
+        if !inertia.is(self.free, self.active) {
+            return Err(SensitivityError::Inertia {
+                inertia,
+                free: self.free,
+                active: self.active,
+            });
+        }
+        Ok(())
+    }
+
+    /// (dx/dp, dλ/dp) for the parameter variable `q`.
+    fn solve(
+        &mut self,
+        q: usize,
+        jacobian: &[f64],
+        hessian: &[f64],
+    ) -> Result<(Vec<f64>, Vec<f64>), SensitivityError> {
+        let dim = self.free + self.active;
+        let mut rhs = vec![0.0; dim];
+        for ((&r, &c), &v) in self
+            .hessian_rows
+            .iter()
+            .zip(&self.hessian_cols)
+            .zip(hessian)
+        {
+            if r == q
+                && let Some(a) = self.free_position[c]
+            {
+                rhs[a] -= v;
+            }
+            if c == q
+                && r != q
+                && let Some(a) = self.free_position[r]
+            {
+                rhs[a] -= v;
+            }
+        }
+        for ((&i, &j), &v) in self
+            .jacobian_rows
+            .iter()
+            .zip(&self.jacobian_cols)
+            .zip(jacobian)
+        {
+            if j == q
+                && let Some(a) = self.row_position[i]
+            {
+                rhs[a] -= v;
+            }
+        }
+        let mut solution = rhs.clone();
+        if dim > 0 {
+            self.solver.solve(&mut solution)?;
+            let refined = refine_from(
+                &mut self.solver,
+                &self.pattern,
+                &self.values,
+                &rhs,
+                &mut solution,
+                REFINEMENT_STEPS,
+                REFINEMENT_TOLERANCE,
+            )?;
+            if refined.ratio > SOLVE_ACCURACY {
+                return Err(SensitivityError::Inertia {
+                    inertia: Inertia {
+                        positive: self.free,
+                        negative: self.active,
+                        zero: 1,
+                    },
+                    free: self.free,
+                    active: self.active,
+                });
+            }
+        }
+        let mut dx = vec![0.0; self.n];
+        dx[q] = 1.0;
+        for (j, position) in self.free_position.iter().enumerate() {
+            if let Some(a) = position {
+                dx[j] = solution[*a];
+            }
+        }
+        let mut dlambda = vec![0.0; self.m];
+        for (i, position) in self.row_position.iter().enumerate() {
+            if let Some(a) = position {
+                dlambda[i] = solution[*a];
+            }
+        }
+        Ok((dx, dlambda))
+    }
+}
+
+/// The derivative of ∇ₓL along (dx, dλ): H dx + Jᵀ dλ (0 at the free variables; at a
+/// variable on an active bound, the change of z_L − z_U; at a parameter, of ∂L/∂p).
+fn stationarity_change(
+    nlp: &dyn Nlp,
+    hessian: &[f64],
+    jacobian: &[f64],
+    dx: &[f64],
+    dlambda: &[f64],
+) -> Vec<f64> {
+    let hp = nlp.hessian_pattern();
+    let pattern = SymmetricPattern::new(dx.len(), hp.rows().to_vec(), hp.cols().to_vec());
+    let mut out = vec![0.0; dx.len()];
+    symmetric_matvec(&pattern, hessian, dx, &mut out);
+    let jp = nlp.jacobian_pattern();
+    for ((&i, &j), &v) in jp.rows().iter().zip(jp.cols()).zip(jacobian) {
+        out[j] += v * dlambda[i];
+    }
+    out
+}
+
+/// ∂L/∂p_k = ∂f/∂p_k + λᵀ ∂c/∂p_k at the solution.
+fn lagrangian_gradient(
+    nlp: &dyn Nlp,
+    solution: &Solution,
+    jacobian: &[f64],
+    parameters: &[usize],
+) -> Result<Vec<f64>, SensitivityError> {
+    let mut gradient = vec![0.0; nlp.info().n()];
+    nlp.gradient(&solution.x, &mut gradient)?;
+    let jp = nlp.jacobian_pattern();
+    for ((&i, &j), &v) in jp.rows().iter().zip(jp.cols()).zip(jacobian) {
+        gradient[j] += v * solution.lambda[i];
+    }
+    Ok(parameters.iter().map(|&q| gradient[q]).collect())
+}
