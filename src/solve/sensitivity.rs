@@ -10,7 +10,10 @@
 //! and second derivatives in p come from the same AD as those in x: the parameter columns of
 //! the constraint Jacobian are ∂c/∂p, and the parameter rows of the Lagrangian Hessian
 //! ∂(∇ₓL)/∂p. An [`Ocp`](crate::ocp::Ocp)'s static parameters with equal bounds are fixed
-//! parameters in this sense, for every transcription.
+//! parameters in this sense, for every transcription. **Or a parameter is the value b of an
+//! equality row** c_i(x) = b ([`Parameter::RowValue`]), as sIPOPT's `sens_init_constr` rows
+//! x_p − p₀ = 0 are: its right-hand side in the system below is e_i in the row's place, and
+//! df*/db = −λ_i.
 //!
 //! At a KKT point with the active set A (the equality rows and the inequality sides and
 //! variable bounds that hold with a positive multiplier), differentiating the stationarity
@@ -43,7 +46,7 @@ use crate::linsol::{
     Inertia, LinsolError, MultifrontalLdlt, MultifrontalOptions, SymmetricPattern, SymmetricSolver,
     refine_from, symmetric_matvec,
 };
-use crate::nlp::{Bounds, Nlp};
+use crate::nlp::Nlp;
 use thiserror::Error;
 
 /// Slacks and multipliers below this (relative to max(1, |bound|) and to max(1, the largest
@@ -68,19 +71,28 @@ const REFINEMENT_TOLERANCE: f64 = 1e-15;
 /// whose regularised factor hid it).
 const SOLVE_ACCURACY: f64 = 1e-9;
 
+/// A parameter of an optimum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Parameter {
+    /// The variable with this index, fixed by equal bounds x_L = x_U = p.
+    Variable(usize),
+    /// The value b of the equality row with this index, c_i(x) = b (c_L = c_U = b).
+    RowValue(usize),
+}
+
 /// The derivatives of an optimum in its parameters; index k runs over the parameters in the
 /// order they were given.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sensitivity {
-    /// The parameters' variable indices.
-    pub parameters: Vec<usize>,
-    /// Their names (the variables').
+    /// The parameters.
+    pub parameters: Vec<Parameter>,
+    /// Their names (the variables' or the rows').
     pub names: Vec<String>,
     /// df*/dp_k.
     pub objective: Vec<f64>,
     /// d²f*/dp_k dp_l (symmetric up to rounding).
     pub objective_hessian: Vec<Vec<f64>>,
-    /// dx*/dp_k (length n; 1 at the parameter itself, 0 at the others).
+    /// dx*/dp_k (length n; at a parameter variable 1 for itself, 0 for the others).
     pub x: Vec<Vec<f64>>,
     /// dλ*/dp_k (length m).
     pub lambda: Vec<Vec<f64>>,
@@ -107,10 +119,10 @@ impl Sensitivity {
 /// Why no sensitivity was computed.
 #[derive(Debug, Error)]
 pub enum SensitivityError {
-    /// A parameter is not a fixed variable.
+    /// A parameter is not a fixed variable or an equality row.
     #[error(
         "'{name}' is not a parameter: a parameter is a variable fixed by equal bounds \
-         (x_L = x_U), and its bounds are [{lower}, {upper}]"
+         (x_L = x_U) or the value of an equality row, and its bounds are [{lower}, {upper}]"
     )]
     NotFixed {
         /// The variable's name.
@@ -120,13 +132,18 @@ pub enum SensitivityError {
         /// See `lower`.
         upper: f64,
     },
-    /// A parameter index is not a variable of the problem, or appears twice.
-    #[error("parameter index {index} is not a variable of the problem (n = {n}) or is repeated")]
+    /// A parameter index is not a variable (or row) of the problem, or appears twice.
+    #[error(
+        "parameter {parameter:?} is not a variable or row of the problem (n = {n}, m = {m}) \
+         or is repeated"
+    )]
     BadIndex {
-        /// The index.
-        index: usize,
+        /// The parameter.
+        parameter: Parameter,
         /// The number of variables.
         n: usize,
+        /// The number of rows.
+        m: usize,
     },
     /// The solve did not end at an optimum.
     #[error("the solve ended '{0:?}', not at an optimum: sensitivities need a KKT point")]
@@ -181,20 +198,27 @@ fn inertia_reason(inertia: &Inertia, free: usize, active: usize) -> &'static str
     }
 }
 
-/// The derivatives of the optimum `solution` of `nlp` in the parameters, the variables
-/// `parameters` (each fixed by equal bounds). `nlp` is the problem as solved, parameters
+/// The derivatives of the optimum `solution` of `nlp` in `parameters` (fixed variables or
+/// the values of equality rows). `nlp` is the problem as solved, parameter variables
 /// included, with exact derivatives.
 pub fn sensitivity(
     nlp: &dyn Nlp,
     solution: &Solution,
-    parameters: &[usize],
+    parameters: &[Parameter],
 ) -> Result<Sensitivity, SensitivityError> {
     if !solution.status.is_success() {
         return Err(SensitivityError::NotSolved(solution.status));
     }
     let info = nlp.info();
-    check_parameters(&info.variable_bounds, &info.variable_names, parameters)?;
-    let active = ActiveSet::at(nlp, solution, parameters)?;
+    check_parameters(nlp, parameters)?;
+    let variables: Vec<usize> = parameters
+        .iter()
+        .filter_map(|p| match p {
+            Parameter::Variable(j) => Some(*j),
+            Parameter::RowValue(_) => None,
+        })
+        .collect();
+    let active = ActiveSet::at(nlp, solution, &variables)?;
     let x = &solution.x;
     let mut jacobian = vec![0.0; nlp.jacobian_pattern().nnz()];
     nlp.jacobian(x, &mut jacobian)?;
@@ -206,7 +230,10 @@ pub fn sensitivity(
         parameters: parameters.to_vec(),
         names: parameters
             .iter()
-            .map(|&j| info.variable_names[j].clone())
+            .map(|p| match *p {
+                Parameter::Variable(j) => info.variable_names[j].clone(),
+                Parameter::RowValue(i) => info.constraint_names[i].clone(),
+            })
             .collect(),
         objective: lagrangian_gradient(nlp, solution, &jacobian, parameters)?,
         objective_hessian: Vec::new(),
@@ -215,18 +242,26 @@ pub fn sensitivity(
         z_lower: Vec::new(),
         z_upper: Vec::new(),
     };
-    for &q in parameters {
-        let (dx, dlambda) = kkt.solve(q, &jacobian, &hessian)?;
+    for &parameter in parameters {
+        let (dx, dlambda) = kkt.solve(parameter, &jacobian, &hessian)?;
         let stationarity = stationarity_change(nlp, &hessian, &jacobian, &dx, &dlambda);
         let (dz_lower, dz_upper) = bound_multiplier_changes(&active, solution, &stationarity);
-        out.objective_hessian
-            .push(parameters.iter().map(|&p| stationarity[p]).collect());
+        // d(∂L/∂p_k)/dp_l: the parameter variable's stationarity row, or −dλ_i for a row.
+        out.objective_hessian.push(
+            parameters
+                .iter()
+                .map(|p| match *p {
+                    Parameter::Variable(j) => stationarity[j],
+                    Parameter::RowValue(i) => -dlambda[i],
+                })
+                .collect(),
+        );
         out.x.push(dx);
         out.lambda.push(dlambda);
         out.z_lower.push(dz_lower);
         out.z_upper.push(dz_upper);
     }
-    // Column l holds (H ∂x/∂p_l + Jᵀ ∂λ/∂p_l) at the parameters; entry [k][l] is its k-th.
+    // Column l holds d(∂L/∂p_k)/dp_l for every k; entry [k][l] is its k-th.
     let columns = std::mem::take(&mut out.objective_hessian);
     out.objective_hessian = (0..parameters.len())
         .map(|k| columns.iter().map(|column| column[k]).collect())
@@ -260,22 +295,23 @@ fn bound_multiplier_changes(
     (dz_lower, dz_upper)
 }
 
-/// Every parameter a distinct variable fixed by equal bounds.
-fn check_parameters(
-    bounds: &Bounds,
-    names: &[String],
-    parameters: &[usize],
-) -> Result<(), SensitivityError> {
-    let n = bounds.len();
-    for (k, &j) in parameters.iter().enumerate() {
-        if j >= n || parameters[..k].contains(&j) {
-            return Err(SensitivityError::BadIndex { index: j, n });
+/// Every parameter distinct, and a variable fixed by equal bounds or an equality row.
+fn check_parameters(nlp: &dyn Nlp, parameters: &[Parameter]) -> Result<(), SensitivityError> {
+    let info = nlp.info();
+    let (n, m) = (info.n(), info.m());
+    for (k, &parameter) in parameters.iter().enumerate() {
+        let (bounds, names, index, count) = match parameter {
+            Parameter::Variable(j) => (&info.variable_bounds, &info.variable_names, j, n),
+            Parameter::RowValue(i) => (&info.constraint_bounds, &info.constraint_names, i, m),
+        };
+        if index >= count || parameters[..k].contains(&parameter) {
+            return Err(SensitivityError::BadIndex { parameter, n, m });
         }
-        if bounds.lower[j] != bounds.upper[j] {
+        if bounds.lower[index] != bounds.upper[index] {
             return Err(SensitivityError::NotFixed {
-                name: names[j].clone(),
-                lower: bounds.lower[j],
-                upper: bounds.upper[j],
+                name: names[index].clone(),
+                lower: bounds.lower[index],
+                upper: bounds.upper[index],
             });
         }
     }
@@ -495,15 +531,9 @@ impl Kkt {
         Ok(())
     }
 
-    /// (dx/dp, dλ/dp) for the parameter variable `q`.
-    fn solve(
-        &mut self,
-        q: usize,
-        jacobian: &[f64],
-        hessian: &[f64],
-    ) -> Result<(Vec<f64>, Vec<f64>), SensitivityError> {
-        let dim = self.free + self.active;
-        let mut rhs = vec![0.0; dim];
+    /// −(H_{F,q}; J_{A,q}): the parameter variable q's column of the Hessian on the free
+    /// variables and of the Jacobian on the active rows, negated.
+    fn variable_rhs(&self, q: usize, jacobian: &[f64], hessian: &[f64], rhs: &mut [f64]) {
         for ((&r, &c), &v) in self
             .hessian_rows
             .iter()
@@ -534,6 +564,26 @@ impl Kkt {
                 rhs[a] -= v;
             }
         }
+    }
+
+    /// (dx/dp, dλ/dp) for `parameter`.
+    fn solve(
+        &mut self,
+        parameter: Parameter,
+        jacobian: &[f64],
+        hessian: &[f64],
+    ) -> Result<(Vec<f64>, Vec<f64>), SensitivityError> {
+        let dim = self.free + self.active;
+        let mut rhs = vec![0.0; dim];
+        match parameter {
+            Parameter::Variable(q) => self.variable_rhs(q, jacobian, hessian, &mut rhs),
+            Parameter::RowValue(i) => {
+                // The row c_i(x) − b = 0 is active (an equality): d/db moves −1 to the
+                // right-hand side as +1.
+                let a = self.row_position[i].expect("an equality row is active");
+                rhs[a] = 1.0;
+            }
+        }
         let mut solution = rhs.clone();
         if dim > 0 {
             self.solver.solve(&mut solution)?;
@@ -559,7 +609,9 @@ impl Kkt {
             }
         }
         let mut dx = vec![0.0; self.n];
-        dx[q] = 1.0;
+        if let Parameter::Variable(q) = parameter {
+            dx[q] = 1.0;
+        }
         for (j, position) in self.free_position.iter().enumerate() {
             if let Some(a) = position {
                 dx[j] = solution[*a];
@@ -595,12 +647,13 @@ fn stationarity_change(
     out
 }
 
-/// ∂L/∂p_k = ∂f/∂p_k + λᵀ ∂c/∂p_k at the solution.
+/// ∂L/∂p_k at the solution: ∂f/∂p_k + λᵀ ∂c/∂p_k for a parameter variable, −λ_i for the
+/// value of row i.
 fn lagrangian_gradient(
     nlp: &dyn Nlp,
     solution: &Solution,
     jacobian: &[f64],
-    parameters: &[usize],
+    parameters: &[Parameter],
 ) -> Result<Vec<f64>, SensitivityError> {
     let mut gradient = vec![0.0; nlp.info().n()];
     nlp.gradient(&solution.x, &mut gradient)?;
@@ -608,5 +661,11 @@ fn lagrangian_gradient(
     for ((&i, &j), &v) in jp.rows().iter().zip(jp.cols()).zip(jacobian) {
         gradient[j] += v * solution.lambda[i];
     }
-    Ok(parameters.iter().map(|&q| gradient[q]).collect())
+    Ok(parameters
+        .iter()
+        .map(|p| match *p {
+            Parameter::Variable(j) => gradient[j],
+            Parameter::RowValue(i) => -solution.lambda[i],
+        })
+        .collect())
 }

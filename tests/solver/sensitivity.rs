@@ -6,7 +6,7 @@ use stride::ad::{EvalResult, Scalar};
 use stride::algorithms::{solve, solve_controlled};
 use stride::nlp::{Bounds, Model, ModelNlp, Nlp};
 use stride::ocp::{Horizon, Integrator, Ocp, OcpModel, OcpNlp, Transcription};
-use stride::solve::sensitivity::{Sensitivity, SensitivityError, sensitivity};
+use stride::solve::sensitivity::{Parameter, Sensitivity, SensitivityError, sensitivity};
 use stride::solve::{Settings, Solution, SolveControl, Status, WarmStart};
 
 fn tight() -> Settings {
@@ -91,7 +91,7 @@ struct Differenced {
 fn differenced<M: Model>(model: impl Fn(f64) -> M, p: f64, q: usize) -> Differenced {
     let nlp = ModelNlp::exact(model(p)).unwrap();
     let at = solved(&nlp, None);
-    let sensitivity = sensitivity(&nlp, &at, &[q]).unwrap();
+    let sensitivity = sensitivity(&nlp, &at, &[Parameter::Variable(q)]).unwrap();
     let step = 1e-4 * p;
     let resolve = |p: f64| solved(&ModelNlp::exact(model(p)).unwrap(), Some(&at));
     Differenced {
@@ -212,7 +212,7 @@ fn every_transcription_differentiates_the_reach_in_its_fixed_distance() {
             "{t}: {}",
             at.objective
         );
-        let s = sensitivity(&at_d, &at, &[q]).unwrap();
+        let s = sensitivity(&at_d, &at, &[Parameter::Variable(q)]).unwrap();
         let closed = 24.0 * d * factor;
         assert!(
             relative(s.objective[0], closed) < 1e-8,
@@ -273,7 +273,7 @@ impl Model for Corner {
 fn a_bound_active_with_a_zero_multiplier_is_reported_not_differentiated() {
     let nlp = ModelNlp::exact(Corner { c: 1.0 }).unwrap();
     let (at, _) = solve(&nlp, &tight()).unwrap();
-    match sensitivity(&nlp, &at, &[2]) {
+    match sensitivity(&nlp, &at, &[Parameter::Variable(2)]) {
         Err(SensitivityError::WeaklyActive { what, .. }) => {
             assert!(what.contains("x[0]") && what.contains("upper"), "{what}")
         }
@@ -282,7 +282,7 @@ fn a_bound_active_with_a_zero_multiplier_is_reported_not_differentiated() {
     // Held by a positive multiplier, the same bound is differentiable: x₀ stays, x₁ follows p.
     let nlp = ModelNlp::exact(Corner { c: 2.0 }).unwrap();
     let (at, _) = solve(&nlp, &tight()).unwrap();
-    let s = sensitivity(&nlp, &at, &[2]).unwrap();
+    let s = sensitivity(&nlp, &at, &[Parameter::Variable(2)]).unwrap();
     assert_eq!(s.x[0][0], 0.0);
     assert!((s.x[0][1] - 1.0).abs() < 1e-12);
     assert!(s.objective[0].abs() < 1e-9, "{}", s.objective[0]);
@@ -327,19 +327,92 @@ fn dependent_active_constraints_and_misnamed_parameters_are_reported() {
     let nlp = ModelNlp::exact(Twice).unwrap();
     let (at, report) = solve(&nlp, &tight()).unwrap();
     assert!(report.status.is_success());
-    let error = sensitivity(&nlp, &at, &[2]).unwrap_err();
+    let error = sensitivity(&nlp, &at, &[Parameter::Variable(2)]).unwrap_err();
     assert!(
         matches!(error, SensitivityError::Inertia { .. }) && error.to_string().contains("LICQ"),
         "{error}"
     );
     // A free variable is not a parameter, nor is an index beyond n.
-    let error = sensitivity(&nlp, &at, &[0]).unwrap_err();
+    let error = sensitivity(&nlp, &at, &[Parameter::Variable(0)]).unwrap_err();
     assert!(
         error.to_string().contains("'x[0]' is not a parameter"),
         "{error}"
     );
     assert!(matches!(
-        sensitivity(&nlp, &at, &[3]),
-        Err(SensitivityError::BadIndex { index: 3, n: 3 })
+        sensitivity(&nlp, &at, &[Parameter::Variable(3)]),
+        Err(SensitivityError::BadIndex { n: 3, m: 2, .. })
     ));
+    let twice = [Parameter::Variable(2), Parameter::Variable(2)];
+    assert!(matches!(
+        sensitivity(&nlp, &at, &twice),
+        Err(SensitivityError::BadIndex { .. })
+    ));
+}
+
+/// HS071 as sIPOPT and Pyomo's sensitivity toolbox pose it: the parameter a free variable
+/// x₄ held by the row x₄ = b (`sens_init_constr`), b = 25 the row's value.
+struct Hs071Row;
+
+impl Model for Hs071Row {
+    fn num_variables(&self) -> usize {
+        5
+    }
+    fn num_constraints(&self) -> usize {
+        3
+    }
+    fn variable_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![1.0, 1.0, 1.0, 1.0, f64::NEG_INFINITY],
+            upper: vec![5.0, 5.0, 5.0, 5.0, f64::INFINITY],
+        }
+    }
+    fn constraint_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![0.0, 40.0, 25.0],
+            upper: vec![f64::INFINITY, 40.0, 25.0],
+        }
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![1.0, 5.0, 5.0, 1.0, 25.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Hs071 { p: 25.0 }.objective(x)
+    }
+    fn constraints<D: Scalar>(&self, x: &[D], g: &mut [D]) -> EvalResult<()> {
+        Hs071 { p: 25.0 }.constraints(x, &mut g[..2])?;
+        g[2] = x[4];
+        Ok(())
+    }
+}
+
+#[test]
+fn the_value_of_an_equality_row_is_a_parameter_as_sipopt_has_it() {
+    let by_variable = differenced(|p| Hs071 { p }, 25.0, 4);
+    let nlp = ModelNlp::exact(Hs071Row).unwrap();
+    let at = solved(&nlp, None);
+    let s = sensitivity(&nlp, &at, &[Parameter::RowValue(2)]).unwrap();
+    let v = &by_variable.sensitivity;
+    // The same derivatives as with the parameter a fixed variable: df*/db = −λ₂.
+    assert!(relative(s.objective[0], -at.lambda[2]) < 1e-12);
+    assert!(
+        relative(s.objective[0], v.objective[0]) < 1e-7,
+        "{} {}",
+        s.objective[0],
+        v.objective[0]
+    );
+    assert!(relative(s.objective_hessian[0][0], v.objective_hessian[0][0]) < 1e-6);
+    for j in 0..5 {
+        assert!(
+            (s.x[0][j] - v.x[0][j]).abs() < 1e-7,
+            "dx{j}: {} {}",
+            s.x[0][j],
+            v.x[0][j]
+        );
+    }
+    // A row with a range is not a parameter.
+    let error = sensitivity(&nlp, &at, &[Parameter::RowValue(0)]).unwrap_err();
+    assert!(
+        matches!(error, SensitivityError::NotFixed { .. }),
+        "{error}"
+    );
 }
