@@ -7,6 +7,7 @@ use super::ipopt_options::{DerivativeTest, DriverOptions};
 use super::options::AmplOptions;
 use super::problem::AmplNlp;
 use super::reader::{NlFile, read_nl};
+use super::sens::sens_suffixes;
 use super::sol::{
     INTERNAL_ERROR, INVALID_OPTION, INVALID_PROBLEM, SolFile, SolSuffix, solve_result,
 };
@@ -353,11 +354,23 @@ pub fn run(
     let (code, text) = solve_result(report.status);
     let sign = nlp.sign();
     let objective = sign * solution.objective;
-    let message = format!(
+    let mut message = format!(
         "stride {version}: {text}\n{} iterations, objective {}",
         report.iterations,
         crate::solve::format::sci(objective, 15)
     );
+    let sens = match d
+        .run_sens
+        .then(|| sens_suffixes(&nl, &nlp, &solution, d.n_sens_steps, sign))
+    {
+        Some(Ok(suffixes)) => suffixes,
+        Some(Err(e)) => {
+            let _ = writeln!(std::io::stderr(), "stride: run_sens: {e}");
+            message.push_str(&format!("\nrun_sens: no estimate: {e}"));
+            Vec::new()
+        }
+        None => Vec::new(),
+    };
     let duals: Vec<f64> = solution.lambda.iter().map(|l| -sign * l).collect();
     let wantsol = options
         .wantsol
@@ -416,7 +429,10 @@ pub fn run(
                     target: 0,
                     values: nz(&solution.z_upper, -sign),
                 },
-            ],
+            ]
+            .into_iter()
+            .chain(sens)
+            .collect(),
         };
         let written = write_sol(&file, &sol_path, code);
         if written.sol.is_none() {

@@ -56,6 +56,11 @@ pub struct DriverOptions {
     pub hessian_constant: bool,
     /// `max_cpu_time`, applied as a wall-clock limit.
     pub max_cpu_time: Option<f64>,
+    /// sIPOPT's `run_sens`: after the solve, the first-order estimates of the solution at the
+    /// perturbed parameters ([`super::sens`]).
+    pub run_sens: bool,
+    /// sIPOPT's `n_sens_steps` (default 1): the perturbation steps estimated.
+    pub n_sens_steps: usize,
 }
 
 impl Default for DriverOptions {
@@ -76,6 +81,8 @@ impl Default for DriverOptions {
             jac_d_constant: false,
             hessian_constant: false,
             max_cpu_time: None,
+            run_sens: false,
+            n_sens_steps: 1,
         }
     }
 }
@@ -230,6 +237,20 @@ impl DriverOptions {
                 )));
             }
             "mu_oracle" => return mu_oracle(value, origin),
+            "run_sens" => self.run_sens = yes_no()?,
+            "n_sens_steps" => {
+                self.n_sens_steps = match value.parse::<usize>() {
+                    Ok(v) if v >= 1 => v,
+                    _ => return Err(invalid("must be a positive integer")),
+                }
+            }
+            "sens_boundcheck" => {
+                yes_no()?;
+                return Ok(Handled::Noted(format!(
+                    "sens_boundcheck={value}: not implemented; the estimates are first-order \
+                     on the solution's active set, without bound correction"
+                )));
+            }
             _ => return Ok(noted(key, value)),
         }
         Ok(Handled::Applied)

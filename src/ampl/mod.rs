@@ -4,7 +4,8 @@
 //!
 //! * [`sol`]: the `.sol` writer with IPOPT's `solve_result_num` codes;
 //! * [`options`] and [`driver`]: `stride stub -AMPL`, `stride_options`, `key=value`;
-//! * [`ipopt_options`]: the IPOPT options the driver implements or accepts with a note.
+//! * [`ipopt_options`]: the IPOPT options the driver implements or accepts with a note;
+//! * [`sens`]: sIPOPT's `run_sens` convention, the sensitivity of the solution to parameters.
 
 pub use stride_core::ampl::*;
 
@@ -12,5 +13,6 @@ mod constant;
 pub mod driver;
 pub mod ipopt_options;
 pub mod options;
+pub mod sens;
 pub mod sol;
 mod tee;

@@ -461,3 +461,88 @@ fn cops_fixtures_reach_their_reference_optima_through_the_ampl_interface() {
         );
     }
 }
+
+/// The values of the suffix `name` with kind `kind` (4: real on variables, 5: on
+/// constraints) in a `.sol` file's suffix section, as index → value.
+fn sol_suffix(sol: &Sol, kind: u8, name: &str) -> Vec<(usize, f64)> {
+    let lines = &sol.suffix_lines;
+    let header = (0..lines.len().saturating_sub(1))
+        .find(|&k| lines[k].starts_with(&format!("suffix {kind} ")) && lines[k + 1] == name)
+        .unwrap_or_else(|| panic!("no suffix {name} of kind {kind} in {lines:?}"));
+    let count: usize = lines[header]
+        .split_whitespace()
+        .nth(2)
+        .unwrap()
+        .parse()
+        .unwrap();
+    lines[header + 2..header + 2 + count]
+        .iter()
+        .map(|l| {
+            let (i, v) = l.split_once(' ').unwrap();
+            (i.parse().unwrap(), v.trim().parse().unwrap())
+        })
+        .collect()
+}
+
+/// sIPOPT's convention (`run_sens=yes`) on the file Pyomo's sensitivity toolbox writes for
+/// HS071 with its product bound p = 25 a parameter perturbed to 25.5
+/// (`tests/data/ampl/make_fixtures.py`, `hs071_sens`): `sens_sol_state_1` holds the
+/// first-order estimate of the solution at 25.5. Against HS071 re-solved at p = 25.5 (stride's
+/// IPM, tol 1e-12: x = (1, 4.7274354, 3.8298426, 1.4084248)) the estimate is within
+/// 3·10⁻⁴ (second order in Δp = 0.5), where the solution at 25 is up to 2.9·10⁻² away.
+#[test]
+fn run_sens_writes_sipopts_first_order_estimate_of_the_perturbed_solution() {
+    let dir = workdir("sens", "hs071_sens");
+    let out = stride(&dir, &["stub", "-AMPL", "run_sens=yes"], None);
+    let log = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{log}");
+    let sol = read_sol(&dir.join("stub.sol"));
+    assert_eq!(sol.code, 0);
+    let resolved = [
+        1.0,
+        4.727435383492519,
+        3.829842601633067,
+        1.4084247802424077,
+    ];
+    let estimate = sol_suffix(&sol, 4, "sens_sol_state_1");
+    assert_eq!(estimate.len(), 5, "{estimate:?}");
+    for &(j, v) in &estimate[..4] {
+        let (error, moved) = (
+            (v - resolved[j]).abs(),
+            (sol.primals[j] - resolved[j]).abs(),
+        );
+        assert!(
+            error < 3e-4 && error < 0.1 * moved.max(1e-6),
+            "x[{j}]: {v} (moved {moved})"
+        );
+    }
+    assert_eq!(
+        estimate[4],
+        (4, 25.5),
+        "the parameter's variable at its new value"
+    );
+    // The duals' estimate (AMPL's signs), and the bound multipliers'.
+    assert_eq!(sol_suffix(&sol, 5, "sens_sol_state_1").len(), 3);
+    let z = sol_suffix(&sol, 4, "sens_sol_state_1_z_L");
+    assert!(
+        z.iter().any(|&(j, v)| j == 0 && v > 1.0),
+        "x[0] stays on its bound: {z:?}"
+    );
+    // Without run_sens, no estimate; with it but no parameter rows, a message and no suffix.
+    let out = stride(&dir, &["stub", "-AMPL"], None);
+    assert_eq!(out.status.code(), Some(0));
+    let sol = read_sol(&dir.join("stub.sol"));
+    assert!(!sol.suffix_lines.iter().any(|l| l == "sens_sol_state_1"));
+    let dir = workdir("sens-none", "hs071");
+    let out = stride(&dir, &["stub", "-AMPL", "run_sens=yes"], None);
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("sens_init_constr"), "{stderr}");
+    let sol = read_sol(&dir.join("stub.sol"));
+    assert!(
+        sol.message.contains("run_sens: no estimate"),
+        "{}",
+        sol.message
+    );
+    assert!(!sol.suffix_lines.iter().any(|l| l == "sens_sol_state_1"));
+}

@@ -81,3 +81,38 @@ def test_solve_nl_agrees_with_pyomo(tmp_path):
     assert r.objective == pytest.approx(pe.value(m.f), rel=1e-14)
     duals = dict(zip(r.constraint_names, r.duals))
     assert duals["product"] == pytest.approx(m.dual[m.product], rel=1e-12)
+
+
+def test_sensitivity_toolbox_runs_with_stride_as_ipopt_sens(monkeypatch):
+    """Pyomo's sensitivity_calculation(method='sipopt') finds the wheel's ``ipopt_sens``
+    (installed beside ``stride``) and reads back its first-order estimate of the solution at
+    the perturbed parameter: HS071 with its product bound 25 -> 25.2, within 10 % of the way
+    the solution moves (the error is second order in the perturbation)."""
+    import os
+    import shutil
+    import sys
+    from pathlib import Path
+
+    from pyomo.contrib.sensitivity_toolbox.sens import sensitivity_calculation
+
+    bin_dir = Path(sys.executable).parent
+    assert (bin_dir / "ipopt_sens").exists(), "ipopt_sens is installed beside stride"
+    monkeypatch.setenv("PATH", f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
+    assert shutil.which("ipopt_sens") is not None
+
+    def model(p):
+        m = hs071()
+        m.p = pe.Param(initialize=p, mutable=True)
+        m.product.deactivate()
+        m.bound = pe.Constraint(expr=m.x[0] * m.x[1] * m.x[2] * m.x[3] >= m.p)
+        return m
+
+    m = model(25.0)
+    estimated = sensitivity_calculation("sipopt", m, [m.p], [25.2])
+    exact = model(25.2)
+    res = pe.SolverFactory("stride").solve(exact)
+    assert res.solver.termination_condition == pe.TerminationCondition.optimal
+    for i in range(4):
+        est = pe.value(estimated.sens_sol_state_1[estimated.x[i]])
+        moved = abs(pe.value(estimated.x[i]) - exact.x[i].value)
+        assert abs(est - exact.x[i].value) <= 0.1 * max(moved, 1e-6), (i, est, exact.x[i].value)

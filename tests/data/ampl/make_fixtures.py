@@ -17,7 +17,8 @@ from pathlib import Path
 
 from pyomo.dae import ContinuousSet, DerivativeVar, Integral
 from pyomo.environ import (
-    ConcreteModel, Constraint, Expr_if, Expression, Objective, RangeSet, TransformationFactory, Var,
+    ConcreteModel, Constraint, Expr_if, Expression, Objective, Param, RangeSet, TransformationFactory,
+    Var,
     acos, acosh, asin, asinh, atan, atanh, cos, cosh, exp, log, log10, maximize, sin, sinh, sqrt, tan,
     tanh, value,
 )
@@ -380,6 +381,26 @@ def feature_reference(m):
     return pts
 
 
+def hs071_sens():
+    """HS071 with its product bound p a mutable parameter, set up by Pyomo's sensitivity
+    toolbox for sIPOPT (`sens_state_0`, `sens_init_constr` on the row holding p = 25, and
+    `sens_state_value_1` = 25.5), as `sensitivity_calculation(method='sipopt')` sends it."""
+    from pyomo.contrib.sensitivity_toolbox.sens import SensitivityInterface
+
+    m = ConcreteModel()
+    m.p = Param(initialize=25.0, mutable=True)
+    start = [1.0, 5.0, 5.0, 1.0]
+    m.x = Var(range(4), bounds=(1, 5), initialize=lambda m, i: start[i])
+    x = m.x
+    m.f = Objective(expr=x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2])
+    m.product = Constraint(expr=x[0] * x[1] * x[2] * x[3] >= m.p)
+    m.sphere = Constraint(expr=sum(x[i] ** 2 for i in range(4)) == 40)
+    sens = SensitivityInterface(m, clone_model=True)
+    sens.setup_sensitivity([m.p])
+    sens.perturb_parameters([25.5])
+    return sens.model_instance
+
+
 def cops_fixtures():
     """The two COPS 3.0 fixtures, built by benches/cops/cops_pyomo.py (the suite's Pyomo
     models): bearing 50 x 50 without labels (with them the .nl exceeds 1 MB) and camshape
@@ -409,6 +430,7 @@ if __name__ == "__main__":
                         ("column20_vapour60", column(20, max_vapour=60.0)),
                         ("column30", column(30))]:
         model.write(str(OUT / f"{name}.nl"))
+    write(hs071_sens(), "hs071_sens")
     m = features()
     write(m, "features")
     (OUT / "features.json").write_text(json.dumps(feature_reference(m), indent=1) + "\n")

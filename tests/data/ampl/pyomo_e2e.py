@@ -20,7 +20,10 @@ from make_fixtures import (  # noqa: E402
     column, distillation, fixed_in_constraint, held_rosenbrock, hs035, hs071, rosenbrock,
 )
 
-from pyomo.environ import SolverFactory, Suffix, TerminationCondition, value  # noqa: E402
+from pyomo.environ import (  # noqa: E402
+    ConcreteModel, Constraint, Objective, Param, SolverFactory, Suffix, TerminationCondition, Var,
+    value,
+)
 
 EXE = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else "target/release/stride")
 checks = 0
@@ -168,7 +171,54 @@ def main():
     check(res.solver.termination_condition == TerminationCondition.infeasible,
           f"4-tray column: {res.solver.termination_condition}")
 
+    sensitivity_toolbox()
     print(f"pyomo e2e: {checks} checks passed")
+
+
+def hs071_with_bound(p):
+    """HS071 with its product bound a mutable parameter p (25 is HS071 itself)."""
+    m = ConcreteModel()
+    m.p = Param(initialize=p, mutable=True)
+    start = [1.0, 5.0, 5.0, 1.0]
+    m.x = Var(range(4), bounds=(1, 5), initialize=lambda m, i: start[i])
+    x = m.x
+    m.f = Objective(expr=x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2])
+    m.product = Constraint(expr=x[0] * x[1] * x[2] * x[3] >= m.p)
+    m.sphere = Constraint(expr=sum(x[i] ** 2 for i in range(4)) == 40)
+    return m
+
+
+def sensitivity_toolbox():
+    """Pyomo's sensitivity toolbox, sensitivity_calculation(method='sipopt'), with stride as
+    its ipopt_sens executable (the same binary under sIPOPT's name): the first-order estimate
+    of the solution at p + dp agrees with a re-solve at p + dp to O(dp²), halving dp quarters
+    the error, and it is far closer than the unperturbed solution."""
+    from pyomo.contrib.sensitivity_toolbox.sens import sensitivity_calculation
+
+    with tempfile.TemporaryDirectory() as bin_dir:
+        os.symlink(EXE, os.path.join(bin_dir, "ipopt_sens"))
+        path = os.environ["PATH"]
+        os.environ["PATH"] = bin_dir + os.pathsep + path
+        try:
+            errors = []
+            for dp in (0.2, 0.1):
+                m = hs071_with_bound(25.0)
+                estimated = sensitivity_calculation("sipopt", m, [m.p], [25.0 + dp])
+                est = [value(estimated.sens_sol_state_1[estimated.x[i]]) for i in range(4)]
+                at_p = [value(estimated.x[i]) for i in range(4)]
+                exact = hs071_with_bound(25.0 + dp)
+                res = solver().solve(exact)
+                check(res.solver.termination_condition == TerminationCondition.optimal,
+                      f"hs071 at p = {25 + dp}")
+                ref = [exact.x[i].value for i in range(4)]
+                error = max(abs(a - b) for a, b in zip(est, ref))
+                moved = max(abs(a - b) for a, b in zip(at_p, ref))
+                check(error < 0.1 * moved, f"sIPOPT estimate at dp = {dp}: error {error}, moved {moved}")
+                errors.append(error)
+            ratio = errors[0] / errors[1]
+            check(3.0 < ratio < 5.0, f"sIPOPT estimate error is second order: ratio {ratio}")
+        finally:
+            os.environ["PATH"] = path
 
 
 if __name__ == "__main__":
