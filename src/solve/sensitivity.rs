@@ -49,12 +49,27 @@ use crate::linsol::{
 use crate::nlp::Nlp;
 use thiserror::Error;
 
-/// Slacks and multipliers below this (relative to max(1, |bound|) and to max(1, the largest
-/// multiplier)) count as zero when the active set is read from a solution: a constraint
-/// whose slack and multiplier are both below it is weakly active. An interior-point
-/// solution at `tol` = 10⁻⁸ has slack × multiplier ≈ μ ≤ 10⁻⁹ on each bound, so a strictly
-/// complementary pair has one of the two far above 10⁻⁴, a degenerate one both near √μ.
-pub const WEAKLY_ACTIVE: f64 = 1e-4;
+/// The test of strict complementarity on a bound or a row side at a solution, with its slack
+/// relative to max(1, |bound|) and its multiplier relative to max(1, the largest entry of ∇f
+/// and of the multipliers). At a KKT point slack ×
+/// multiplier ≈ μ, the final barrier parameter of an interior-point solve (0 for an active-set
+/// one): a strictly complementary pair has one of the two near 1 and the other near μ, a
+/// weakly active one (at its bound with a zero multiplier) both near √μ, or both 0.
+/// Weakly active: both below [`NEAR_ZERO`] and within a factor [`COMPARABLE`] of each other,
+/// or both below [`ZERO`].
+fn weakly_active((slack, multiplier): (f64, f64)) -> bool {
+    let (low, high) = (slack.min(multiplier), slack.max(multiplier));
+    high <= ZERO || (high <= NEAR_ZERO && low >= COMPARABLE * high)
+}
+
+/// See [`weakly_active`]: √μ at IPOPT's μ_min 10⁻¹¹ is 3·10⁻⁶, at μ = 10⁻⁷ (an
+/// acceptable solve) 3·10⁻⁴.
+pub const NEAR_ZERO: f64 = 1e-3;
+/// See [`weakly_active`].
+pub const COMPARABLE: f64 = 1e-2;
+/// See [`weakly_active`]: a pair this small is at its bound without a multiplier whatever
+/// their ratio (an active-set solution's exact zeros, up to rounding).
+pub const ZERO: f64 = 1e-12;
 /// Pivots below this, relative to max(1, the KKT matrix's largest entry), count as zero
 /// eigenvalues: a dependent active row leaves a pivot at rounding level, ~10⁻¹⁶ of the
 /// entries. The factorisation pivots (`linsol`'s multifrontal LDLᵀ with threshold 1×1 and
@@ -358,9 +373,11 @@ impl ActiveSet {
         for &j in parameters {
             parameter[j] = true;
         }
-        let largest = solution
-            .lambda
+        let mut gradient = vec![0.0; info.n()];
+        nlp.gradient(&solution.x, &mut gradient)?;
+        let largest = gradient
             .iter()
+            .chain(&solution.lambda)
             .chain(&solution.z_lower)
             .chain(&solution.z_upper)
             .fold(1.0f64, |a, v| a.max(v.abs()));
@@ -378,16 +395,15 @@ impl ActiveSet {
                     continue;
                 }
                 let slack = (value - bound).abs();
-                let small_slack = slack <= WEAKLY_ACTIVE * bound.abs().max(1.0);
-                let small_multiplier = multiplier <= WEAKLY_ACTIVE * largest;
-                if small_slack && small_multiplier {
+                let relative = (slack / bound.abs().max(1.0), multiplier.max(0.0) / largest);
+                if weakly_active(relative) {
                     return Err(SensitivityError::WeaklyActive {
                         what: format!("{} ({} bound {bound})", what(), side.name()),
                         slack,
                         multiplier,
                     });
                 }
-                if small_slack {
+                if relative.0 < relative.1 {
                     held = Some(side);
                 }
             }

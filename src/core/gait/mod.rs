@@ -12,6 +12,7 @@
 
 pub mod biped;
 pub mod leg;
+pub mod parametric;
 pub mod problem;
 pub mod profile;
 pub mod start;

@@ -1,0 +1,69 @@
+//! The gait's optimal cost differentiated in the step's speed V and length D
+//! (`stride::gait::cost_sensitivity`, the parametric sensitivity of the optimum through
+//! DOP853's exact derivatives) against central differences of re-solved optima (relative step
+//! 10⁻⁴, each re-solve warm-started from the solved trajectory), TCOT and MCOT, three legs.
+
+use stride::gait::{
+    CostKind, GaitOptions, GaitProblem, Leg, LegKind, cost_sensitivity, gait_settings, solve_gait,
+    solve_gait_with,
+};
+use stride::ipm::{Settings, Status};
+
+fn options() -> GaitOptions {
+    GaitOptions {
+        starts: 1,
+        settings: Settings {
+            print_level: 0,
+            tol: 1e-10,
+            ..gait_settings()
+        },
+        ..GaitOptions::default()
+    }
+}
+
+#[test]
+fn the_optimal_cost_moves_with_speed_and_step_as_its_sensitivity_says() {
+    let options = options();
+    for cost in [CostKind::Tcot, CostKind::Mcot] {
+        for kind in [LegKind::Serial, LegKind::Parallel, LegKind::Symmetric] {
+            let mut problem = GaitProblem::paper(Leg::new(kind, 2.0).unwrap(), cost);
+            problem.nodes = 20;
+            let sink = &mut std::io::sink();
+            let at = solve_gait(&problem, &options, sink).unwrap();
+            assert_eq!(at.status, Status::Optimal, "{cost} {kind}");
+            let s = cost_sensitivity(&problem, &options, &at).unwrap();
+            assert!(
+                (s.cost - at.cost).abs() <= 1e-9 * at.cost,
+                "{cost} {kind}: the parametric optimum {} is not the solved {}",
+                s.cost,
+                at.cost
+            );
+            let resolved = |change: &dyn Fn(&mut GaitProblem)| {
+                let mut p = problem.clone();
+                change(&mut p);
+                let warm = [at.trajectory.clone()];
+                let mut cold = options.clone();
+                cold.starts = 0;
+                let r = solve_gait_with(&p, &cold, &warm, &mut std::io::sink()).unwrap();
+                assert_eq!(r.status, Status::Optimal, "{cost} {kind} re-solve");
+                r.cost
+            };
+            let (v, d) = (problem.speed, problem.step);
+            let (hv, hd) = (1e-4 * v, 1e-4 * d);
+            let by_speed =
+                (resolved(&|p| p.speed = v + hv) - resolved(&|p| p.speed = v - hv)) / (2.0 * hv);
+            let by_step =
+                (resolved(&|p| p.step = d + hd) - resolved(&|p| p.step = d - hd)) / (2.0 * hd);
+            for (what, exact, central) in [("V", s.speed, by_speed), ("D", s.step, by_step)] {
+                let error = (exact - central).abs() / central.abs();
+                println!(
+                    "{cost} {kind}: dJ*/d{what} = {exact:.10e}, central {central:.10e}, {error:.1e}"
+                );
+                assert!(
+                    error < 1e-5,
+                    "{cost} {kind}: dJ*/d{what} {exact} vs central {central}"
+                );
+            }
+        }
+    }
+}
