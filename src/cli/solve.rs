@@ -2,8 +2,8 @@
 
 use super::{CliError, say};
 use crate::gait::{
-    CostKind, GaitOptions, GaitProblem, GaitResult, Leg, LegKind, Transcription, gait_settings,
-    solve_gait,
+    CostKind, GaitOptions, GaitProblem, GaitResult, Leg, LegKind, StepParameter, Transcription,
+    cost_sensitivity, gait_settings, solve_gait,
 };
 use crate::solve::AlgorithmKind;
 use crate::solve::Settings;
@@ -45,10 +45,54 @@ pub struct Args {
     /// Print one JSON object instead of the solver log and summary.
     #[arg(long)]
     json: bool,
+    /// Also the derivatives of the optimal cost J* in these parameters of the step,
+    /// comma-separated: speed (dJ*/dV), step (dJ*/dD); exact, by the parametric sensitivity
+    /// of the optimum (JSON: "sensitivity": {"speed": ..., "step": ...}).
+    #[arg(long, value_name = "PARAMETERS")]
+    sensitivity: Option<String>,
     /// An interior-point option by IPOPT's name, e.g. `--option mu_strategy=adaptive`
     /// (repeatable; `stride -=` lists them).
     #[arg(long = "option", value_name = "NAME=VALUE")]
     options: Vec<String>,
+}
+
+/// The parameters `--sensitivity` names, in order, each once.
+fn sensitivity_parameters(list: Option<&str>) -> Result<Vec<StepParameter>, CliError> {
+    let Some(list) = list else {
+        return Ok(Vec::new());
+    };
+    let mut parameters = Vec::new();
+    for name in list.split(',').map(str::trim) {
+        let parameter: StepParameter = name.parse().map_err(|message| CliError::Invalid {
+            arg: "--sensitivity",
+            message,
+        })?;
+        if !parameters.contains(&parameter) {
+            parameters.push(parameter);
+        }
+    }
+    Ok(parameters)
+}
+
+/// The derivatives `parameters` asks for, by name.
+fn sensitivity_of(
+    problem: &GaitProblem,
+    options: &GaitOptions,
+    result: &GaitResult,
+    parameters: &[StepParameter],
+) -> Result<Vec<(&'static str, f64)>, CliError> {
+    if parameters.is_empty() {
+        return Ok(Vec::new());
+    }
+    let s = cost_sensitivity(problem, options, result)
+        .map_err(|e| CliError::Failed(format!("--sensitivity: {e}")))?;
+    Ok(parameters
+        .iter()
+        .map(|p| match p {
+            StepParameter::Speed => ("speed", s.speed),
+            StepParameter::Step => ("step", s.step),
+        })
+        .collect())
 }
 
 /// The problem and options the arguments describe.
@@ -117,6 +161,7 @@ pub(super) fn settings_from(
 /// Runs `stride solve`: exit 0 when the best start is optimal (or acceptable), 1 otherwise.
 pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let (problem, options) = setup(args)?;
+    let parameters = sensitivity_parameters(args.sensitivity.as_deref())?;
     let mut log: Box<dyn std::io::Write> = if args.json {
         Box::new(std::io::sink())
     } else {
@@ -125,11 +170,22 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let result =
         solve_gait(&problem, &options, &mut log).map_err(|e| CliError::Failed(e.to_string()))?;
     drop(log);
+    let sensitivity = sensitivity_of(&problem, &options, &result, &parameters)?;
     if args.json {
-        let text = serde_json::to_string(&result).map_err(|e| CliError::Failed(e.to_string()))?;
-        say!("{text}")?;
+        let failed = |e: serde_json::Error| CliError::Failed(e.to_string());
+        let mut value = serde_json::to_value(&result).map_err(failed)?;
+        if let (false, Some(object)) = (sensitivity.is_empty(), value.as_object_mut()) {
+            let entries =
+                (sensitivity.iter()).map(|&(k, v)| (k.to_string(), serde_json::Value::from(v)));
+            object.insert("sensitivity".into(), entries.collect());
+        }
+        say!("{value}")?;
     } else {
         print_summary(&result)?;
+        for (name, value) in &sensitivity {
+            let symbol = if *name == "speed" { "V" } else { "D" };
+            say!("dJ*/d{symbol} = {value:.10e}   (sensitivity of the optimum, {name})")?;
+        }
     }
     if crate::solve::interrupt::stop_requested() {
         return Ok(super::interrupt::report(

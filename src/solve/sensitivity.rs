@@ -65,8 +65,11 @@ fn weakly_active((slack, multiplier): (f64, f64)) -> bool {
 /// See [`weakly_active`]: √μ at IPOPT's μ_min 10⁻¹¹ is 3·10⁻⁶, at μ = 10⁻⁷ (an
 /// acceptable solve) 3·10⁻⁴.
 pub const NEAR_ZERO: f64 = 1e-3;
-/// See [`weakly_active`].
-pub const COMPARABLE: f64 = 1e-2;
+/// See [`weakly_active`]: at the corner of `tests/solver/sensitivity.rs` (a bound with a zero
+/// multiplier) the interior-point solution has slack 4·10⁻⁶ and multiplier 8·10⁻⁶; a gait's
+/// force bound held by a multiplier of 4·10⁻⁵ has slack 7·10⁻⁷ at `tol` = 10⁻⁸ (a factor 57)
+/// and 2·10⁻⁷ at 10⁻¹⁰.
+pub const COMPARABLE: f64 = 0.1;
 /// See [`weakly_active`]: a pair this small is at its bound without a multiplier whatever
 /// their ratio (an active-set solution's exact zeros, up to rounding).
 pub const ZERO: f64 = 1e-12;
