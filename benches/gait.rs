@@ -4,12 +4,16 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use stride::algorithms::solve_controlled;
+use stride::gait::parametric::StepParameters;
 use stride::gait::{
     CostKind, GaitOptions, GaitProblem, Leg, LegKind, Transcription, gait_settings, solve_gait,
 };
 use stride::ipm::{Settings, Status};
 use stride::nlp::Nlp;
-use stride::ocp::OcpNlp;
+use stride::ocp::{OcpModel, OcpNlp};
+use stride::solve::sensitivity::{Parameter, sensitivity};
+use stride::solve::{SolveControl, WarmStart};
 
 fn gait_solve(c: &mut Criterion) {
     let mut group = c.benchmark_group("gait/solve-n20");
@@ -38,7 +42,7 @@ fn gait_solve(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, gait_solve, gait_evaluations);
+criterion_group!(benches, gait_solve, gait_evaluations, gait_sensitivity);
 criterion_main!(benches);
 
 /// The evaluations one IPM iteration makes, at guess 0 (N = 20, multiple shooting): what a
@@ -63,6 +67,49 @@ fn gait_evaluations(c: &mut Criterion) {
         });
         group.bench_function(BenchmarkId::new("hessian", cost.name()), |b| {
             b.iter(|| nlp.hessian(black_box(&x), 1.0, &lambda, &mut hess).unwrap())
+        });
+    }
+    group.finish();
+}
+
+/// The cost of one sensitivity of a gait optimum (T and D, N = 20, multiple shooting) against
+/// one re-solve at a perturbed parameter (the speed 10⁻⁴ higher, warm-started primal-dual from
+/// the optimum), what a central difference needs two of per parameter.
+fn gait_sensitivity(c: &mut Criterion) {
+    let mut group = c.benchmark_group("gait/sensitivity-n20");
+    group.sample_size(20);
+    let settings = Settings {
+        print_level: 0,
+        ..gait_settings()
+    };
+    for cost in [CostKind::Tcot, CostKind::Mcot] {
+        let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), cost);
+        problem.nodes = 20;
+        let parametric = |problem: &GaitProblem| {
+            let t = problem.transcription(Transcription::Multiple);
+            OcpNlp::new(OcpModel::new(StepParameters(problem.clone()), t).unwrap()).unwrap()
+        };
+        let nlp = parametric(&problem);
+        let (solution, report) =
+            solve_controlled(&nlp, &settings, SolveControl::default()).unwrap();
+        assert_eq!(report.status, Status::Optimal);
+        let q = nlp.model().layout().parameters().start;
+        let parameters = [Parameter::Variable(q), Parameter::Variable(q + 1)];
+        group.bench_function(BenchmarkId::new("sensitivity", cost.name()), |b| {
+            b.iter(|| sensitivity(black_box(&nlp), &solution, &parameters).unwrap())
+        });
+        let mut perturbed = problem.clone();
+        perturbed.speed *= 1.0 + 1e-4;
+        let resolve = parametric(&perturbed);
+        let warm = WarmStart::from_solution(&solution);
+        group.bench_function(BenchmarkId::new("warm-re-solve", cost.name()), |b| {
+            b.iter(|| {
+                let control = SolveControl {
+                    warm_start: Some(&warm),
+                    ..SolveControl::default()
+                };
+                solve_controlled(black_box(&resolve), &settings, control).unwrap()
+            })
         });
     }
     group.finish();
