@@ -203,7 +203,7 @@ fn every_transcription_differentiates_the_reach_in_its_fixed_distance() {
     ];
     for t in transcriptions {
         let d = 0.7;
-        let nlp = |d: f64| OcpNlp::new(OcpModel::new(Reach { distance: d }, t.clone()).unwrap());
+        let nlp = |d: f64| OcpNlp::new(OcpModel::new(Reach { distance: d }, t).unwrap());
         let at_d = nlp(d).unwrap();
         let q = at_d.model().layout().parameters().start;
         let at = solved(&at_d, None);
