@@ -57,42 +57,13 @@ pub struct Args {
 }
 
 /// The parameters `--sensitivity` names, in order, each once.
-fn sensitivity_parameters(list: Option<&str>) -> Result<Vec<StepParameter>, CliError> {
-    let Some(list) = list else {
-        return Ok(Vec::new());
-    };
-    let mut parameters = Vec::new();
-    for name in list.split(',').map(str::trim) {
-        let parameter: StepParameter = name.parse().map_err(|message| CliError::Invalid {
+pub(super) fn sensitivity_parameters(list: Option<&str>) -> Result<Vec<StepParameter>, CliError> {
+    list.map_or(Ok(Vec::new()), |list| {
+        StepParameter::parse_list(list).map_err(|message| CliError::Invalid {
             arg: "--sensitivity",
             message,
-        })?;
-        if !parameters.contains(&parameter) {
-            parameters.push(parameter);
-        }
-    }
-    Ok(parameters)
-}
-
-/// The derivatives `parameters` asks for, by name.
-fn sensitivity_of(
-    problem: &GaitProblem,
-    options: &GaitOptions,
-    result: &GaitResult,
-    parameters: &[StepParameter],
-) -> Result<Vec<(&'static str, f64)>, CliError> {
-    if parameters.is_empty() {
-        return Ok(Vec::new());
-    }
-    let s = cost_sensitivity(problem, options, result)
-        .map_err(|e| CliError::Failed(format!("--sensitivity: {e}")))?;
-    Ok(parameters
-        .iter()
-        .map(|p| match p {
-            StepParameter::Speed => ("speed", s.speed),
-            StepParameter::Step => ("step", s.step),
         })
-        .collect())
+    })
 }
 
 /// The problem and options the arguments describe.
@@ -170,21 +141,30 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let result =
         solve_gait(&problem, &options, &mut log).map_err(|e| CliError::Failed(e.to_string()))?;
     drop(log);
-    let sensitivity = sensitivity_of(&problem, &options, &result, &parameters)?;
+    let sensitivity = if parameters.is_empty() {
+        None
+    } else {
+        let s = cost_sensitivity(&problem, &options, &result)
+            .map_err(|e| CliError::Failed(format!("--sensitivity: {e}")))?;
+        Some(s)
+    };
     if args.json {
         let failed = |e: serde_json::Error| CliError::Failed(e.to_string());
         let mut value = serde_json::to_value(&result).map_err(failed)?;
-        if let (false, Some(object)) = (sensitivity.is_empty(), value.as_object_mut()) {
-            let entries =
-                (sensitivity.iter()).map(|&(k, v)| (k.to_string(), serde_json::Value::from(v)));
-            object.insert("sensitivity".into(), entries.collect());
+        if let (Some(s), Some(object)) = (&sensitivity, value.as_object_mut()) {
+            object.insert("sensitivity".into(), s.to_json(&parameters));
         }
         say!("{value}")?;
     } else {
         print_summary(&result)?;
-        for (name, value) in &sensitivity {
-            let symbol = if *name == "speed" { "V" } else { "D" };
-            say!("dJ*/d{symbol} = {value:.10e}   (sensitivity of the optimum, {name})")?;
+        if let Some(s) = &sensitivity {
+            for &p in &parameters {
+                let symbol = if p == StepParameter::Speed { "V" } else { "D" };
+                say!(
+                    "dJ*/d{symbol} = {:.10e}   (sensitivity of the optimum)",
+                    s.of(p)
+                )?;
+            }
         }
     }
     if crate::solve::interrupt::stop_requested() {

@@ -1,9 +1,9 @@
 //! `stride sweep`: a design study over any product of legs, r, V, D and costs, as JSON lines;
 //! resumable, shardable, and `--merge` to combine shards.
 
-use super::solve::settings_from;
+use super::solve::{sensitivity_parameters, settings_from};
 use super::{CliError, worker_threads};
-use crate::gait::{CostKind, GaitOptions, LegKind, Transcription};
+use crate::gait::{CostKind, GaitOptions, LegKind, StepParameter, Transcription};
 use crate::solve::AlgorithmKind;
 use crate::sweep::{
     Outcome, Prefer, Progress, ResultsFile, Resume, Shard, SweepPlan, SweepSpec, merge, parse_grid,
@@ -50,6 +50,11 @@ pub struct Args {
     /// An interior-point option, e.g. `--option mu_strategy=adaptive` (repeatable).
     #[arg(long = "option", value_name = "NAME=VALUE")]
     options: Vec<String>,
+    /// Also record the derivatives of each optimal cost in these step parameters,
+    /// comma-separated: speed, step (as `stride solve --sensitivity`; a "sensitivity" field
+    /// per line).
+    #[arg(long, value_name = "PARAMETERS")]
+    sensitivity: Option<String>,
     /// Run only shard K of N (1-based): the cases whose index is K−1 modulo N.
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
@@ -103,15 +108,22 @@ fn spec(args: &Args) -> Result<SweepSpec, CliError> {
     })
 }
 
-/// The settings recorded with each line: those that change a result beyond its case key.
-fn sweep_settings(args: &Args) -> serde_json::Value {
+/// The settings recorded with each line: those that change a result beyond its case key
+/// (and the sensitivities asked for, when there are any, so that a results file without them
+/// is not taken for one with them).
+fn sweep_settings(args: &Args, sensitivity: &[StepParameter]) -> serde_json::Value {
     let mut options: Vec<String> = args
         .options
         .iter()
         .map(|o| o.split_whitespace().collect::<String>())
         .collect();
     options.sort();
-    serde_json::json!({ "starts": args.starts, "options": options })
+    let mut settings = serde_json::json!({ "starts": args.starts, "options": options });
+    if !sensitivity.is_empty() {
+        let names: Vec<&str> = sensitivity.iter().map(|p| p.name()).collect();
+        settings["sensitivity"] = names.into();
+    }
+    settings
 }
 
 /// Runs `stride sweep`: exit 0 when every case of the shard converged, 1 when some failed
@@ -161,16 +173,18 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             args.out.display()
         );
     }
+    let sensitivity = sensitivity_parameters(args.sensitivity.as_deref())?;
     let plan = SweepPlan {
         cases: &cases,
         options: &options,
-        settings: sweep_settings(args),
+        settings: sweep_settings(args, &sensitivity),
         resume: Resume {
             retry_failed: args.retry_failed,
             resolve_changed: args.resolve_changed,
         },
         shard,
         batch: 2 * pool.current_num_threads(),
+        sensitivity: &sensitivity,
     };
     let summary = pool
         .install(|| run_sweep(&plan, &mut file, &mut report))

@@ -28,6 +28,28 @@ pub enum StepParameter {
     Step,
 }
 
+impl StepParameter {
+    /// The name on the command line and in results: `speed`, `step`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Speed => "speed",
+            Self::Step => "step",
+        }
+    }
+
+    /// The parameters of a comma-separated list (`speed,step`), in order, each once.
+    pub fn parse_list(list: &str) -> Result<Vec<Self>, String> {
+        let mut parameters = Vec::new();
+        for name in list.split(',').map(str::trim) {
+            let parameter: Self = name.parse()?;
+            if !parameters.contains(&parameter) {
+                parameters.push(parameter);
+            }
+        }
+        Ok(parameters)
+    }
+}
+
 impl std::str::FromStr for StepParameter {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
@@ -57,6 +79,24 @@ pub struct CostSensitivity {
     /// J* of the parametric re-solve (the solved optimum's, up to the solver's tolerance).
     #[serde(skip)]
     pub cost: f64,
+}
+
+impl CostSensitivity {
+    /// The derivative in `parameter`.
+    pub fn of(&self, parameter: StepParameter) -> f64 {
+        match parameter {
+            StepParameter::Speed => self.speed,
+            StepParameter::Step => self.step,
+        }
+    }
+
+    /// The derivatives in `parameters` as a JSON object keyed by their names.
+    pub fn to_json(&self, parameters: &[StepParameter]) -> serde_json::Value {
+        let entries = parameters
+            .iter()
+            .map(|&p| (p.name().to_string(), serde_json::Value::from(self.of(p))));
+        serde_json::Value::Object(entries.collect())
+    }
 }
 
 /// The sensitivity of the optimum `result` of `problem` (solved with `options`) to V and D.

@@ -17,7 +17,9 @@ mod results;
 pub use grid::{Case, Shard, SweepSpec, parse_grid};
 pub use results::{CaseKey, MergeSummary, Prefer, Recorded, ResultsError, ResultsFile, merge};
 
-use crate::gait::{GaitOptions, GaitResult, solve_gait};
+use crate::gait::{
+    CostSensitivity, GaitOptions, GaitResult, StepParameter, cost_sensitivity, solve_gait,
+};
 use rayon::prelude::*;
 use serde_json::Value;
 
@@ -57,6 +59,15 @@ pub struct SweepPlan<'a> {
     pub shard: Shard,
     /// Cases solved at a time on the current rayon pool.
     pub batch: usize,
+    /// The step parameters whose sensitivity each solved case records (`"sensitivity"`, as
+    /// `stride solve --json`; a sensitivity that cannot be computed as `"sensitivity_error"`).
+    pub sensitivity: &'a [StepParameter],
+}
+
+/// A solved case: its result and, if asked, its optimal cost's sensitivity.
+struct Solved {
+    result: GaitResult,
+    sensitivity: Option<Result<CostSensitivity, String>>,
 }
 
 /// How the cases of one run went.
@@ -153,12 +164,9 @@ pub fn run_sweep(
         }
     }
     for chunk in pending.chunks(plan.batch.max(1)) {
-        let results: Vec<Result<GaitResult, String>> = chunk
+        let results: Vec<Result<Solved, String>> = chunk
             .par_iter()
-            .map(|case| {
-                solve_gait(&case.problem, plan.options, &mut std::io::sink())
-                    .map_err(|e| e.to_string())
-            })
+            .map(|case| solve_case(case, plan))
             .collect();
         if crate::solve::interrupt::stop_requested() {
             // Solves of this batch may have been cut short: none of its lines is written.
@@ -166,12 +174,13 @@ pub fn run_sweep(
             break;
         }
         for (case, result) in chunk.iter().zip(results) {
-            let line = result_line(&key(case), &result, &plan.settings);
+            let line = result_line(&key(case), &result, plan);
             out.append(key(case), &line)?;
             summary.solved += 1;
-            summary.failed += usize::from(!result.as_ref().is_ok_and(|r| r.status.is_success()));
+            let succeeded = |s: &Solved| s.result.status.is_success();
+            summary.failed += usize::from(!result.as_ref().is_ok_and(succeeded));
             let outcome = match &result {
-                Ok(r) => Outcome::Solved(r),
+                Ok(s) => Outcome::Solved(&s.result),
                 Err(message) => Outcome::Error(message),
             };
             progress(&Progress {
@@ -183,6 +192,18 @@ pub fn run_sweep(
         }
     }
     Ok(summary)
+}
+
+/// Solves one case, and its sensitivity if the plan asks for one and the solve succeeded.
+fn solve_case(case: &Case, plan: &SweepPlan<'_>) -> Result<Solved, String> {
+    let result =
+        solve_gait(&case.problem, plan.options, &mut std::io::sink()).map_err(|e| e.to_string())?;
+    let sensitivity = (!plan.sensitivity.is_empty() && result.status.is_success())
+        .then(|| cost_sensitivity(&case.problem, plan.options, &result).map_err(|e| e.to_string()));
+    Ok(Solved {
+        result,
+        sensitivity,
+    })
 }
 
 /// Whether a held case is solved again.
@@ -227,10 +248,17 @@ fn check_settings(
 
 /// The line of a solved case (its result) or of a case that could not be solved (the key
 /// fields and the error), each with the run's settings.
-fn result_line(key: &CaseKey, result: &Result<GaitResult, String>, settings: &Value) -> String {
+fn result_line(key: &CaseKey, result: &Result<Solved, String>, plan: &SweepPlan<'_>) -> String {
     let mut fields = match result {
-        Ok(r) => match serde_json::to_value(r) {
-            Ok(Value::Object(m)) => m,
+        Ok(s) => match serde_json::to_value(&s.result) {
+            Ok(Value::Object(mut m)) => {
+                match &s.sensitivity {
+                    Some(Ok(d)) => m.insert("sensitivity".into(), d.to_json(plan.sensitivity)),
+                    Some(Err(e)) => m.insert("sensitivity_error".into(), e.clone().into()),
+                    None => None,
+                };
+                m
+            }
             other => {
                 let mut m = key.fields();
                 m.insert(
@@ -246,6 +274,6 @@ fn result_line(key: &CaseKey, result: &Result<GaitResult, String>, settings: &Va
             m
         }
     };
-    fields.insert("sweep_settings".into(), settings.clone());
+    fields.insert("sweep_settings".into(), plan.settings.clone());
     Value::Object(fields).to_string()
 }

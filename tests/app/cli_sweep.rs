@@ -406,3 +406,50 @@ fn only_complete_valid_results_count_as_solved() {
     assert_eq!(std::fs::read_to_string(&out).unwrap(), text);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--sensitivity speed,step` records dJ*/dV and dJ*/dD per case, the numbers of
+/// `stride solve --sensitivity` (which `tests/app/gait_sensitivity.rs` checks against
+/// re-solved central differences); the request is part of the recorded settings, so a file
+/// without it is not resumed as one with it.
+#[test]
+fn a_sweep_records_the_sensitivity_of_each_optimum() {
+    let dir = scratch("sensitivity");
+    let out = dir.join("results.jsonl");
+    let path = out.to_str().unwrap();
+    let case = [
+        "--speeds", "0.7", "--costs", "mcot", "--nodes", "20", "--starts", "1",
+    ];
+    let with = [
+        &["sweep", "--out", path][..],
+        &case,
+        &["--sensitivity", "speed,step"],
+    ]
+    .concat();
+    let run = stride(&with);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let line = &lines(&out)[0];
+    let solve = stride(&[
+        "solve",
+        "--json",
+        "--sensitivity",
+        "speed,step",
+        "--speed",
+        "0.7",
+        "--cost",
+        "mcot",
+        "--nodes",
+        "20",
+        "--starts",
+        "1",
+    ]);
+    let solved: Value = serde_json::from_slice(&solve.stdout).unwrap();
+    assert_eq!(line["sensitivity"], solved["sensitivity"], "{line}");
+    assert!(line["sensitivity"]["speed"].as_f64().unwrap() > 0.0);
+    let without = stride(&[&["sweep", "--out", path][..], &case].concat());
+    assert_eq!(without.status.code(), Some(2), "{}", stderr(&without));
+    assert!(
+        stderr(&without).contains("other settings"),
+        "{}",
+        stderr(&without)
+    );
+}
