@@ -381,20 +381,26 @@ def feature_reference(m):
     return pts
 
 
-def hs071_sens():
-    """HS071 with its product bound p a mutable parameter, set up by Pyomo's sensitivity
-    toolbox for sIPOPT (`sens_state_0`, `sens_init_constr` on the row holding p = 25, and
-    `sens_state_value_1` = 25.5), as `sensitivity_calculation(method='sipopt')` sends it."""
-    from pyomo.contrib.sensitivity_toolbox.sens import SensitivityInterface
-
+def hs071_with_bound(p):
+    """HS071 with its product bound a mutable parameter p (25 is HS071 itself)."""
     m = ConcreteModel()
-    m.p = Param(initialize=25.0, mutable=True)
+    m.p = Param(initialize=p, mutable=True)
     start = [1.0, 5.0, 5.0, 1.0]
     m.x = Var(range(4), bounds=(1, 5), initialize=lambda m, i: start[i])
     x = m.x
     m.f = Objective(expr=x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2])
     m.product = Constraint(expr=x[0] * x[1] * x[2] * x[3] >= m.p)
     m.sphere = Constraint(expr=sum(x[i] ** 2 for i in range(4)) == 40)
+    return m
+
+
+def hs071_sens():
+    """HS071 with its product bound p = 25 set up by Pyomo's sensitivity toolbox for sIPOPT
+    (`sens_state_0`, `sens_init_constr` on the row holding p, and `sens_state_value_1` =
+    25.5), as `sensitivity_calculation(method='sipopt')` sends it."""
+    from pyomo.contrib.sensitivity_toolbox.sens import SensitivityInterface
+
+    m = hs071_with_bound(25.0)
     sens = SensitivityInterface(m, clone_model=True)
     sens.setup_sensitivity([m.p])
     sens.perturb_parameters([25.5])

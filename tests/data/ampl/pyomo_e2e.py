@@ -17,13 +17,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from make_fixtures import (  # noqa: E402
-    column, distillation, fixed_in_constraint, held_rosenbrock, hs035, hs071, rosenbrock,
+    column, distillation, fixed_in_constraint, held_rosenbrock, hs035, hs071, hs071_with_bound,
+    rosenbrock,
 )
 
-from pyomo.environ import (  # noqa: E402
-    ConcreteModel, Constraint, Objective, Param, SolverFactory, Suffix, TerminationCondition, Var,
-    value,
-)
+from pyomo.environ import SolverFactory, Suffix, TerminationCondition, value  # noqa: E402
 
 EXE = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else "target/release/stride")
 checks = 0
@@ -173,19 +171,6 @@ def main():
 
     sensitivity_toolbox()
     print(f"pyomo e2e: {checks} checks passed")
-
-
-def hs071_with_bound(p):
-    """HS071 with its product bound a mutable parameter p (25 is HS071 itself)."""
-    m = ConcreteModel()
-    m.p = Param(initialize=p, mutable=True)
-    start = [1.0, 5.0, 5.0, 1.0]
-    m.x = Var(range(4), bounds=(1, 5), initialize=lambda m, i: start[i])
-    x = m.x
-    m.f = Objective(expr=x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2])
-    m.product = Constraint(expr=x[0] * x[1] * x[2] * x[3] >= m.p)
-    m.sphere = Constraint(expr=sum(x[i] ** 2 for i in range(4)) == 40)
-    return m
 
 
 def sensitivity_toolbox():
