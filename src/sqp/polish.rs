@@ -48,11 +48,9 @@ const REFINEMENT_STEPS: usize = 10;
 /// Violation of an inactive row, relative to 1 + |b_k|, and of a multiplier's sign, relative
 /// to 1 + ‖z‖∞, that a polished point may have.
 const FEASIBILITY: f64 = 1e-9;
-/// The violation of an inactive row, relative to 1 + |b_k|, that a solution on the last face
-/// ([`Polisher::solve_on_last_face`]) may have: rounding only. A row the step violates
-/// belongs on the face, and only clarabel can put it there: with [`FEASIBILITY`], camshape's
-/// convexity rows stayed violated by 4·10⁻¹⁰ over iterations of face steps, which the chain
-/// of second differences turns into an objective 6·10⁻⁶ off.
+/// The violation of a row, relative to 1 + |b_k|, that a solution on the last face
+/// ([`Polisher::solve_on_last_face`]) may have: rounding only. An inactive row the step
+/// violates belongs on the face, and only clarabel can put it there.
 const FACE_FEASIBILITY: f64 = 1e-13;
 
 /// A matrix in compressed-column form (clarabel's layout), read only.
@@ -354,7 +352,9 @@ fn positions(rows: usize, active: &[usize]) -> Vec<Option<usize>> {
 /// Whether (d, z) with the rows `active` active is optimal for the QP (a KKT point; its
 /// minimiser when P is positive semidefinite): up to `feasibility` relative to 1 + |b_k|,
 /// the slack b − A d of every active row is 0 (a face whose rows are inconsistent leaves a
-/// residual the refinement's test can miss when it is small) and that of every other row
+/// residual the refinement's test can miss when it is small: camshape-200's face steps kept
+/// rows violated by 4·10⁻¹⁰, which its chain of second differences turns into an objective
+/// 6·10⁻⁶ off) and that of every other row
 /// ≥ 0; every inequality dual is ≥ 0 up to [`FEASIBILITY`] (stationarity holds by
 /// construction). Duals within the tolerance below 0 are set to 0.
 fn is_optimal(
