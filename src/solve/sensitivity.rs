@@ -51,12 +51,11 @@ use thiserror::Error;
 
 /// The test of strict complementarity on a bound or a row side at a solution, with its slack
 /// relative to max(1, |bound|) and its multiplier relative to max(1, the largest entry of ∇f
-/// and of the multipliers). At a KKT point slack ×
-/// multiplier ≈ μ, the final barrier parameter of an interior-point solve (0 for an active-set
-/// one): a strictly complementary pair has one of the two near 1 and the other near μ, a
-/// weakly active one (at its bound with a zero multiplier) both near √μ, or both 0.
-/// Weakly active: both below [`NEAR_ZERO`] and within a factor [`COMPARABLE`] of each other,
-/// or both below [`ZERO`].
+/// and of the multipliers). At a KKT point slack × multiplier ≈ μ, the final barrier
+/// parameter of an interior-point solve (0 for an active-set one): a strictly complementary
+/// pair has one of the two near 1 and the other near μ, a weakly active one (at its bound
+/// with a zero multiplier) both near √μ, or both 0. Weakly active: both below [`NEAR_ZERO`]
+/// with the smaller at least [`COMPARABLE`] times the larger, or both below [`ZERO`].
 fn weakly_active((slack, multiplier): (f64, f64)) -> bool {
     let (low, high) = (slack.min(multiplier), slack.max(multiplier));
     high <= ZERO || (high <= NEAR_ZERO && low >= COMPARABLE * high)
