@@ -6,8 +6,8 @@ use crate::{errors, interrupt, options, output::PythonStdout};
 use pyo3::prelude::*;
 use serde::Serialize;
 use stride::gait::{
-    CostKind, GaitOptions, GaitProblem, GaitProfile, GaitResult, Leg, LegKind, Transcription,
-    gait_settings, solve_gait,
+    CostKind, GaitOptions, GaitProblem, GaitProfile, GaitResult, Leg, LegKind, StepParameter,
+    Transcription, cost_sensitivity, gait_settings, solve_gait,
 };
 
 /// A result of `stride solve --json` and the time series the paper plots.
@@ -25,6 +25,9 @@ struct Solved<'a> {
     profile: &'a GaitProfile,
     /// The best start's solver report.
     report: &'a stride::solve::SolveReport,
+    /// dJ*/dp for the parameters asked for, by name (absent when none were).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sensitivity: Option<serde_json::Value>,
 }
 
 /// The problem and the solve options of the arguments, checked with the messages of
@@ -82,7 +85,7 @@ fn setup(
 
 /// Solves one step; returns the result, the node trajectory and the sampled step as JSON.
 #[pyfunction]
-#[pyo3(signature = (leg, ratio, speed, step, cost, nodes, lmin, transcription, starts, method, options, print_level, samples))]
+#[pyo3(signature = (leg, ratio, speed, step, cost, nodes, lmin, transcription, starts, method, options, print_level, samples, sensitivity))]
 #[allow(clippy::too_many_arguments)]
 pub fn gait_solve(
     py: Python<'_>,
@@ -99,6 +102,7 @@ pub fn gait_solve(
     options: Vec<(String, String)>,
     print_level: usize,
     samples: usize,
+    sensitivity: &str,
 ) -> PyResult<String> {
     let (problem, options) = setup(
         leg,
@@ -119,16 +123,25 @@ pub fn gait_solve(
             "invalid value for samples: must be at least 1",
         ));
     }
+    let parameters = match sensitivity {
+        "" => Vec::new(),
+        list => StepParameter::parse_list(list)
+            .map_err(|e| errors::option(format!("invalid value for sensitivity: {e}")))?,
+    };
     // SAFETY: the solve touches no Python object but through `PythonStdout`, which attaches.
     let solved = unsafe {
         interrupt::detached(py, || {
             let mut log = PythonStdout::new();
             let result = solve_gait(&problem, &options, &mut log)?;
             let profile = GaitProfile::sample(&problem, &result.trajectory, samples)?;
-            Ok::<_, stride::gait::GaitError>((result, profile))
+            let sensitivity = match parameters.is_empty() {
+                true => None,
+                false => Some(cost_sensitivity(&problem, &options, &result)?.to_json(&parameters)),
+            };
+            Ok::<_, stride::gait::GaitError>((result, profile, sensitivity))
         })
     }?;
-    let (result, profile) = solved.map_err(|e| errors::solve(e.to_string()))?;
+    let (result, profile, sensitivity) = solved.map_err(|e| errors::solve(e.to_string()))?;
     let t = &result.trajectory;
     let duration = problem.duration();
     let times = (0..t.x.len())
@@ -142,6 +155,7 @@ pub fn gait_solve(
         forces: t.force.clone(),
         profile: &profile,
         report: &result.report,
+        sensitivity,
     };
     serde_json::to_string(&out).map_err(|e| errors::solve(e.to_string()))
 }

@@ -89,3 +89,21 @@ def test_bad_arguments_name_the_argument(kwargs, name):
 def test_invalid_problem_raises_model_error():
     with pytest.raises(stride.StrideError):
         stride.gait.solve(speed=-1.0, nodes=10)
+
+
+def test_sensitivity_equals_stride_solve_and_names_its_parameters(rust_binary):
+    """``sensitivity=("speed", "step")`` gives the numbers of ``stride solve --sensitivity``
+    (checked against re-solved central differences in the Rust tests); the leg ratio is not
+    available yet and an unknown name is an OptionError naming the argument."""
+    case = CASES[0]
+    args = [*cli_args(case), "--sensitivity", "speed,step"]
+    out = subprocess.run([rust_binary, *args], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    reference = json.loads(out.stdout)["sensitivity"]
+    sol = stride.gait.solve(**case, sensitivity=("speed", "step"))
+    assert set(sol.sensitivity) == {"speed", "step"}
+    for name in ("speed", "step"):
+        assert sol.sensitivity[name] == pytest.approx(reference[name], rel=1e-9)
+    assert stride.gait.solve(**case).sensitivity == {}
+    with pytest.raises(stride.OptionError, match="sensitivity"):
+        stride.gait.solve(**case, sensitivity="ratio")

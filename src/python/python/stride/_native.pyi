@@ -52,8 +52,10 @@ def gait_solve(
     options: Sequence[Tuple[str, str]],
     print_level: int,
     samples: int,
+    sensitivity: str,
 ) -> str:
-    """One gait solve: the result, node trajectory and sampled profile as JSON."""
+    """One gait solve: the result, node trajectory and sampled profile as JSON, with the
+    sensitivities of a comma-separated list of step parameters (empty: none)."""
 
 def paper(
     out: str,

@@ -43,6 +43,9 @@ class GaitSolution:
     peak_torque, max_violation, starts, starts_agreed, best_start, x with names, ...)."""
     report: dict = field(default_factory=dict)
     """The best start's ``SolveReport``."""
+    sensitivity: dict = field(default_factory=dict)
+    """dJ*/dp of the optimal cost for the parameters asked for (``speed``: dJ*/dV, ``step``:
+    dJ*/dD), exact, by the parametric sensitivity of the optimum; empty unless asked for."""
 
     @property
     def success(self) -> bool:
@@ -72,6 +75,7 @@ def solve(
     options: Mapping[str, Any] | None = None,
     samples: int = 8,
     verbose: bool = False,
+    sensitivity: Iterable[str] | str = (),
 ) -> GaitSolution:
     """Optimises one walking step as ``stride solve`` does and returns the best of ``starts``
     starts with its trajectories.
@@ -80,7 +84,9 @@ def solve(
     ``tcot``, ``mcot`` or ``mcot-leg``; ``transcription``: ``multiple`` or ``single``;
     ``method``: ``ipm`` or ``sqp``; ``options``: solver options by IPOPT's name on top of the
     gait's settings (as ``stride solve --option``); ``samples``: profile points per interval;
-    ``verbose``: print the solver log of every start. The GIL is released during the solve and
+    ``verbose``: print the solver log of every start; ``sensitivity``: ``"speed"``, ``"step"``
+    or both, the derivatives of the optimal cost returned in ``sensitivity`` (as ``stride
+    solve --sensitivity``). The GIL is released during the solve and
     Ctrl-C stops it (``KeyboardInterrupt``). Bad arguments raise :class:`stride.OptionError`
     or :class:`stride.ModelError` naming the argument.
     """
@@ -100,6 +106,7 @@ def solve(
         pairs(options),
         5 if verbose else 0,
         int(samples),
+        ",".join(str(p) for p in _values(sensitivity)) if sensitivity else "",
     )
     s = json.loads(text)
     profile = {
@@ -117,6 +124,7 @@ def solve(
         profile=profile,
         result=r,
         report=s["report"],
+        sensitivity=s.get("sensitivity", {}),
     )
 
 
