@@ -17,7 +17,7 @@ use super::reader::{NlFile, SuffixTarget};
 use super::sol::SolSuffix;
 use crate::nlp::Nlp;
 use crate::solve::Solution;
-use crate::solve::sensitivity::{Parameter, Sensitivity, sensitivity};
+use crate::solve::sensitivity::{Parameter, Sensitivity, first_order, sensitivity};
 use std::collections::BTreeMap;
 
 /// The integer values of the suffix `name` on `target`, as index → value.
@@ -94,17 +94,6 @@ fn step_changes(nl: &NlFile, numbers: &[i64], x: &[f64], step: usize) -> Result<
         .collect()
 }
 
-/// `v + Σ_k dv_k Δp_k` for each entry.
-fn estimate(v: &[f64], derivatives: &[Vec<f64>], changes: &[f64]) -> Vec<f64> {
-    let mut out = v.to_vec();
-    for (dv, &dp) in derivatives.iter().zip(changes) {
-        for (o, d) in out.iter_mut().zip(dv) {
-            *o += d * dp;
-        }
-    }
-    out
-}
-
 /// The `sens_sol_state_<s>` suffixes of steps 1..=`steps` for the solution `solution` of
 /// `nlp` (the problem read from `nl`; `sign` its objective's sign, −1 for a maximisation).
 /// An error says why no estimate was computed (a missing suffix, or the sensitivity's own
@@ -145,22 +134,22 @@ fn step_suffixes(
         SolSuffix {
             name: name.clone(),
             target: 0,
-            values: indexed(estimate(&solution.x, &d.x, changes), 1.0),
+            values: indexed(first_order(&solution.x, &d.x, changes), 1.0),
         },
         SolSuffix {
             name: name.clone(),
             target: 1,
-            values: indexed(estimate(&solution.lambda, &d.lambda, changes), -sign),
+            values: indexed(first_order(&solution.lambda, &d.lambda, changes), -sign),
         },
         SolSuffix {
             name: format!("{name}_z_L"),
             target: 0,
-            values: indexed(estimate(&solution.z_lower, &d.z_lower, changes), sign),
+            values: indexed(first_order(&solution.z_lower, &d.z_lower, changes), sign),
         },
         SolSuffix {
             name: format!("{name}_z_U"),
             target: 0,
-            values: indexed(estimate(&solution.z_upper, &d.z_upper, changes), -sign),
+            values: indexed(first_order(&solution.z_upper, &d.z_upper, changes), -sign),
         },
     ]
 }

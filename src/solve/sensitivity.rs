@@ -123,14 +123,21 @@ pub struct Sensitivity {
 impl Sensitivity {
     /// The first-order estimate x* + Σ_k (dx*/dp_k) Δp_k of the solution at p + Δp.
     pub fn estimate(&self, x: &[f64], delta: &[f64]) -> Vec<f64> {
-        let mut estimate = x.to_vec();
-        for (dx, &dp) in self.x.iter().zip(delta) {
-            for (e, d) in estimate.iter_mut().zip(dx) {
-                *e += d * dp;
-            }
-        }
-        estimate
+        first_order(x, &self.x, delta)
     }
+}
+
+/// v + Σ_k (dv/dp_k) Δp_k for the value `v` at the optimum, its derivatives `derivatives`
+/// (one vector per parameter) and the parameters' changes `delta`: the first-order estimate
+/// of x, λ or z at p + Δp.
+pub fn first_order(v: &[f64], derivatives: &[Vec<f64>], delta: &[f64]) -> Vec<f64> {
+    let mut estimate = v.to_vec();
+    for (dv, &dp) in derivatives.iter().zip(delta) {
+        for (e, d) in estimate.iter_mut().zip(dv) {
+            *e += d * dp;
+        }
+    }
+    estimate
 }
 
 /// Why no sensitivity was computed.
@@ -235,14 +242,18 @@ pub fn sensitivity(
             Parameter::RowValue(_) => None,
         })
         .collect();
-    let active = ActiveSet::at(nlp, solution, &variables)?;
     let x = &solution.x;
+    let mut gradient = vec![0.0; info.n()];
+    nlp.gradient(x, &mut gradient)?;
+    let active = ActiveSet::at(nlp, solution, &gradient, &variables)?;
     let mut jacobian = vec![0.0; nlp.jacobian_pattern().nnz()];
     nlp.jacobian(x, &mut jacobian)?;
     let mut hessian = vec![0.0; nlp.hessian_pattern().nnz()];
     nlp.hessian(x, 1.0, &solution.lambda, &mut hessian)?;
     let mut kkt = Kkt::new(nlp, &active, &jacobian, &hessian);
     kkt.factor()?;
+    let hp = nlp.hessian_pattern();
+    let hessian_pattern = SymmetricPattern::new(info.n(), hp.rows().to_vec(), hp.cols().to_vec());
     let mut out = Sensitivity {
         parameters: parameters.to_vec(),
         names: parameters
@@ -252,7 +263,7 @@ pub fn sensitivity(
                 Parameter::RowValue(i) => info.constraint_names[i].clone(),
             })
             .collect(),
-        objective: lagrangian_gradient(nlp, solution, &jacobian, parameters)?,
+        objective: lagrangian_gradient(nlp, solution, gradient, &jacobian, parameters),
         objective_hessian: Vec::new(),
         x: Vec::new(),
         lambda: Vec::new(),
@@ -261,7 +272,8 @@ pub fn sensitivity(
     };
     for &parameter in parameters {
         let (dx, dlambda) = kkt.solve(parameter, &jacobian, &hessian)?;
-        let stationarity = stationarity_change(nlp, &hessian, &jacobian, &dx, &dlambda);
+        let stationarity =
+            stationarity_change(nlp, (&hessian_pattern, &hessian), &jacobian, &dx, &dlambda);
         let (dz_lower, dz_upper) = bound_multiplier_changes(&active, solution, &stationarity);
         // d(∂L/∂p_k)/dp_l: the parameter variable's stationarity row, or −dλ_i for a row.
         out.objective_hessian.push(
@@ -367,6 +379,7 @@ impl ActiveSet {
     fn at(
         nlp: &dyn Nlp,
         solution: &Solution,
+        gradient: &[f64],
         parameters: &[usize],
     ) -> Result<Self, SensitivityError> {
         let info = nlp.info();
@@ -375,8 +388,6 @@ impl ActiveSet {
         for &j in parameters {
             parameter[j] = true;
         }
-        let mut gradient = vec![0.0; info.n()];
-        nlp.gradient(&solution.x, &mut gradient)?;
         let largest = gradient
             .iter()
             .chain(&solution.lambda)
@@ -449,8 +460,9 @@ impl ActiveSet {
     }
 }
 
-/// The KKT matrix on the free variables and active rows, factorised once.
-struct Kkt {
+/// The KKT matrix on the free variables and active rows of `nlp`, factorised once.
+struct Kkt<'a> {
+    nlp: &'a dyn Nlp,
     /// Position of each variable among the free ones.
     free_position: Vec<Option<usize>>,
     /// Position of each row among the active ones (after the free variables).
@@ -460,16 +472,10 @@ struct Kkt {
     pattern: SymmetricPattern,
     values: Vec<f64>,
     solver: MultifrontalLdlt,
-    n: usize,
-    m: usize,
-    jacobian_rows: Vec<usize>,
-    jacobian_cols: Vec<usize>,
-    hessian_rows: Vec<usize>,
-    hessian_cols: Vec<usize>,
 }
 
-impl Kkt {
-    fn new(nlp: &dyn Nlp, active: &ActiveSet, jacobian: &[f64], hessian: &[f64]) -> Self {
+impl<'a> Kkt<'a> {
+    fn new(nlp: &'a dyn Nlp, active: &ActiveSet, jacobian: &[f64], hessian: &[f64]) -> Self {
         let info = nlp.info();
         let (n, m) = (info.n(), info.m());
         let mut free_position = vec![None; n];
@@ -509,6 +515,7 @@ impl Kkt {
         cols.extend(0..dim);
         values.extend(std::iter::repeat_n(0.0, dim));
         Self {
+            nlp,
             free_position,
             row_position,
             free,
@@ -516,12 +523,6 @@ impl Kkt {
             pattern: SymmetricPattern::new(dim, rows, cols),
             values,
             solver: MultifrontalLdlt::new(),
-            n,
-            m,
-            jacobian_rows: jp.rows().to_vec(),
-            jacobian_cols: jp.cols().to_vec(),
-            hessian_rows: hp.rows().to_vec(),
-            hessian_cols: hp.cols().to_vec(),
         }
     }
 
@@ -552,12 +553,8 @@ impl Kkt {
     /// −(H_{F,q}; J_{A,q}): the parameter variable q's column of the Hessian on the free
     /// variables and of the Jacobian on the active rows, negated.
     fn variable_rhs(&self, q: usize, jacobian: &[f64], hessian: &[f64], rhs: &mut [f64]) {
-        for ((&r, &c), &v) in self
-            .hessian_rows
-            .iter()
-            .zip(&self.hessian_cols)
-            .zip(hessian)
-        {
+        let (jp, hp) = (self.nlp.jacobian_pattern(), self.nlp.hessian_pattern());
+        for ((&r, &c), &v) in hp.rows().iter().zip(hp.cols()).zip(hessian) {
             if r == q
                 && let Some(a) = self.free_position[c]
             {
@@ -570,12 +567,7 @@ impl Kkt {
                 rhs[a] -= v;
             }
         }
-        for ((&i, &j), &v) in self
-            .jacobian_rows
-            .iter()
-            .zip(&self.jacobian_cols)
-            .zip(jacobian)
-        {
+        for ((&i, &j), &v) in jp.rows().iter().zip(jp.cols()).zip(jacobian) {
             if j == q
                 && let Some(a) = self.row_position[i]
             {
@@ -626,38 +618,34 @@ impl Kkt {
                 });
             }
         }
-        let mut dx = vec![0.0; self.n];
+        let mut dx = gather(&self.free_position, &solution);
         if let Parameter::Variable(q) = parameter {
             dx[q] = 1.0;
         }
-        for (j, position) in self.free_position.iter().enumerate() {
-            if let Some(a) = position {
-                dx[j] = solution[*a];
-            }
-        }
-        let mut dlambda = vec![0.0; self.m];
-        for (i, position) in self.row_position.iter().enumerate() {
-            if let Some(a) = position {
-                dlambda[i] = solution[*a];
-            }
-        }
-        Ok((dx, dlambda))
+        Ok((dx, gather(&self.row_position, &solution)))
     }
 }
 
+/// The entries of `solution` at `positions` (0 where there is none).
+fn gather(positions: &[Option<usize>], solution: &[f64]) -> Vec<f64> {
+    positions
+        .iter()
+        .map(|p| p.map_or(0.0, |a| solution[a]))
+        .collect()
+}
+
 /// The derivative of ∇ₓL along (dx, dλ): H dx + Jᵀ dλ (0 at the free variables; at a
-/// variable on an active bound, the change of z_L − z_U; at a parameter, of ∂L/∂p).
+/// variable on an active bound, the change of z_L − z_U; at a parameter, of ∂L/∂p), with H
+/// as its pattern and values.
 fn stationarity_change(
     nlp: &dyn Nlp,
-    hessian: &[f64],
+    (pattern, hessian): (&SymmetricPattern, &[f64]),
     jacobian: &[f64],
     dx: &[f64],
     dlambda: &[f64],
 ) -> Vec<f64> {
-    let hp = nlp.hessian_pattern();
-    let pattern = SymmetricPattern::new(dx.len(), hp.rows().to_vec(), hp.cols().to_vec());
     let mut out = vec![0.0; dx.len()];
-    symmetric_matvec(&pattern, hessian, dx, &mut out);
+    symmetric_matvec(pattern, hessian, dx, &mut out);
     let jp = nlp.jacobian_pattern();
     for ((&i, &j), &v) in jp.rows().iter().zip(jp.cols()).zip(jacobian) {
         out[j] += v * dlambda[i];
@@ -670,20 +658,19 @@ fn stationarity_change(
 fn lagrangian_gradient(
     nlp: &dyn Nlp,
     solution: &Solution,
+    mut gradient: Vec<f64>,
     jacobian: &[f64],
     parameters: &[Parameter],
-) -> Result<Vec<f64>, SensitivityError> {
-    let mut gradient = vec![0.0; nlp.info().n()];
-    nlp.gradient(&solution.x, &mut gradient)?;
+) -> Vec<f64> {
     let jp = nlp.jacobian_pattern();
     for ((&i, &j), &v) in jp.rows().iter().zip(jp.cols()).zip(jacobian) {
         gradient[j] += v * solution.lambda[i];
     }
-    Ok(parameters
+    parameters
         .iter()
         .map(|p| match *p {
             Parameter::Variable(j) => gradient[j],
             Parameter::RowValue(i) => -solution.lambda[i],
         })
-        .collect())
+        .collect()
 }

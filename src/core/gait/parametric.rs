@@ -10,6 +10,7 @@
 //! minus J*/D, which `stride::gait::sensitivity` adds.
 
 use super::problem::GaitProblem;
+use super::step::periodicity;
 use crate::ad::Scalar;
 use crate::nlp::Bounds;
 use crate::ocp::{Horizon, Ocp};
@@ -64,10 +65,7 @@ impl Ocp for StepParameters {
     }
     /// Periodicity one step length p_D further on.
     fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], p: &[D], b: &mut [D]) {
-        b[0] = xf[0] - x0[0] - p[STEP];
-        for r in 1..4 {
-            b[r] = xf[r] - x0[r];
-        }
+        periodicity(x0, xf, p[STEP], b);
     }
     fn state_bounds(&self) -> Bounds {
         self.0.state_bounds()

@@ -51,12 +51,8 @@ impl Ocp for GaitProblem {
     fn num_boundary_constraints(&self) -> usize {
         4
     }
-    /// Periodicity: the step ends where the next begins, one step length further on.
     fn boundary_constraints<D: Scalar>(&self, x0: &[D], xf: &[D], _p: &[D], b: &mut [D]) {
-        b[0] = xf[0] - x0[0] - self.step;
-        for r in 1..4 {
-            b[r] = xf[r] - x0[r];
-        }
+        periodicity(x0, xf, D::from(self.step), b);
     }
     /// X ∈ [−1, 1], Y ∈ [0.1, 1], |Ẋ|, |Ẏ| ≤ 10: a box the gaits stay well inside.
     fn state_bounds(&self) -> Bounds {
@@ -73,6 +69,14 @@ impl Ocp for GaitProblem {
     }
     fn control_names(&self) -> Vec<String> {
         vec!["force".into()]
+    }
+}
+
+/// Periodicity: the step ends where the next begins, one step length `step` further on.
+pub(super) fn periodicity<D: Scalar>(x0: &[D], xf: &[D], step: D, b: &mut [D]) {
+    b[0] = xf[0] - x0[0] - step;
+    for r in 1..4 {
+        b[r] = xf[r] - x0[r];
     }
 }
 
