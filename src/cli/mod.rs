@@ -6,6 +6,7 @@
 
 mod ampl;
 mod bench;
+mod design;
 mod gradcheck;
 mod interrupt;
 mod paper;
@@ -32,6 +33,9 @@ enum Command {
     Gradcheck(gradcheck::Args),
     /// Optimise one walking step of the paper's minimal biped (defaults: its headline case).
     Solve(solve::Args),
+    /// Find the leg's link ratio r* that minimises the optimal cost, by Newton's method on
+    /// dJ*/dr from the sensitivity of each optimum.
+    Design(design::Args),
     /// Recompute the paper's study: figures, results and the report (default into paper/).
     Paper(paper::Args),
     /// Solve a design study (any product of legs, r, V, D, costs) into JSON lines; resumable,
@@ -135,13 +139,14 @@ pub fn run(argv: &[String]) -> ExitCode {
     };
     if matches!(
         cli.command,
-        Command::Solve(_) | Command::Sweep(_) | Command::Paper(_)
+        Command::Solve(_) | Command::Design(_) | Command::Sweep(_) | Command::Paper(_)
     ) {
         interrupt::install();
     }
     let outcome = match cli.command {
         Command::Gradcheck(args) => gradcheck::run(&args),
         Command::Solve(args) => solve::run(&args),
+        Command::Design(args) => design::run(&args),
         Command::Paper(args) => paper::run_paper(&args),
         Command::Ampl(args) => ampl::run_human(&args),
         Command::Sweep(args) => sweep::run(&args),

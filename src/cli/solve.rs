@@ -12,12 +12,24 @@ use std::process::ExitCode;
 /// Arguments of `stride solve`. The defaults are the paper's headline case.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    #[command(flatten)]
+    step: StepArgs,
+    /// Also the derivatives of the optimal cost J* in these parameters, comma-separated:
+    /// ratio (dJ*/dr), speed (dJ*/dV), step (dJ*/dD); exact, by the parametric sensitivity
+    /// of the optimum (JSON: "sensitivity": {"ratio": ..., "speed": ..., "step": ...}).
+    #[arg(long, value_name = "PARAMETERS")]
+    sensitivity: Option<String>,
+}
+
+/// The step, the solver and the output of `stride solve` and `stride design`.
+#[derive(Debug, clap::Args)]
+pub(super) struct StepArgs {
     /// Leg geometry: serial, parallel, parallel-as-printed or symmetric.
     #[arg(long, default_value = "serial")]
     leg: String,
-    /// Leg ratio r = ℓ2/ℓ1.
+    /// Leg ratio r = ℓ2/ℓ1 (`stride design`: the first ratio tried).
     #[arg(long, default_value_t = 2.0)]
-    ratio: f64,
+    pub ratio: f64,
     /// Step speed V.
     #[arg(long, default_value_t = 0.7)]
     speed: f64,
@@ -44,12 +56,7 @@ pub struct Args {
     solver: String,
     /// Print one JSON object instead of the solver log and summary.
     #[arg(long)]
-    json: bool,
-    /// Also the derivatives of the optimal cost J* in these parameters of the step,
-    /// comma-separated: speed (dJ*/dV), step (dJ*/dD); exact, by the parametric sensitivity
-    /// of the optimum (JSON: "sensitivity": {"speed": ..., "step": ...}).
-    #[arg(long, value_name = "PARAMETERS")]
-    sensitivity: Option<String>,
+    pub json: bool,
     /// An interior-point option by IPOPT's name, e.g. `--option mu_strategy=adaptive`
     /// (repeatable; `stride -=` lists them).
     #[arg(long = "option", value_name = "NAME=VALUE")]
@@ -67,7 +74,7 @@ pub(super) fn sensitivity_parameters(list: Option<&str>) -> Result<Vec<StepParam
 }
 
 /// The problem and options the arguments describe.
-fn setup(args: &Args) -> Result<(GaitProblem, GaitOptions), CliError> {
+pub(super) fn setup(args: &StepArgs) -> Result<(GaitProblem, GaitOptions), CliError> {
     let invalid = |arg: &'static str| move |message: String| CliError::Invalid { arg, message };
     let kind: LegKind = args
         .leg
@@ -131,9 +138,9 @@ pub(super) fn settings_from(
 
 /// Runs `stride solve`: exit 0 when the best start is optimal (or acceptable), 1 otherwise.
 pub fn run(args: &Args) -> Result<ExitCode, CliError> {
-    let (problem, options) = setup(args)?;
+    let (problem, options) = setup(&args.step)?;
     let parameters = sensitivity_parameters(args.sensitivity.as_deref())?;
-    let mut log: Box<dyn std::io::Write> = if args.json {
+    let mut log: Box<dyn std::io::Write> = if args.step.json {
         Box::new(std::io::sink())
     } else {
         Box::new(std::io::stdout())
@@ -148,7 +155,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
             .map_err(|e| CliError::Failed(format!("--sensitivity: {e}")))?;
         Some(s)
     };
-    if args.json {
+    if args.step.json {
         let failed = |e: serde_json::Error| CliError::Failed(e.to_string());
         let mut value = serde_json::to_value(&result).map_err(failed)?;
         if let (Some(s), Some(object)) = (&sensitivity, value.as_object_mut()) {
@@ -159,7 +166,11 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         print_summary(&result)?;
         if let Some(s) = &sensitivity {
             for &p in &parameters {
-                let symbol = if p == StepParameter::Speed { "V" } else { "D" };
+                let symbol = match p {
+                    StepParameter::Speed => "V",
+                    StepParameter::Step => "D",
+                    StepParameter::Ratio => "r",
+                };
                 say!(
                     "dJ*/d{symbol} = {:.10e}   (sensitivity of the optimum)",
                     s.of(p)

@@ -1,22 +1,22 @@
-//! The derivatives of a gait's optimal cost of transport J* in the step's speed V and length
-//! D, by the parametric sensitivity of the optimum ([`crate::solve::sensitivity`]): the step
-//! is solved again as [`StepParameters`] (T = D/V and D fixed parameters, warm-started at
-//! the solved trajectory, a few iterations) and ∂L/∂p read at its optimum, exact through
-//! DOP853's derivatives. With J̃(T, D) the optimum at the transcription's constant factor 1/D,
+//! The derivatives of a gait's optimal cost of transport J* in the step's speed V, its length
+//! D and the leg's link ratio r, by the parametric sensitivity of the optimum
+//! ([`crate::solve::sensitivity`]): the step is solved again as [`StepParameters`] (T = D/V,
+//! D and r fixed parameters, warm-started at the solved trajectory, a few iterations) and
+//! ∂L/∂p read at its optimum, exact through DOP853's derivatives. With J̃(T, D, r) the optimum
+//! at the transcription's constant factor 1/D,
 //!
-//! dJ*/dV = ∂J̃/∂T · (−D/V²),   dJ*/dD = ∂J̃/∂D − J*/D + ∂J̃/∂T · (1/V)
+//! dJ*/dV = ∂J̃/∂T · (−D/V²),   dJ*/dD = ∂J̃/∂D − J*/D + ∂J̃/∂T · (1/V),   dJ*/dr = ∂J̃/∂r
 //!
-//! (V held: T = D/V moves with D; −J*/D from the factor 1/D of J = (1/D)∫…).
-//!
-//! The leg ratio r is not a parameter yet: the leg's kinematics take r as a constant of the
-//! geometry, so its derivatives are not in the model's AD.
+//! (V held: T = D/V moves with D; −J*/D from the factor 1/D of J = (1/D)∫…). The same
+//! factorisation gives d²J*/dr², which the design of the leg ([`crate::gait::design`]) uses.
 
 use super::problem::{GaitError, GaitProblem};
 use super::solve::{GaitOptions, GaitResult};
 use crate::algorithms::solve_with_output;
-use crate::gait::parametric::{DURATION, STEP, StepParameters};
+use crate::gait::parametric::{DURATION, RATIO, STEP, StepParameters};
 use crate::ocp::{OcpModel, OcpNlp};
-use crate::solve::sensitivity::{Parameter, sensitivity};
+use crate::solve::Solution;
+use crate::solve::sensitivity::{Parameter, SensitivityError, objective_derivatives, sensitivity};
 use serde::Serialize;
 
 /// A parameter of the step a sensitivity can be asked for.
@@ -26,18 +26,21 @@ pub enum StepParameter {
     Speed,
     /// The step length D.
     Step,
+    /// The leg's link ratio r = ℓ2/ℓ1.
+    Ratio,
 }
 
 impl StepParameter {
-    /// The name on the command line and in results: `speed`, `step`.
+    /// The name on the command line and in results: `speed`, `step`, `ratio`.
     pub fn name(self) -> &'static str {
         match self {
             Self::Speed => "speed",
             Self::Step => "step",
+            Self::Ratio => "ratio",
         }
     }
 
-    /// The parameters of a comma-separated list (`speed,step`), in order, each once.
+    /// The parameters of a comma-separated list (`ratio,speed,step`), in order, each once.
     pub fn parse_list(list: &str) -> Result<Vec<Self>, String> {
         let mut parameters = Vec::new();
         for name in list.split(',').map(str::trim) {
@@ -56,26 +59,26 @@ impl std::str::FromStr for StepParameter {
         match s {
             "speed" => Ok(Self::Speed),
             "step" => Ok(Self::Step),
-            "ratio" => Err(
-                "the sensitivity to the leg ratio is not available yet: the leg's \
-                            kinematics take r as a constant of the geometry, outside the \
-                            model's AD (speed and step are)"
-                    .into(),
-            ),
+            "ratio" => Ok(Self::Ratio),
             other => Err(format!(
-                "unknown sensitivity parameter '{other}' (expected speed or step)"
+                "unknown sensitivity parameter '{other}' (expected ratio, speed or step)"
             )),
         }
     }
 }
 
-/// dJ*/dV and dJ*/dD of a gait's optimum.
+/// dJ*/dV, dJ*/dD and dJ*/dr of a gait's optimum.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CostSensitivity {
-    /// dJ*/dV at fixed D.
+    /// dJ*/dV at fixed D and r.
     pub speed: f64,
-    /// dJ*/dD at fixed V.
+    /// dJ*/dD at fixed V and r.
     pub step: f64,
+    /// dJ*/dr at fixed V and D.
+    pub ratio: f64,
+    /// d²J*/dr².
+    #[serde(skip)]
+    pub ratio_curvature: f64,
     /// J* of the parametric re-solve (the solved optimum's, up to the solver's tolerance).
     #[serde(skip)]
     pub cost: f64,
@@ -87,6 +90,7 @@ impl CostSensitivity {
         match parameter {
             StepParameter::Speed => self.speed,
             StepParameter::Step => self.step,
+            StepParameter::Ratio => self.ratio,
         }
     }
 
@@ -99,17 +103,63 @@ impl CostSensitivity {
     }
 }
 
-/// The sensitivity of the optimum `result` of `problem` (solved with `options`) to V and D.
+/// The sensitivity of the optimum `result` of `problem` (solved with `options`) to V, D and r.
 pub fn cost_sensitivity(
     problem: &GaitProblem,
     options: &GaitOptions,
     result: &GaitResult,
 ) -> Result<CostSensitivity, GaitError> {
+    let (nlp, solution, p) = parametric_optimum(problem, options, result)?;
+    let s = sensitivity(&nlp, &solution, &[p(DURATION), p(STEP), p(RATIO)]).map_err(solve_error)?;
+    let (v, d, cost) = (problem.speed, problem.step, solution.objective);
+    let (by_duration, by_step) = (s.objective[0], s.objective[1] - cost / d);
+    Ok(CostSensitivity {
+        speed: by_duration * (-d / (v * v)),
+        step: by_step + by_duration / v,
+        ratio: s.objective[2],
+        ratio_curvature: s.objective_hessian[2][2],
+        cost,
+    })
+}
+
+/// dJ*/dr alone, from the multipliers of the optimum `result`
+/// ([`objective_derivatives`]): it stands in for [`cost_sensitivity`] where that refuses a
+/// weakly active bound, at which J* keeps its first derivative though not its second.
+pub fn ratio_derivative(
+    problem: &GaitProblem,
+    options: &GaitOptions,
+    result: &GaitResult,
+) -> Result<f64, GaitError> {
+    let (nlp, solution, p) = parametric_optimum(problem, options, result)?;
+    Ok(objective_derivatives(&nlp, &solution, &[p(RATIO)]).map_err(solve_error)?[0])
+}
+
+/// Whether `error` is [`cost_sensitivity`]'s refusal of a weakly active bound.
+pub fn is_weakly_active(error: &GaitError) -> bool {
+    matches!(error, GaitError::Solve(e)
+        if matches!(e.downcast_ref(), Some(SensitivityError::WeaklyActive { .. })))
+}
+
+fn solve_error(e: SensitivityError) -> GaitError {
+    GaitError::Solve(Box::new(e))
+}
+
+/// The step re-solved as [`StepParameters`] from `result`'s trajectory, its solution, and the
+/// parameter of index `k` (of [`StepParameters`]) as a [`Parameter`].
+fn parametric_optimum(
+    problem: &GaitProblem,
+    options: &GaitOptions,
+    result: &GaitResult,
+) -> Result<(OcpNlp, Solution, impl Fn(usize) -> Parameter), GaitError> {
     let transcription = problem.transcription(options.transcription);
     let model = OcpModel::new(StepParameters(problem.clone()), transcription)?;
     let parameters = model.layout().parameters();
     let mut start = result.trajectory.pack(&model)?;
-    start[parameters.clone()].copy_from_slice(&[problem.duration(), problem.step]);
+    start[parameters.clone()].copy_from_slice(&[
+        problem.duration(),
+        problem.step,
+        problem.biped.leg.ratio(),
+    ]);
     let nlp = OcpNlp::new(model.with_start(start)?)?;
     let settings = crate::solve::Settings {
         print_level: 0,
@@ -122,14 +172,8 @@ pub fn cost_sensitivity(
             report.status
         )));
     }
-    let p = |k: usize| Parameter::Variable(parameters.start + k);
-    let s = sensitivity(&nlp, &solution, &[p(DURATION), p(STEP)])
-        .map_err(|e| GaitError::Solve(Box::new(e)))?;
-    let (v, d, cost) = (problem.speed, problem.step, solution.objective);
-    let (by_duration, by_step) = (s.objective[0], s.objective[1] - cost / d);
-    Ok(CostSensitivity {
-        speed: by_duration * (-d / (v * v)),
-        step: by_step + by_duration / v,
-        cost,
-    })
+    let first = parameters.start;
+    Ok((nlp, solution, move |k: usize| {
+        Parameter::Variable(first + k)
+    }))
 }

@@ -222,6 +222,30 @@ fn inertia_reason(inertia: &Inertia, free: usize, active: usize) -> &'static str
     }
 }
 
+/// df*/dp_k = ∂L/∂p_k at the optimum `solution` alone, from its multipliers (the envelope
+/// theorem), without the KKT factorisation of [`sensitivity`]. The first derivatives of the
+/// optimal value need less than the solution's: they hold where a bound is weakly active
+/// (strict complementarity fails, and f* may lose its second derivative there but keeps its
+/// first), provided the multipliers are unique — LICQ, which this function does not check
+/// ([`sensitivity`] does).
+pub fn objective_derivatives(
+    nlp: &dyn Nlp,
+    solution: &Solution,
+    parameters: &[Parameter],
+) -> Result<Vec<f64>, SensitivityError> {
+    if !solution.status.is_success() {
+        return Err(SensitivityError::NotSolved(solution.status));
+    }
+    check_parameters(nlp, parameters)?;
+    let mut gradient = vec![0.0; nlp.info().n()];
+    nlp.gradient(&solution.x, &mut gradient)?;
+    let mut jacobian = vec![0.0; nlp.jacobian_pattern().nnz()];
+    nlp.jacobian(&solution.x, &mut jacobian)?;
+    Ok(lagrangian_gradient(
+        nlp, solution, gradient, &jacobian, parameters,
+    ))
+}
+
 /// The derivatives of the optimum `solution` of `nlp` in `parameters` (fixed variables or
 /// the values of equality rows). `nlp` is the problem as solved, parameter variables
 /// included, with exact derivatives.

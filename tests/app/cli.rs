@@ -282,9 +282,9 @@ fn gradcheck_explains_the_gait_models_integrator_effect() {
     }
 }
 
-/// `stride solve --sensitivity speed,step --json` adds dJ*/dV and dJ*/dD, the numbers of the
-/// Rust API (`tests/app/gait_sensitivity.rs` checks those against re-solved central
-/// differences); the leg ratio, not yet differentiable, and unknown names are usage errors.
+/// `stride solve --sensitivity ratio,speed,step --json` adds dJ*/dr, dJ*/dV and dJ*/dD, the
+/// numbers of the Rust API (`tests/app/gait_sensitivity.rs` checks those against re-solved
+/// central differences); unknown names are usage errors.
 #[test]
 fn solve_reports_the_sensitivity_of_the_optimal_cost() {
     let out = stride(&[
@@ -296,24 +296,22 @@ fn solve_reports_the_sensitivity_of_the_optimal_cost() {
         "--starts",
         "1",
         "--sensitivity",
-        "speed,step",
+        "ratio,speed,step",
         "--json",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let result: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
     let s = &result["sensitivity"];
     let (speed, step) = (s["speed"].as_f64().unwrap(), s["step"].as_f64().unwrap());
-    // MCOT serial r = 2, V = 0.7, D = 0.5, N = 20: 0.16334892 and 0.20532579 (central
-    // differences 0.16334891 and 0.20532579).
+    let ratio = s["ratio"].as_f64().unwrap();
+    // MCOT serial r = 2, V = 0.7, D = 0.5, N = 20: 0.16334892, 0.20532579 and 6.6600e-5
+    // (central differences 0.16334891, 0.20532579 and 6.6600e-5).
     assert!((speed - 0.16334892).abs() < 1e-6, "{speed}");
     assert!((step - 0.20532579).abs() < 1e-6, "{step}");
+    assert!((ratio - 6.6600e-5).abs() < 1e-8, "{ratio}");
     let out = stride(&["solve", "--nodes", "20", "--starts", "1", "--json"]);
     let result: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
     assert!(result.get("sensitivity").is_none());
-    assert_usage_error(
-        &["solve", "--sensitivity", "ratio"],
-        "leg ratio is not available yet",
-    );
     assert_usage_error(
         &["solve", "--sensitivity", "speed,mass"],
         "unknown sensitivity parameter 'mass'",

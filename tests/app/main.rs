@@ -10,6 +10,7 @@ mod cli;
 mod cli_sweep;
 mod fd_vs_ad;
 mod gait_condensed;
+mod gait_design;
 mod gait_sensitivity;
 mod gait_solve;
 mod interrupt;

@@ -583,3 +583,64 @@ fn biped_integrands_match_direct_statics_with_derivatives() {
         }
     }
 }
+
+/// The cost integrands with the link ratio as a differentiated input
+/// (`Biped::integrand_at_ratio`, what the sensitivity of an optimum to r evaluates): at the
+/// leg's own ratio the value is the constant leg's to rounding, and the derivatives in
+/// (X, Y, Ẋ, Ẏ, F, r), taken in one `Dual2SVec64<6>`, match central differences of the
+/// constant-ratio integrand — first derivatives in r directly, the Hessian's r column from
+/// the gradient at r ± h.
+#[test]
+fn integrands_differentiate_in_the_link_ratio() {
+    let h = 1e-6;
+    let mut rng = Rng(11);
+    let mut worst: f64 = 0.0;
+    let at_ratio = |biped: &Biped, x: [f64; 5], r: f64| {
+        let d: [Dual2SVec64<6>; 6] = std::array::from_fn(|i| {
+            Dual2SVec64::from_re([x[0], x[1], x[2], x[3], x[4], r][i]).derivative(i)
+        });
+        let y = biped.integrand_at_ratio([d[0], d[1], d[2], d[3]], d[4], d[5]);
+        let grad = y.v1.unwrap_generic(Const::<1>, Const::<6>);
+        let hess = y.v2.unwrap_generic(Const::<6>, Const::<6>);
+        (y.re, grad, hess)
+    };
+    for kind in LegKind::ALL {
+        for r in RATIOS {
+            for cost in [CostKind::Tcot, CostKind::Mcot] {
+                let biped = |r: f64| Biped::new(leg(kind, r), cost);
+                for _ in 0..10 {
+                    let (s, f) = rng.stance(0.95);
+                    let x = [s[0], s[1], s[2], s[3], f];
+                    let plain = biped(r).integrand(s, f);
+                    let (value, grad, hess) = at_ratio(&biped(r), x, r);
+                    assert!((value - plain).abs() <= 1e-15 * plain.abs().max(1.0));
+                    let fd =
+                        (biped(r + h).integrand(s, f) - biped(r - h).integrand(s, f)) / (2.0 * h);
+                    let scale = grad[5].abs().max(1.0);
+                    let err = (grad[5] - fd).abs() / scale;
+                    assert!(
+                        err <= 2e-7,
+                        "{kind} r={r} {cost} ∂r at {x:?}: {} vs {fd}",
+                        grad[5]
+                    );
+                    worst = worst.max(err);
+                    let (gp, gm) = (
+                        at_ratio(&biped(r + h), x, r + h).1,
+                        at_ratio(&biped(r - h), x, r - h).1,
+                    );
+                    for i in 0..6 {
+                        let fd = (gp[i] - gm[i]) / (2.0 * h);
+                        let err = (hess[(i, 5)] - fd).abs() / hess[(i, 5)].abs().max(1.0);
+                        assert!(
+                            err <= 2e-7,
+                            "{kind} r={r} {cost} ∂{i}∂r: {} vs {fd}",
+                            hess[(i, 5)]
+                        );
+                        worst = worst.max(err);
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("ratio derivatives vs FD max rel. error {worst:e}");
+}

@@ -6,7 +6,9 @@ use stride::ad::{EvalResult, Scalar};
 use stride::algorithms::{solve, solve_controlled};
 use stride::nlp::{Bounds, Model, ModelNlp, Nlp};
 use stride::ocp::{Horizon, Integrator, Ocp, OcpModel, OcpNlp, Transcription};
-use stride::solve::sensitivity::{Parameter, Sensitivity, SensitivityError, sensitivity};
+use stride::solve::sensitivity::{
+    Parameter, Sensitivity, SensitivityError, objective_derivatives, sensitivity,
+};
 use stride::solve::{Settings, Solution, SolveControl, Status, WarmStart};
 
 fn tight() -> Settings {
@@ -290,6 +292,51 @@ fn a_bound_active_with_a_zero_multiplier_is_reported_not_differentiated() {
         s.z_upper[0][0].abs() < 1e-12,
         "the multiplier 2(c − x₀) does not move with p"
     );
+}
+
+/// min (x₀ − p)² + 3p, x₀ ≤ 1, at p = 1: the bound is weakly active (multiplier 2(p − x₀) =
+/// 0), and f*(p) = 3p for p ≤ 1, (p − 1)² + 3p beyond: its second derivative jumps at p = 1,
+/// its first, 3, does not.
+struct Kink;
+
+impl Model for Kink {
+    fn num_variables(&self) -> usize {
+        2
+    }
+    fn variable_bounds(&self) -> Bounds {
+        Bounds {
+            lower: vec![f64::NEG_INFINITY, 1.0],
+            upper: vec![1.0, 1.0],
+        }
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![0.0, 1.0]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        let a = x[0] - x[1];
+        Ok(a * a + x[1] * 3.0)
+    }
+}
+
+#[test]
+fn a_weakly_active_bound_keeps_the_first_derivative_of_the_optimal_value() {
+    let nlp = ModelNlp::exact(Kink).unwrap();
+    let (at, _) = solve(&nlp, &tight()).unwrap();
+    assert!(matches!(
+        sensitivity(&nlp, &at, &[Parameter::Variable(1)]),
+        Err(SensitivityError::WeaklyActive { .. })
+    ));
+    let df = objective_derivatives(&nlp, &at, &[Parameter::Variable(1)]).unwrap();
+    // An interior point stops at a distance ~√μ from a weakly active bound, and ∂L/∂p =
+    // 3 + 2(1 − x₀) there: 3 up to that distance, and exactly the envelope's value at x*.
+    let slack = 1.0 - at.x[0];
+    assert!(slack > 0.0 && slack < 1e-4, "x₀ = {}", at.x[0]);
+    assert!((df[0] - (3.0 + 2.0 * slack)).abs() < 1e-12, "{}", df[0]);
+    // As for sensitivity, a parameter must be one.
+    assert!(matches!(
+        objective_derivatives(&nlp, &at, &[Parameter::Variable(0)]),
+        Err(SensitivityError::NotFixed { .. })
+    ));
 }
 
 /// min x₀² + x₁² s.t. x₀ + x₁ = p and 2x₀ + 2x₁ = 2p: a solvable problem whose active

@@ -91,10 +91,24 @@ impl Biped {
     /// `Γᵀ Θ̇ = F (a(X, Y) Ẋ + b(X, Y) Ẏ)` — evaluated by [`transfer`], so inside an element
     /// Hessian the leg's kinematics run in a two-variable dual rather than the element's.
     pub fn integrand<D: Scalar>(&self, state: [D; 4], force: D) -> D {
+        self.integrand_with(state, force, None)
+    }
+
+    /// [`Biped::integrand`] of the leg of this kind with the link ratio `r` (equal to the
+    /// leg's own in value), differentiated in `r` too: the maps are of `(X, Y, r)`.
+    pub fn integrand_at_ratio<D: Scalar>(&self, state: [D; 4], force: D, ratio: D) -> D {
+        self.integrand_with(state, force, Some(ratio))
+    }
+
+    fn integrand_with<D: Scalar>(&self, state: [D; 4], force: D, ratio: Option<D>) -> D {
         let [x, y, vx, vy] = state;
+        let leg = &self.leg;
         match self.cost {
             CostKind::Mcot => {
-                let [a, b] = transfer(&PowerCoefficients(&self.leg), [x, y]);
+                let [a, b] = match ratio {
+                    None => transfer(&PowerCoefficients(leg), [x, y]),
+                    Some(r) => transfer(&PowerCoefficientsInRatio(leg), [x, y, r]),
+                };
                 smooth_abs(force * (a * vx + b * vy), self.eps_abs)
             }
             CostKind::McotLeg => {
@@ -102,7 +116,10 @@ impl Biped {
                 smooth_abs(force * leg.length_rate, self.eps_abs)
             }
             CostKind::Tcot => {
-                let [w] = transfer(&TorqueWeight(&self.leg), [x, y]);
+                let [w] = match ratio {
+                    None => transfer(&TorqueWeight(leg), [x, y]),
+                    Some(r) => transfer(&TorqueWeightInRatio(leg), [x, y, r]),
+                };
                 w * force * force
             }
         }
@@ -124,5 +141,23 @@ struct PowerCoefficients<'a>(&'a Leg);
 impl InnerMap<2, 2> for PowerCoefficients<'_> {
     fn eval<E: Scalar>(&self, position: [E; 2]) -> [E; 2] {
         self.0.power_coefficients(position)
+    }
+}
+
+/// `w(X, Y, r)`: [`TorqueWeight`] with the ratio an input.
+struct TorqueWeightInRatio<'a>(&'a Leg);
+
+impl InnerMap<3, 1> for TorqueWeightInRatio<'_> {
+    fn eval<E: Scalar>(&self, [x, y, ratio]: [E; 3]) -> [E; 1] {
+        [self.0.torque_squared_at_ratio([x, y], E::from(1.0), ratio)]
+    }
+}
+
+/// `(a, b)(X, Y, r)`: [`PowerCoefficients`] with the ratio an input.
+struct PowerCoefficientsInRatio<'a>(&'a Leg);
+
+impl InnerMap<3, 2> for PowerCoefficientsInRatio<'_> {
+    fn eval<E: Scalar>(&self, [x, y, ratio]: [E; 3]) -> [E; 2] {
+        self.0.power_coefficients_at_ratio([x, y], ratio)
     }
 }

@@ -51,6 +51,7 @@
 
 mod kind;
 mod kinematics;
+mod links;
 mod statics;
 mod virtual_leg;
 

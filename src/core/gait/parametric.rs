@@ -1,9 +1,10 @@
-//! The step with its duration T = D/V and its length D as fixed parameters of the
-//! optimal-control problem, so that the optimum's derivatives in them come from the same AD
-//! as those in the states and forces (`stride::solve::sensitivity`): T is the horizon
-//! parameter (the intervals are integrated in σ ∈ [0, 1] with dx/dσ = (T/N) f) and D enters
-//! the periodicity condition. The problem is otherwise [`GaitProblem`]'s step, and at the
-//! parameters' values its optimum is that step's.
+//! The step with its duration T = D/V, its length D and the leg's link ratio r as fixed
+//! parameters of the optimal-control problem, so that the optimum's derivatives in them come
+//! from the same AD as those in the states and forces (`stride::solve::sensitivity`): T is
+//! the horizon parameter (the intervals are integrated in σ ∈ [0, 1] with dx/dσ = (T/N) f),
+//! D enters the periodicity condition and r the cost integrand (through the link lengths of
+//! the leg's kinematics, [`Biped::integrand_at_ratio`](super::biped::Biped::integrand_at_ratio)). The problem is otherwise
+//! [`GaitProblem`]'s step, and at the parameters' values its optimum is that step's.
 //!
 //! The cost's factor 1/D ([`Ocp::running_cost_scale`]) stays a constant of the transcription:
 //! the derivative of J* = I*/D in D is the parameter's sensitivity (at the constant factor)
@@ -19,16 +20,18 @@ use crate::ocp::{Horizon, Ocp};
 pub const DURATION: usize = 0;
 /// The parameter index of the step length D.
 pub const STEP: usize = 1;
+/// The parameter index of the link ratio r.
+pub const RATIO: usize = 2;
 
-/// [`GaitProblem`]'s step with p = (T, D) as parameters fixed at (D/V, D).
+/// [`GaitProblem`]'s step with p = (T, D, r) as parameters fixed at (D/V, D, r).
 #[derive(Debug, Clone)]
 pub struct StepParameters(pub GaitProblem);
 
 impl Ocp for StepParameters {
-    /// The periodicity condition reads the first and last states and both parameters.
-    const MAX_ELEMENT_VARS: usize = 10;
+    /// The periodicity condition reads the first and last states and the parameters.
+    const MAX_ELEMENT_VARS: usize = 11;
     fn name(&self) -> String {
-        format!("{} (T, D parameters)", self.0.name())
+        format!("{} (T, D, r parameters)", self.0.name())
     }
     fn num_states(&self) -> usize {
         self.0.num_states()
@@ -37,7 +40,7 @@ impl Ocp for StepParameters {
         self.0.num_controls()
     }
     fn num_parameters(&self) -> usize {
-        2
+        3
     }
     fn horizon(&self) -> Horizon {
         Horizon::Parameter(DURATION)
@@ -45,8 +48,10 @@ impl Ocp for StepParameters {
     fn dynamics<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D], dx: &mut [D]) {
         self.0.dynamics(t, x, u, p, dx);
     }
-    fn running_cost<D: Scalar>(&self, t: D, x: &[D], u: &[D], p: &[D]) -> D {
-        self.0.running_cost(t, x, u, p)
+    fn running_cost<D: Scalar>(&self, _t: D, x: &[D], u: &[D], p: &[D]) -> D {
+        self.0
+            .biped
+            .integrand_at_ratio([x[0], x[1], x[2], x[3]], u[0], p[RATIO])
     }
     fn running_cost_scale(&self) -> f64 {
         self.0.running_cost_scale()
@@ -74,7 +79,7 @@ impl Ocp for StepParameters {
         self.0.control_bounds()
     }
     fn parameter_bounds(&self) -> Bounds {
-        let p = [self.0.duration(), self.0.step];
+        let p = [self.0.duration(), self.0.step, self.0.biped.leg.ratio()];
         Bounds {
             lower: p.to_vec(),
             upper: p.to_vec(),
@@ -87,6 +92,6 @@ impl Ocp for StepParameters {
         self.0.control_names()
     }
     fn parameter_names(&self) -> Vec<String> {
-        vec!["duration".into(), "step".into()]
+        vec!["duration".into(), "step".into(), "ratio".into()]
     }
 }

@@ -1,5 +1,6 @@
 //! Forward kinematics `g(q)` (eqs 6–10) and the inverse map `(ℓ, α) → q` (eqs 11–19).
 
+use super::links::Links;
 use super::{Leg, LegKind};
 use crate::ad::taylor::{InnerMap, transfer_univariate};
 use crate::ad::{Scalar, smooth_acos};
@@ -23,8 +24,13 @@ impl Leg {
     ///
     /// For the five-bars `α1 = ½(θ1 + θ2)`, `α2 = ½(θ1 − θ2)`, eq (10).
     pub fn forward<D: Scalar>(&self, q: [D; 2]) -> [D; 2] {
+        self.forward_with(Links::of(self), q)
+    }
+
+    /// [`Leg::forward`] with the link lengths `links`.
+    pub(super) fn forward_with<D: Scalar>(&self, links: Links<D>, q: [D; 2]) -> [D; 2] {
         let [theta1, theta2] = q;
-        let (l1, l2) = (self.l1, self.l2);
+        let Links { l1, l2, .. } = links;
         match self.kind {
             LegKind::Serial => {
                 let (s2, c2) = theta2.sin_cos();
@@ -57,58 +63,69 @@ impl Leg {
     /// at and beyond full extension; it reproduces the leg vector up to the smoothing error
     /// (see [`Leg::with_eps_acos`]), except for the printed parallel leg.
     pub fn inverse<D: Scalar>(&self, length: D, angle: D) -> [D; 2] {
+        self.inverse_with(Links::of(self), length, angle)
+    }
+
+    /// [`Leg::inverse`] with the link lengths `links`.
+    pub(super) fn inverse_with<D: Scalar>(&self, links: Links<D>, length: D, angle: D) -> [D; 2] {
+        let angle_of = |corner| self.triangle_angle(links, corner, length);
         let half_sum_diff = |alpha1: D, alpha2: D| [alpha1 + alpha2, alpha1 - alpha2];
         match self.kind {
             LegKind::Serial => [
-                angle - FRAC_PI_2 + self.phi_l2(length),
-                self.phi_l(length) + PI,
+                angle - FRAC_PI_2 + angle_of(Corner::OppositeL2),
+                angle_of(Corner::Knee) + PI,
             ],
             LegKind::Parallel => {
-                let (phi1, phi2) = (self.phi_l1(length), self.phi_l2(length));
+                let (phi1, phi2) = (angle_of(Corner::OppositeL1), angle_of(Corner::OppositeL2));
                 half_sum_diff(angle - (phi2 - phi1 + PI) * 0.5, (phi1 + phi2) * 0.5)
             }
             LegKind::ParallelAsPrinted => {
-                let (phi1, phi2) = (self.phi_l1(length), self.phi_l2(length));
+                let (phi1, phi2) = (angle_of(Corner::OppositeL1), angle_of(Corner::OppositeL2));
                 half_sum_diff(angle - (-phi2 - phi1 + PI) * 0.5, (phi1 + phi2) * 0.5)
             }
-            LegKind::Symmetric => half_sum_diff(angle - FRAC_PI_2, self.phi_l2(length)),
+            LegKind::Symmetric => half_sum_diff(angle - FRAC_PI_2, angle_of(Corner::OppositeL2)),
         }
     }
 
-    /// Knee angle `φ_ℓ = cos⁻¹((ℓ1² + ℓ2² − ℓ²)/(2 ℓ1 ℓ2))`, eq (17).
-    fn phi_l<D: Scalar>(&self, length: D) -> D {
-        self.triangle_angle(Corner::Knee, length)
-    }
-
-    /// Angle between `ℓ2` and the virtual leg, `φ_ℓ1 = cos⁻¹((ℓ² + ℓ2² − ℓ1²)/(2 ℓ2 ℓ))`, eq (18).
-    fn phi_l1<D: Scalar>(&self, length: D) -> D {
-        self.triangle_angle(Corner::OppositeL1, length)
-    }
-
-    /// Angle between `ℓ1` and the virtual leg, `φ_ℓ2 = cos⁻¹((ℓ² + ℓ1² − ℓ2²)/(2 ℓ1 ℓ))`, eq (19).
-    fn phi_l2<D: Scalar>(&self, length: D) -> D {
-        self.triangle_angle(Corner::OppositeL2, length)
-    }
-
-    /// A triangle angle as a function of the leg length alone, so its derivatives are taken in
-    /// a one-variable dual ([`transfer_univariate`]) instead of the caller's nested one.
-    fn triangle_angle<D: Scalar>(&self, corner: Corner, length: D) -> D {
-        transfer_univariate(&TriangleAngle { leg: self, corner }, length)[0]
+    /// A triangle angle, eqs (17)–(19). With constant lengths it is a function of the leg
+    /// length alone, so its derivatives are taken in a one-variable dual
+    /// ([`transfer_univariate`]) instead of the caller's nested one.
+    fn triangle_angle<D: Scalar>(&self, links: Links<D>, corner: Corner, length: D) -> D {
+        if links.is_constant() {
+            transfer_univariate(&TriangleAngle { leg: self, corner }, length)[0]
+        } else {
+            corner.angle(links, length, self.eps_acos)
+        }
     }
 }
 
 /// Which angle of the triangle with sides `ℓ1`, `ℓ2` and `ℓ` (eqs 17–19).
 #[derive(Clone, Copy)]
 enum Corner {
-    /// `φ_ℓ`, between the links (opposite `ℓ`).
+    /// `φ_ℓ = cos⁻¹((ℓ1² + ℓ2² − ℓ²)/(2 ℓ1 ℓ2))`, between the links (opposite `ℓ`), eq (17).
     Knee,
-    /// `φ_ℓ1`, between `ℓ2` and the virtual leg (opposite `ℓ1`).
+    /// `φ_ℓ1 = cos⁻¹((ℓ² + ℓ2² − ℓ1²)/(2 ℓ2 ℓ))`, between `ℓ2` and the virtual leg (opposite
+    /// `ℓ1`), eq (18).
     OppositeL1,
-    /// `φ_ℓ2`, between `ℓ1` and the virtual leg (opposite `ℓ2`).
+    /// `φ_ℓ2 = cos⁻¹((ℓ² + ℓ1² − ℓ2²)/(2 ℓ1 ℓ))`, between `ℓ1` and the virtual leg (opposite
+    /// `ℓ2`), eq (19).
     OppositeL2,
 }
 
-/// The law of cosines with the smoothed `cos⁻¹`, as a map of the leg length.
+impl Corner {
+    /// The angle by the law of cosines with the smoothed `cos⁻¹`.
+    fn angle<E: Scalar>(self, links: Links<E>, length: E, eps_acos: f64) -> E {
+        let Links { l1, l2, .. } = links;
+        let c = match self {
+            Corner::Knee => (-(length * length) + (l1 * l1 + l2 * l2)) / (l1 * l2 * 2.0),
+            Corner::OppositeL1 => (length * length + (l2 * l2 - l1 * l1)) / (length * (l2 * 2.0)),
+            Corner::OppositeL2 => (length * length + (l1 * l1 - l2 * l2)) / (length * (l1 * 2.0)),
+        };
+        smooth_acos(c, eps_acos)
+    }
+}
+
+/// A triangle angle of the leg's constant lengths, as a map of the leg length.
 struct TriangleAngle<'a> {
     leg: &'a Leg,
     corner: Corner,
@@ -116,12 +133,8 @@ struct TriangleAngle<'a> {
 
 impl InnerMap<1, 1> for TriangleAngle<'_> {
     fn eval<E: Scalar>(&self, [length]: [E; 1]) -> [E; 1] {
-        let (l1, l2) = (self.leg.l1, self.leg.l2);
-        let c = match self.corner {
-            Corner::Knee => (-(length * length) + (l1 * l1 + l2 * l2)) / (2.0 * l1 * l2),
-            Corner::OppositeL1 => (length * length + (l2 * l2 - l1 * l1)) / (length * (2.0 * l2)),
-            Corner::OppositeL2 => (length * length + (l1 * l1 - l2 * l2)) / (length * (2.0 * l1)),
-        };
-        [smooth_acos(c, self.leg.eps_acos)]
+        [self
+            .corner
+            .angle(Links::of(self.leg), length, self.leg.eps_acos)]
     }
 }

@@ -1,8 +1,9 @@
 //! Jacobian, joint speeds and torques by virtual work (eqs 20–22), all by nested AD.
 
+use super::links::Links;
 use super::{Leg, VirtualLeg};
 use crate::ad::Scalar;
-use crate::ad::taylor::{InnerMap, transfer_univariate};
+use crate::ad::taylor::{InnerMap, transfer, transfer_univariate};
 use nalgebra::{Const, U1};
 use num_dual::{Dual, DualSVec};
 
@@ -54,9 +55,15 @@ impl Leg {
     /// `D`, so derivatives of `J` with respect to whatever `D` carries are exact too. (The cost
     /// integrands call it with narrow one-variable duals, see [`RadialStatics`].)
     pub fn jacobian<D: Scalar>(&self, q: [D; 2]) -> [[D; 2]; 2] {
+        self.jacobian_with(Links::of(self), q)
+    }
+
+    /// [`Leg::jacobian`] with the link lengths `links`.
+    fn jacobian_with<D: Scalar>(&self, links: Links<D>, q: [D; 2]) -> [[D; 2]; 2] {
         let seeded: [DualSVec<D, 2>; 2] =
             std::array::from_fn(|k| DualSVec::from_re(q[k]).derivative(k));
-        self.forward(seeded).map(|g| {
+        let links = links.lift(DualSVec::from_re);
+        self.forward_with(links, seeded).map(|g| {
             let d = g.eps.unwrap_generic(Const::<2>, U1);
             [d[0], d[1]]
         })
@@ -65,7 +72,12 @@ impl Leg {
     /// Joint torques `Γ = Jᵀ(q) F_vec`, eq (22), for the force `F_vec` the foot exerts on the
     /// ground (see [`VirtualLeg::force_vector`]).
     pub fn torques<D: Scalar>(&self, q: [D; 2], force_vector: [D; 2]) -> [D; 2] {
-        let j = self.jacobian(q);
+        self.torques_with(Links::of(self), q, force_vector)
+    }
+
+    /// [`Leg::torques`] with the link lengths `links`.
+    fn torques_with<D: Scalar>(&self, links: Links<D>, q: [D; 2], force_vector: [D; 2]) -> [D; 2] {
+        let j = self.jacobian_with(links, q);
         [0, 1].map(|k| j[0][k] * force_vector[0] + j[1][k] * force_vector[1])
     }
 
@@ -84,22 +96,32 @@ impl Leg {
     /// equivariance are the torques per unit leg force at every leg angle (see
     /// [`RadialStatics`]).
     pub fn radial_torques<D: Scalar>(&self, length: D) -> [D; 2] {
+        self.radial_torques_with(Links::of(self), length)
+    }
+
+    /// [`Leg::radial_torques`] with the link lengths `links`.
+    fn radial_torques_with<D: Scalar>(&self, links: Links<D>, length: D) -> [D; 2] {
         // At α = 0 the leg points down, g/ℓ = (0, −1).
-        let q = self.inverse(length, D::from(0.0));
-        self.torques(q, [D::from(0.0), D::from(-1.0)])
+        let q = self.inverse_with(links, length, D::from(0.0));
+        self.torques_with(links, q, [D::from(0.0), D::from(-1.0)])
     }
 
     /// The statics at the leg length `ℓ` per unit leg force, which hold at every leg angle α
     /// (see [`RadialStatics`]): the torques for the leg pointing straight down and the power
     /// per unit `ℓ̇` and per unit `α̇`.
     pub fn radial_statics<D: Scalar>(&self, length: D) -> RadialStatics<D> {
+        self.radial_statics_with(Links::of(self), length)
+    }
+
+    /// [`Leg::radial_statics`] with the link lengths `links`.
+    fn radial_statics_with<D: Scalar>(&self, links: Links<D>, length: D) -> RadialStatics<D> {
         let (zero, one) = (D::from(0.0), D::from(1.0));
         // (ℓ, α) seeded in two directions: one pass gives q, ∂q/∂ℓ and ∂q/∂α.
         let seeded: [DualSVec<D, 2>; 2] =
             std::array::from_fn(|k| DualSVec::from_re([length, zero][k]).derivative(k));
-        let q = self.inverse(seeded[0], seeded[1]);
+        let q = self.inverse_with(links.lift(DualSVec::from_re), seeded[0], seeded[1]);
         let dq = q.map(|qi| qi.eps.unwrap_generic(Const::<2>, U1));
-        let torques = self.torques(q.map(|qi| qi.re), [zero, -one]);
+        let torques = self.torques_with(links, q.map(|qi| qi.re), [zero, -one]);
         let along = |k: usize| torques[0] * dq[0][k] + torques[1] * dq[1][k];
         RadialStatics {
             torques,
@@ -117,6 +139,17 @@ impl Leg {
         w * force * force
     }
 
+    /// [`Leg::torque_squared_at`] for the leg of this kind with the ratio `r`, differentiated
+    /// in `r` too: `|Γ/F|²(ℓ, r)` is taken in a two-variable dual.
+    pub fn torque_squared_at_ratio<D: Scalar>(&self, position: [D; 2], force: D, ratio: D) -> D {
+        let [x, y] = position;
+        let [w] = transfer(
+            &RadialTorqueSquaredInRatio(self),
+            [(x * x + y * y).sqrt(), ratio],
+        );
+        w * force * force
+    }
+
     /// The motor power per unit leg force and unit body velocity at the body position
     /// `(X, Y)`: `Γᵀ Θ̇ = F (a Ẋ + b Ẏ)` with `[a, b]` returned, since the torques are linear in
     /// `F` and the joint speeds linear in `(Ẋ, Ẏ)`. From `Γᵀ Θ̇ = F (p_ℓ ℓ̇ + p_α α̇)`
@@ -125,12 +158,19 @@ impl Leg {
     /// only, so its derivatives can be taken in a narrow dual.
     pub fn power_coefficients<D: Scalar>(&self, position: [D; 2]) -> [D; 2] {
         let [x, y] = position;
-        let length_sq = x * x + y * y;
-        let length = length_sq.sqrt();
-        let [p_length, p_angle] = transfer_univariate(&RadialPower(self), length);
-        // ℓ̇ = (X Ẋ + Y Ẏ)/ℓ and α̇ = (X Ẏ − Y Ẋ)/ℓ².
-        let (p_length, p_angle) = (p_length / length, p_angle / length_sq);
-        [p_length * x - p_angle * y, p_length * y + p_angle * x]
+        let length = (x * x + y * y).sqrt();
+        along_body_velocity(position, transfer_univariate(&RadialPower(self), length))
+    }
+
+    /// [`Leg::power_coefficients`] for the leg of this kind with the ratio `r`, differentiated
+    /// in `r` too: `(p_ℓ, p_α)(ℓ, r)` is taken in a two-variable dual.
+    pub fn power_coefficients_at_ratio<D: Scalar>(&self, position: [D; 2], ratio: D) -> [D; 2] {
+        let [x, y] = position;
+        let length = (x * x + y * y).sqrt();
+        along_body_velocity(
+            position,
+            transfer(&RadialPowerInRatio(self), [length, ratio]),
+        )
     }
 
     /// Joint angles, speeds and torques for the biped state `(X, Y, Ẋ, Ẏ)` (foot at the origin)
@@ -151,6 +191,15 @@ impl Leg {
     }
 }
 
+/// `[a, b]` of `Γᵀ Θ̇ = F (a Ẋ + b Ẏ)` from the power `(p_ℓ, p_α)` per unit leg force and unit
+/// `ℓ̇`, `α̇` at the body position `(X, Y)`: `ℓ̇ = (X Ẋ + Y Ẏ)/ℓ` and `α̇ = (X Ẏ − Y Ẋ)/ℓ²`.
+fn along_body_velocity<D: Scalar>(position: [D; 2], [p_length, p_angle]: [D; 2]) -> [D; 2] {
+    let [x, y] = position;
+    let length_sq = x * x + y * y;
+    let (p_length, p_angle) = (p_length / length_sq.sqrt(), p_angle / length_sq);
+    [p_length * x - p_angle * y, p_length * y + p_angle * x]
+}
+
 /// `|Γ/F|²(ℓ)`, the TCOT integrand per unit leg force squared.
 struct RadialTorqueSquared<'a>(&'a Leg);
 
@@ -167,6 +216,26 @@ struct RadialPower<'a>(&'a Leg);
 impl InnerMap<1, 2> for RadialPower<'_> {
     fn eval<E: Scalar>(&self, [length]: [E; 1]) -> [E; 2] {
         let s = self.0.radial_statics(length);
+        [s.per_length_rate, s.per_angle_rate]
+    }
+}
+
+/// `|Γ/F|²(ℓ, r)`: [`RadialTorqueSquared`] with the ratio an input.
+struct RadialTorqueSquaredInRatio<'a>(&'a Leg);
+
+impl InnerMap<2, 1> for RadialTorqueSquaredInRatio<'_> {
+    fn eval<E: Scalar>(&self, [length, ratio]: [E; 2]) -> [E; 1] {
+        let [g0, g1] = self.0.radial_torques_with(Links::of_ratio(ratio), length);
+        [g0 * g0 + g1 * g1]
+    }
+}
+
+/// `(p_ℓ, p_α)(ℓ, r)`: [`RadialPower`] with the ratio an input.
+struct RadialPowerInRatio<'a>(&'a Leg);
+
+impl InnerMap<2, 2> for RadialPowerInRatio<'_> {
+    fn eval<E: Scalar>(&self, [length, ratio]: [E; 2]) -> [E; 2] {
+        let s = self.0.radial_statics_with(Links::of_ratio(ratio), length);
         [s.per_length_rate, s.per_angle_rate]
     }
 }

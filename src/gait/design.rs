@@ -1,0 +1,372 @@
+//! The leg's link ratio r that minimises the optimal cost of transport J*(r), found by
+//! implicit differentiation instead of a grid: each evaluation solves the step at r (warm from
+//! the last optimum) and takes dJ*/dr and d²J*/dr² from the parametric sensitivity of that
+//! optimum ([`cost_sensitivity`]), exact through DOP853's derivatives. The outer iteration is
+//! Newton's method on dJ*/dr = 0, safeguarded by a bracket: a ratio with dJ*/dr < 0 bounds r*
+//! from below, one with dJ*/dr > 0 from above, and a Newton step that leaves the bracket (or
+//! meets negative curvature) is replaced by bisection, or by a trial at the interval's end while
+//! that end is not yet bracketed. A minimiser at an end of the interval, with the derivative
+//! pointing out of it, is reported as a boundary optimum.
+//!
+//! A ratio whose optimum cannot be solved or differentiated (an active bound with a zero
+//! multiplier, say: [`crate::solve::sensitivity`] refuses it) becomes a barrier: the search
+//! keeps to the ratios short of it, halving the distance while the derivative points that
+//! way, and a minimiser against it is reported with the reason ([`Design::limit`]).
+
+use super::problem::{GaitError, GaitProblem};
+use super::sensitivity::{cost_sensitivity, is_weakly_active, ratio_derivative};
+use super::solve::{GaitOptions, GaitResult, solve_gait, solve_gait_with};
+use crate::gait::Leg;
+use serde::Serialize;
+use std::time::Instant;
+
+/// How [`design_ratio`] searches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignOptions {
+    /// The interval of r searched; `None`: [`ratio_interval`] of the problem.
+    pub interval: Option<(f64, f64)>,
+    /// The first ratio evaluated (clipped into the interval). Default 2, the paper's middle.
+    pub start: f64,
+    /// Stop when a Newton step or the bracket is below `tolerance · r`. Default 1e-6.
+    pub tolerance: f64,
+    /// The most evaluations (each one solve and one sensitivity). Default 30.
+    pub max_evaluations: usize,
+    /// Stop short of a barrier (a ratio that cannot be evaluated) once the last evaluated
+    /// ratio is within `barrier_gap · r` of it. Default 1e-2.
+    pub barrier_gap: f64,
+}
+
+impl Default for DesignOptions {
+    fn default() -> Self {
+        Self {
+            interval: None,
+            start: 2.0,
+            tolerance: 1e-6,
+            max_evaluations: 30,
+            barrier_gap: 1e-2,
+        }
+    }
+}
+
+/// Which end of the interval a boundary optimum lies on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Boundary {
+    /// The interval's lower end, with dJ*/dr > 0 there.
+    Lower,
+    /// The interval's upper end, with dJ*/dr < 0 there.
+    Upper,
+}
+
+/// One evaluation of the outer iteration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DesignStep {
+    /// The ratio r.
+    pub ratio: f64,
+    /// J*(r).
+    pub cost: f64,
+    /// dJ*/dr.
+    pub dcost_dratio: f64,
+    /// d²J*/dr²; `None` where a bound is weakly active and J* has no second derivative.
+    pub d2cost_dratio2: Option<f64>,
+    /// Solver iterations of the step's solve.
+    pub iterations: usize,
+}
+
+/// The ratio that minimises J* and how it was found.
+#[derive(Debug, Clone, Serialize)]
+pub struct Design {
+    /// r*.
+    pub ratio: f64,
+    /// J*(r*).
+    pub cost: f64,
+    /// dJ*/dr at r*: zero to the tolerance inside the interval, pointing out at a boundary.
+    pub dcost_dratio: f64,
+    /// d²J*/dr² at r* (`None` as in [`DesignStep`]).
+    pub d2cost_dratio2: Option<f64>,
+    /// The end of the interval r* lies on, if it does.
+    pub boundary: Option<Boundary>,
+    /// Why the search could not go further, when r* lies against a ratio whose optimum
+    /// could not be solved or differentiated (within `barrier_gap` of it).
+    pub limit: Option<String>,
+    /// The interval searched.
+    pub interval: (f64, f64),
+    /// Inner solves (one per evaluation).
+    pub solves: usize,
+    /// Wall time of the whole search, in seconds.
+    pub seconds: f64,
+    /// Every evaluation, in order.
+    pub history: Vec<DesignStep>,
+    /// The step's optimum at r*.
+    #[serde(skip)]
+    pub result: GaitResult,
+}
+
+/// The ratios the problem admits, shrunk by 2 % at each end: r must let the leg fold to
+/// `lmin` (|ℓ2 − ℓ1| < lmin, [`GaitProblem::validate`]), and at the open interval's ends the
+/// leg reaches `lmin` only fully folded, where the `cos⁻¹` of its triangle angles is singular.
+pub fn ratio_interval(problem: &GaitProblem) -> (f64, f64) {
+    let lmin = problem.lmin;
+    let (lo, hi) = ((1.0 - lmin) / (1.0 + lmin), (1.0 + lmin) / (1.0 - lmin));
+    (lo * 1.02, hi / 1.02)
+}
+
+/// The ratio r* of `problem`'s leg kind and cost that minimises J*, by safeguarded Newton on
+/// dJ*/dr (module documentation). `problem`'s own ratio is ignored; the first solve takes
+/// `options.starts` guesses, the later ones start from the last optimum (and fall back to the
+/// guesses if that start fails).
+pub fn design_ratio(
+    problem: &GaitProblem,
+    options: &GaitOptions,
+    design: &DesignOptions,
+) -> Result<Design, GaitError> {
+    let started = Instant::now();
+    let interval = design.interval.unwrap_or_else(|| ratio_interval(problem));
+    validate(interval, design)?;
+    let mut search = Search {
+        problem,
+        options,
+        history: Vec::new(),
+        failures: 0,
+        last: None,
+    };
+    let (mut below, mut above) = (Side::end(interval.0), Side::end(interval.1));
+    let mut r = design.start.clamp(interval.0, interval.1);
+    let mut barrier_error = None;
+    let (boundary, limit) = loop {
+        if search.failures > design.max_evaluations {
+            return Err(GaitError::Invalid(format!(
+                "the design of the ratio did not converge in {} evaluations",
+                design.max_evaluations
+            )));
+        }
+        let step = match search.evaluate(r) {
+            Ok(step) => step,
+            Err(e) => {
+                let Some(good) = search.history.last().copied() else {
+                    return Err(e);
+                };
+                let barrier = Side {
+                    at: r,
+                    kind: SideKind::Barrier,
+                };
+                if r > good.ratio {
+                    above = barrier;
+                } else {
+                    below = barrier;
+                }
+                barrier_error = Some(format!("at r = {r}: {e}"));
+                r = 0.5 * (r + good.ratio);
+                continue;
+            }
+        };
+        if step.dcost_dratio > 0.0 {
+            above = Side::bracket(r);
+        } else {
+            below = Side::bracket(r);
+        }
+        if r == interval.0 && step.dcost_dratio > 0.0 {
+            break (Some(Boundary::Lower), None);
+        }
+        if r == interval.1 && step.dcost_dratio < 0.0 {
+            break (Some(Boundary::Upper), None);
+        }
+        let towards = if step.dcost_dratio > 0.0 {
+            below
+        } else {
+            above
+        };
+        if towards.kind == SideKind::Barrier && (towards.at - r).abs() <= design.barrier_gap * r {
+            break (None, barrier_error);
+        }
+        let previous = search
+            .history
+            .len()
+            .checked_sub(2)
+            .map(|k| &search.history[k]);
+        let next = next_ratio(&step, previous, below, above);
+        let converged =
+            (next - r).abs() <= design.tolerance * r || above.at - below.at <= design.tolerance * r;
+        if converged {
+            break (None, None);
+        }
+        if search.history.len() >= design.max_evaluations {
+            return Err(GaitError::Invalid(format!(
+                "the design of the ratio did not converge in {} evaluations (last r = {r}, \
+                 dJ*/dr = {:e}, bracket [{}, {}])",
+                design.max_evaluations, step.dcost_dratio, below.at, above.at
+            )));
+        }
+        r = next;
+    };
+    let last = *search.history.last().expect("one evaluation at least");
+    let result = search.last.take().expect("one solve at least");
+    Ok(Design {
+        ratio: last.ratio,
+        cost: last.cost,
+        dcost_dratio: last.dcost_dratio,
+        d2cost_dratio2: last.d2cost_dratio2,
+        boundary,
+        limit,
+        interval,
+        solves: search.history.len(),
+        seconds: started.elapsed().as_secs_f64(),
+        history: search.history,
+        result,
+    })
+}
+
+fn validate(interval: (f64, f64), design: &DesignOptions) -> Result<(), GaitError> {
+    let (lo, hi) = interval;
+    if !(lo.is_finite() && hi.is_finite() && 0.0 < lo && lo < hi) {
+        return Err(GaitError::Invalid(format!(
+            "the ratio interval must satisfy 0 < r_min < r_max, got [{lo}, {hi}]"
+        )));
+    }
+    if !(design.tolerance.is_finite() && design.tolerance > 0.0) {
+        return Err(GaitError::Invalid(format!(
+            "the design tolerance must be positive, got {}",
+            design.tolerance
+        )));
+    }
+    if design.max_evaluations == 0 || !design.start.is_finite() {
+        return Err(GaitError::Invalid(
+            "the design needs a finite start ratio and at least one evaluation".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// One side of the bracket of r*.
+#[derive(Debug, Clone, Copy)]
+struct Side {
+    at: f64,
+    kind: SideKind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum SideKind {
+    /// An end of the interval, not yet evaluated.
+    End,
+    /// An evaluated ratio whose derivative points towards r*.
+    Bracket,
+    /// A ratio whose optimum could not be solved or differentiated.
+    Barrier,
+}
+
+impl Side {
+    fn end(at: f64) -> Self {
+        Self {
+            at,
+            kind: SideKind::End,
+        }
+    }
+    fn bracket(at: f64) -> Self {
+        Self {
+            at,
+            kind: SideKind::Bracket,
+        }
+    }
+}
+
+/// The next ratio: the Newton step r − J′/J″ if the curvature is positive and it stays
+/// strictly inside the bracket; else, on the side the derivative points to, the interval's
+/// end while it is not evaluated, halfway to a barrier, or the bracket's midpoint. Without a
+/// curvature (a weakly active bound) J″ is the secant of J′ through the previous evaluation.
+fn next_ratio(step: &DesignStep, previous: Option<&DesignStep>, below: Side, above: Side) -> f64 {
+    let (r, g) = (step.ratio, step.dcost_dratio);
+    let secant = |p: &DesignStep| (g - p.dcost_dratio) / (r - p.ratio);
+    let h = step
+        .d2cost_dratio2
+        .or_else(|| previous.map(secant))
+        .unwrap_or(f64::NAN);
+    let newton = r - g / h;
+    if h > 0.0 && below.at < newton && newton < above.at {
+        return newton;
+    }
+    let towards = if g > 0.0 { below } else { above };
+    match towards.kind {
+        SideKind::End => towards.at,
+        SideKind::Barrier => 0.5 * (r + towards.at),
+        SideKind::Bracket => 0.5 * (below.at + above.at),
+    }
+}
+
+/// The evaluations of one search.
+struct Search<'a> {
+    problem: &'a GaitProblem,
+    options: &'a GaitOptions,
+    history: Vec<DesignStep>,
+    /// Evaluations that failed.
+    failures: usize,
+    last: Option<GaitResult>,
+}
+
+impl Search<'_> {
+    /// Solves the step at `ratio` and differentiates its optimum. Where a bound is weakly
+    /// active J* has no second derivative: dJ*/dr comes from the multipliers alone
+    /// ([`ratio_derivative`]) and the curvature is `None`.
+    fn evaluate(&mut self, ratio: f64) -> Result<DesignStep, GaitError> {
+        let outcome = self.solve_and_differentiate(ratio);
+        match outcome {
+            Ok((result, step)) => {
+                self.history.push(step);
+                self.last = Some(result);
+                Ok(step)
+            }
+            Err(e) => {
+                self.failures += 1;
+                Err(e)
+            }
+        }
+    }
+
+    fn solve_and_differentiate(&self, ratio: f64) -> Result<(GaitResult, DesignStep), GaitError> {
+        let mut problem = self.problem.clone();
+        let eps_acos = self.problem.biped.leg.eps_acos();
+        problem.biped.leg = Leg::new(problem.leg_kind(), ratio)?.with_eps_acos(eps_acos)?;
+        let result = self.solve(&problem)?;
+        let (dcost_dratio, d2cost_dratio2) = match cost_sensitivity(&problem, self.options, &result)
+        {
+            Ok(s) => (s.ratio, Some(s.ratio_curvature)),
+            Err(e) if is_weakly_active(&e) => {
+                (ratio_derivative(&problem, self.options, &result)?, None)
+            }
+            Err(e) => return Err(e),
+        };
+        let step = DesignStep {
+            ratio,
+            cost: result.cost,
+            dcost_dratio,
+            d2cost_dratio2,
+            iterations: result.iterations,
+        };
+        Ok((result, step))
+    }
+
+    /// The step's optimum: warm from the last one, or from the guesses on the first
+    /// evaluation and whenever the warm start fails.
+    fn solve(&self, problem: &GaitProblem) -> Result<GaitResult, GaitError> {
+        let sink = &mut std::io::sink();
+        if let Some(last) = &self.last {
+            let warm = GaitOptions {
+                starts: 0,
+                ..self.options.clone()
+            };
+            let result =
+                solve_gait_with(problem, &warm, std::slice::from_ref(&last.trajectory), sink)?;
+            if result.status.is_success() {
+                return Ok(result);
+            }
+        }
+        let result = solve_gait(problem, self.options, sink)?;
+        if !result.status.is_success() {
+            return Err(GaitError::Invalid(format!(
+                "the step at r = {} ended {:?}",
+                problem.biped.leg.ratio(),
+                result.status
+            )));
+        }
+        Ok(result)
+    }
+}

@@ -1,0 +1,85 @@
+//! The leg ratio that minimises the optimal cost (`stride::gait::design::design_ratio`,
+//! Newton on dJ*/dr from the sensitivity of each optimum) against re-solves of the step: at an
+//! interior r* the optima at r*(1 ± 1%) are both higher, and dJ*/dr vanishes there; at an end
+//! of the interval the derivative points out of it. The parallel five-bar's MCOT has an
+//! independent reference: swapping its links (r → 1/r) mirrors the mechanism and leaves J*
+//! unchanged, so r = 1 is stationary.
+
+use stride::gait::design::{Boundary, DesignOptions, design_ratio};
+use stride::gait::{
+    CostKind, GaitOptions, GaitProblem, Leg, LegKind, gait_settings, solve_gait_with,
+};
+use stride::ipm::Settings;
+
+fn options() -> GaitOptions {
+    GaitOptions {
+        starts: 1,
+        settings: Settings {
+            print_level: 0,
+            tol: 1e-10,
+            ..gait_settings()
+        },
+        ..GaitOptions::default()
+    }
+}
+
+#[test]
+fn the_designed_ratio_is_a_minimum_of_the_optimal_cost() {
+    let options = options();
+    let cases = [
+        (LegKind::Serial, CostKind::Tcot),
+        (LegKind::Parallel, CostKind::Tcot),
+        (LegKind::Symmetric, CostKind::Tcot),
+        (LegKind::Parallel, CostKind::Mcot),
+        (LegKind::ParallelAsPrinted, CostKind::Mcot),
+    ];
+    for (kind, cost) in cases {
+        let mut problem = GaitProblem::paper(Leg::new(kind, 2.0).unwrap(), cost);
+        problem.nodes = 20;
+        let d = design_ratio(&problem, &options, &DesignOptions::default()).unwrap();
+        println!(
+            "{cost} {kind}: r* = {:.8}, J* = {:.10e}, dJ*/dr = {:.2e}, {:?}, {} solves, {:.2} s",
+            d.ratio, d.cost, d.dcost_dratio, d.boundary, d.solves, d.seconds
+        );
+        let at = |r: f64| {
+            let mut p = problem.clone();
+            p.biped.leg = Leg::new(kind, r).unwrap();
+            let mut warm = options.clone();
+            warm.starts = 0;
+            let sink = &mut std::io::sink();
+            let result =
+                solve_gait_with(&p, &warm, std::slice::from_ref(&d.result.trajectory), sink)
+                    .unwrap();
+            assert!(result.status.is_success(), "{cost} {kind} at r = {r}");
+            result.cost
+        };
+        if (kind, cost) == (LegKind::Parallel, CostKind::Mcot) {
+            assert!(
+                d.boundary.is_none() && (d.ratio - 1.0).abs() < 1e-5,
+                "{}",
+                d.ratio
+            );
+        }
+        match d.boundary {
+            None => {
+                let scale = d.cost / d.ratio;
+                assert!(
+                    d.dcost_dratio.abs() <= 1e-6 * scale,
+                    "{cost} {kind}: dJ*/dr = {} at r*",
+                    d.dcost_dratio
+                );
+                for r in [d.ratio * 0.99, d.ratio * 1.01] {
+                    let j = at(r);
+                    println!("  J*({r:.6}) − J*(r*) = {:.3e}", j - d.cost);
+                    assert!(
+                        j > d.cost,
+                        "{cost} {kind}: J*({r}) = {j} below J*(r*) = {}",
+                        d.cost
+                    );
+                }
+            }
+            Some(Boundary::Lower) => assert!(d.dcost_dratio > 0.0 && d.ratio == d.interval.0),
+            Some(Boundary::Upper) => assert!(d.dcost_dratio < 0.0 && d.ratio == d.interval.1),
+        }
+    }
+}
