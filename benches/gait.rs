@@ -87,7 +87,11 @@ fn gait_sensitivity(c: &mut Criterion) {
         problem.nodes = 20;
         let parametric = |problem: &GaitProblem| {
             let t = problem.transcription(Transcription::Multiple);
-            OcpNlp::new(OcpModel::new(StepParameters(problem.clone()), t).unwrap()).unwrap()
+            let step = StepParameters {
+                problem: problem.clone(),
+                ratio: false,
+            };
+            OcpNlp::new(OcpModel::new(step, t).unwrap()).unwrap()
         };
         let nlp = parametric(&problem);
         let (solution, report) =

@@ -400,8 +400,15 @@ impl Scale {
     fn label(&self, v: f64, is_x: bool) -> String {
         match self.axis {
             Axis::Auto if self.log => format!("{:.1e}", 10f64.powf(v)),
-            Axis::Auto if is_x => format!("{v:.2}"),
-            Axis::Auto => format!("{v:.3}"),
+            Axis::Auto => {
+                // Two decimals on x and three on y, more when the range is too narrow for them
+                // to tell its ticks apart.
+                let (lo, hi) = self.range;
+                let needed = (-(hi - lo).log10()).ceil() + 1.0;
+                let least = if is_x { 2 } else { 3 };
+                let decimals = (needed.clamp(0.0, 12.0) as usize).max(least);
+                format!("{v:.decimals$}")
+            }
             // Shortest form: `3`, and `0.5` or `0.25` on a short axis.
             Axis::Integers => format!("{v}"),
             Axis::Log10 => plain_number(10f64.powf(v)),

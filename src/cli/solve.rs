@@ -151,7 +151,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let sensitivity = if parameters.is_empty() {
         None
     } else {
-        let s = cost_sensitivity(&problem, &options, &result)
+        let s = cost_sensitivity(&problem, &options, &result, &parameters)
             .map_err(|e| CliError::Failed(format!("--sensitivity: {e}")))?;
         Some(s)
     };
@@ -171,10 +171,9 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
                     StepParameter::Step => "D",
                     StepParameter::Ratio => "r",
                 };
-                say!(
-                    "dJ*/d{symbol} = {:.10e}   (sensitivity of the optimum)",
-                    s.of(p)
-                )?;
+                if let Some(value) = s.of(p) {
+                    say!("dJ*/d{symbol} = {value:.10e}   (sensitivity of the optimum)")?;
+                }
             }
         }
     }

@@ -51,7 +51,7 @@ pub struct Args {
     #[arg(long = "option", value_name = "NAME=VALUE")]
     options: Vec<String>,
     /// Also record the derivatives of each optimal cost in these step parameters,
-    /// comma-separated: speed, step (as `stride solve --sensitivity`; a "sensitivity" field
+    /// comma-separated: ratio, speed, step (as `stride solve --sensitivity`; a "sensitivity" field
     /// per line).
     #[arg(long, value_name = "PARAMETERS")]
     sensitivity: Option<String>,

@@ -14,7 +14,7 @@
 //! way, and a minimiser against it is reported with the reason ([`Design::limit`]).
 
 use super::problem::{GaitError, GaitProblem};
-use super::sensitivity::{cost_sensitivity, is_weakly_active, ratio_derivative};
+use super::sensitivity::{StepParameter, cost_sensitivity, is_weakly_active, ratio_derivative};
 use super::solve::{GaitOptions, GaitResult, solve_gait, solve_gait_with};
 use crate::gait::Leg;
 use serde::Serialize;
@@ -273,6 +273,8 @@ impl Side {
 /// strictly inside the bracket; else, on the side the derivative points to, the interval's
 /// end while it is not evaluated, halfway to a barrier, or the bracket's midpoint. Without a
 /// curvature (a weakly active bound) J″ is the secant of J′ through the previous evaluation.
+/// A Newton step of positive curvature that overshoots towards an unevaluated end moves r by
+/// at most the factor [`MAX_FACTOR`]: the quadratic model is trusted that far, not to the end.
 fn next_ratio(step: &DesignStep, previous: Option<&DesignStep>, below: Side, above: Side) -> f64 {
     let (r, g) = (step.ratio, step.dcost_dratio);
     let secant = |p: &DesignStep| (g - p.dcost_dratio) / (r - p.ratio);
@@ -286,11 +288,29 @@ fn next_ratio(step: &DesignStep, previous: Option<&DesignStep>, below: Side, abo
     }
     let towards = if g > 0.0 { below } else { above };
     match towards.kind {
+        SideKind::End if h > 0.0 => {
+            let limited = if g > 0.0 {
+                r / MAX_FACTOR
+            } else {
+                r * MAX_FACTOR
+            };
+            if g > 0.0 {
+                limited.max(towards.at)
+            } else {
+                limited.min(towards.at)
+            }
+        }
         SideKind::End => towards.at,
         SideKind::Barrier => 0.5 * (r + towards.at),
         SideKind::Bracket => 0.5 * (below.at + above.at),
     }
 }
+
+/// The sensitivity the search asks for.
+const RATIO: &[StepParameter] = &[StepParameter::Ratio];
+
+/// How far an overshooting Newton step may move r (a factor).
+const MAX_FACTOR: f64 = 4.0;
 
 /// The evaluations of one search.
 struct Search<'a> {
@@ -326,14 +346,14 @@ impl Search<'_> {
         let eps_acos = self.problem.biped.leg.eps_acos();
         problem.biped.leg = Leg::new(problem.leg_kind(), ratio)?.with_eps_acos(eps_acos)?;
         let result = self.solve(&problem)?;
-        let (dcost_dratio, d2cost_dratio2) = match cost_sensitivity(&problem, self.options, &result)
-        {
-            Ok(s) => (s.ratio, Some(s.ratio_curvature)),
-            Err(e) if is_weakly_active(&e) => {
-                (ratio_derivative(&problem, self.options, &result)?, None)
-            }
-            Err(e) => return Err(e),
-        };
+        let (dcost_dratio, d2cost_dratio2) =
+            match cost_sensitivity(&problem, self.options, &result, RATIO) {
+                Ok(s) => (s.ratio.unwrap_or(f64::NAN), s.ratio_curvature),
+                Err(e) if is_weakly_active(&e) => {
+                    (ratio_derivative(&problem, self.options, &result)?, None)
+                }
+                Err(e) => return Err(e),
+            };
         let step = DesignStep {
             ratio,
             cost: result.cost,

@@ -74,22 +74,22 @@ pub struct CostSensitivity {
     pub speed: f64,
     /// dJ*/dD at fixed V and r.
     pub step: f64,
-    /// dJ*/dr at fixed V and D.
-    pub ratio: f64,
-    /// d²J*/dr².
+    /// dJ*/dr at fixed V and D, if asked for.
+    pub ratio: Option<f64>,
+    /// d²J*/dr², with [`CostSensitivity::ratio`].
     #[serde(skip)]
-    pub ratio_curvature: f64,
+    pub ratio_curvature: Option<f64>,
     /// J* of the parametric re-solve (the solved optimum's, up to the solver's tolerance).
     #[serde(skip)]
     pub cost: f64,
 }
 
 impl CostSensitivity {
-    /// The derivative in `parameter`.
-    pub fn of(&self, parameter: StepParameter) -> f64 {
+    /// The derivative in `parameter` (`None` for the ratio if it was not asked for).
+    pub fn of(&self, parameter: StepParameter) -> Option<f64> {
         match parameter {
-            StepParameter::Speed => self.speed,
-            StepParameter::Step => self.step,
+            StepParameter::Speed => Some(self.speed),
+            StepParameter::Step => Some(self.step),
             StepParameter::Ratio => self.ratio,
         }
     }
@@ -103,21 +103,27 @@ impl CostSensitivity {
     }
 }
 
-/// The sensitivity of the optimum `result` of `problem` (solved with `options`) to V, D and r.
+/// The sensitivity of the optimum `result` of `problem` (solved with `options`) to V and D,
+/// and to r if `parameters` names it (r as a parameter makes the re-solve and the
+/// sensitivity dearer, `StepParameters`).
 pub fn cost_sensitivity(
     problem: &GaitProblem,
     options: &GaitOptions,
     result: &GaitResult,
+    parameters: &[StepParameter],
 ) -> Result<CostSensitivity, GaitError> {
-    let (nlp, solution, p) = parametric_optimum(problem, options, result)?;
-    let s = sensitivity(&nlp, &solution, &[p(DURATION), p(STEP), p(RATIO)]).map_err(solve_error)?;
+    let with_ratio = parameters.contains(&StepParameter::Ratio);
+    let (nlp, solution, p) = parametric_optimum(problem, options, result, with_ratio)?;
+    let mut asked = vec![p(DURATION), p(STEP)];
+    asked.extend(with_ratio.then(|| p(RATIO)));
+    let s = sensitivity(&nlp, &solution, &asked).map_err(solve_error)?;
     let (v, d, cost) = (problem.speed, problem.step, solution.objective);
     let (by_duration, by_step) = (s.objective[0], s.objective[1] - cost / d);
     Ok(CostSensitivity {
         speed: by_duration * (-d / (v * v)),
         step: by_step + by_duration / v,
-        ratio: s.objective[2],
-        ratio_curvature: s.objective_hessian[2][2],
+        ratio: with_ratio.then(|| s.objective[RATIO]),
+        ratio_curvature: with_ratio.then(|| s.objective_hessian[RATIO][RATIO]),
         cost,
     })
 }
@@ -130,7 +136,7 @@ pub fn ratio_derivative(
     options: &GaitOptions,
     result: &GaitResult,
 ) -> Result<f64, GaitError> {
-    let (nlp, solution, p) = parametric_optimum(problem, options, result)?;
+    let (nlp, solution, p) = parametric_optimum(problem, options, result, true)?;
     Ok(objective_derivatives(&nlp, &solution, &[p(RATIO)]).map_err(solve_error)?[0])
 }
 
@@ -144,22 +150,25 @@ fn solve_error(e: SensitivityError) -> GaitError {
     GaitError::Solve(Box::new(e))
 }
 
-/// The step re-solved as [`StepParameters`] from `result`'s trajectory, its solution, and the
-/// parameter of index `k` (of [`StepParameters`]) as a [`Parameter`].
+/// The step re-solved as [`StepParameters`] (with r a parameter if `with_ratio`) from
+/// `result`'s trajectory, its solution, and the parameter of index `k` (of
+/// [`StepParameters`]) as a [`Parameter`].
 fn parametric_optimum(
     problem: &GaitProblem,
     options: &GaitOptions,
     result: &GaitResult,
+    with_ratio: bool,
 ) -> Result<(OcpNlp, Solution, impl Fn(usize) -> Parameter), GaitError> {
     let transcription = problem.transcription(options.transcription);
-    let model = OcpModel::new(StepParameters(problem.clone()), transcription)?;
+    let step = StepParameters {
+        problem: problem.clone(),
+        ratio: with_ratio,
+    };
+    let values = step.values();
+    let model = OcpModel::new(step, transcription)?;
     let parameters = model.layout().parameters();
     let mut start = result.trajectory.pack(&model)?;
-    start[parameters.clone()].copy_from_slice(&[
-        problem.duration(),
-        problem.step,
-        problem.biped.leg.ratio(),
-    ]);
+    start[parameters.clone()].copy_from_slice(&values);
     let nlp = OcpNlp::new(model.with_start(start)?)?;
     let settings = crate::solve::Settings {
         print_level: 0,

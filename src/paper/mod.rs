@@ -6,6 +6,7 @@
 //! parallel job), [`sensitivity`] varies the choices the paper leaves open, [`figures`] draws the
 //! paper's figures and [`report`] writes `README.md`.
 
+pub mod design;
 pub mod fd_vs_ad;
 pub mod figures;
 pub mod report;
@@ -118,6 +119,7 @@ pub fn run(
     let created = prepare_folders(&[&options.out, &figures_dir, &results_dir])?;
     let cases = study::run_sweeps(&options.study, on_progress)?;
     let sens = sensitivity::run(&options.study, &cases, &options.variations)?;
+    let designs = design::run(&options.study, &cases);
     if crate::solve::interrupt::stop_requested() {
         remove_created(&created);
         return Err(PaperError::Interrupted);
@@ -125,12 +127,17 @@ pub fn run(
     let solves = cases.iter().map(|c| c.result.starts).sum::<usize>()
         + sens.iter().map(|s| s.solves).sum::<usize>();
     let mut files = figures::write_all(&figures_dir, &options.study, &cases)?;
+    files.extend(design::figure(&figures_dir, &designs)?);
     let json = serde_json::to_string_pretty(&cases).map_err(|e| PaperError::Io {
         path: "results.json".into(),
         source: e.into(),
     })?;
     files.push(write(&results_dir.join("results.json"), &json)?);
     files.push(write(&results_dir.join("cases.csv"), &cases_csv(&cases))?);
+    files.push(write(
+        &results_dir.join("design.json"),
+        &design::to_json(&designs),
+    )?);
     for case in &cases {
         if let Some(p) = &case.profile {
             let r = &case.result;
@@ -143,6 +150,7 @@ pub fn run(
         options: &options.study,
         cases: &cases,
         sensitivity: &sens,
+        designs: &designs,
         seconds,
         solves,
         command: options.command.clone(),

@@ -2,6 +2,7 @@
 //! forms that explain the differences, the sensitivity to the choices the paper leaves open,
 //! and our conclusion.
 
+use super::design::RatioDesign;
 use super::figures::find;
 use super::sensitivity::Sensitivity;
 use super::study::{Case, StudyOptions};
@@ -16,6 +17,8 @@ pub struct ReportInput<'a> {
     pub cases: &'a [Case],
     /// The sensitivity runs.
     pub sensitivity: &'a [Sensitivity],
+    /// The optimal ratios.
+    pub designs: &'a [RatioDesign],
     /// Wall time of the whole run, seconds.
     pub seconds: f64,
     /// Number of NLP solves (every start of every case).
@@ -199,6 +202,7 @@ pub fn markdown(input: &ReportInput) -> String {
     closed_forms(&mut s, input, &tcot);
     sensitivity(&mut s, input.sensitivity);
     conclusion(&mut s, input, &tcot, &peak);
+    ratio_design(&mut s, input);
     agreement(&mut s, input.cases);
     s
 }
@@ -303,6 +307,157 @@ fn sensitivity(s: &mut String, runs: &[Sensitivity]) {
             100.0 * (run.optimum - run.baseline) / run.baseline
         );
     }
+}
+
+/// The section beyond the paper: r* of each leg and cost, beside the grid with its slopes.
+fn ratio_design(s: &mut String, input: &ReportInput) {
+    if input.designs.is_empty() {
+        return;
+    }
+    let o = input.options;
+    let _ = writeln!(s, "\n## Beyond the paper: the optimal leg ratio\n");
+    let interval = input
+        .designs
+        .iter()
+        .find_map(|d| d.design.as_ref().ok().map(|d| d.interval));
+    let _ = writeln!(
+        s,
+        "The paper compares ratios on a grid. With dJ*/dr exact — the sensitivity of each \
+         optimum to r, through DOP853's derivatives and the leg's kinematics with r as a \
+         differentiated input — the ratio that minimises each cost is found directly \
+         (`stride design`): Newton's method on dJ*/dr = 0 with d²J*/dr² from the same \
+         factorisation, safeguarded by a bracket, each solve warm-started from the last. V = {}, \
+         D = {}, N = {}; r ranges over the ratios whose leg folds to L_min = {}, 2 % inside{}. \
+         Figure: `figures/fig9_ratio_design.svg`; every evaluation in `results/design.json`. \
+         A slope shown as — could not be computed: the optimum's re-solve as a parametric \
+         problem did not converge, or its sensitivity was refused.\n",
+        o.detail_speed,
+        o.step,
+        o.nodes,
+        o.lmin,
+        interval.map_or(String::new(), |(lo, hi)| format!(" ([{lo:.4}, {hi:.4}])"))
+    );
+    let grid_header: Vec<String> = o
+        .tcot_ratios
+        .iter()
+        .map(|r| format!("J* (dJ*/dr) at r = {r}"))
+        .collect();
+    let _ = writeln!(
+        s,
+        "| cost | leg | {} | r* | J*(r*) | dJ*/dr at r* | where | solves | seconds |",
+        grid_header.join(" | ")
+    );
+    let _ = writeln!(
+        s,
+        "|---|---|{}---|---|---|---|---|---|",
+        "---|".repeat(grid_header.len())
+    );
+    for d in input.designs {
+        let grid: Vec<String> = d
+            .grid
+            .iter()
+            .map(|g| match g.slope {
+                Some(slope) => format!("{:.5} ({slope:+.2e})", g.cost),
+                None => format!("{:.5} (—)", g.cost),
+            })
+            .collect();
+        let found = match &d.design {
+            Ok(f) => {
+                let place = match (f.boundary, &f.limit) {
+                    (Some(b), _) => format!("{b:?} end").to_lowercase(),
+                    (None, Some(_)) => "short of a weakly active bound".into(),
+                    (None, None) => "interior".into(),
+                };
+                format!(
+                    "{:.4} | {:.5} | {:+.2e} | {place} | {} | {:.1}",
+                    f.ratio, f.cost, f.dcost_dratio, f.solves, f.seconds
+                )
+            }
+            Err(e) => format!("failed: {e} | | | | |"),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {found} |",
+            d.cost.name(),
+            d.leg,
+            grid.join(" | ")
+        );
+    }
+    // The largest relative spread of J* over one leg's evaluations: the grid's alone, or
+    // the grid's and the search's.
+    let spread = |cost: CostKind, with_search: bool| {
+        input
+            .designs
+            .iter()
+            .filter(|d| d.cost == cost)
+            .map(|d| {
+                let search = d
+                    .design
+                    .iter()
+                    .flat_map(|f| f.history.iter().map(|h| h.cost));
+                let grid = d.grid.iter().map(|g| g.cost);
+                let costs: Vec<f64> = match with_search {
+                    true => grid.chain(search).collect(),
+                    false => grid.collect(),
+                };
+                let lo = costs.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = costs.iter().copied().fold(0.0, f64::max);
+                (hi - lo) / lo
+            })
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, f64::max)
+    };
+    let slopes = |d: &RatioDesign| -> Vec<f64> {
+        let history = d
+            .design
+            .iter()
+            .flat_map(|f| f.history.iter().map(|h| h.dcost_dratio));
+        history
+            .chain(d.grid.iter().filter_map(|g| g.slope))
+            .collect()
+    };
+    let tcot_falls = input
+        .designs
+        .iter()
+        .filter(|d| d.cost == CostKind::Tcot)
+        .all(|d| slopes(d).iter().all(|&g| g < 0.0));
+    let _ = writeln!(
+        s,
+        "\n{} MCOT hardly depends on r: a consistent leg's motors deliver F ℓ̇ whatever its \
+         links (eq 20), and only the cos⁻¹ smoothing sees them. Over the grid r = {} J* moves \
+         by at most {:.2} % (TCOT: {:.0} %); with the search's ratios, which reach the \
+         interval's ends where the leg folds fully to reach L_min and the smoothed cos⁻¹ \
+         departs most from the exact one, by {:.2} %. MCOT's r* is a property of the \
+         smoothing, not of the mechanism.{}",
+        if tcot_falls {
+            "TCOT falls with r for every leg at every ratio evaluated (dJ*/dr < 0 throughout): \
+             the longer the second link, the smaller the torques, and its r* lies at the upper \
+             end the leg's folding allows, or short of it where a force bound turns weakly \
+             active (the sensitivity of such an optimum is refused, see the table)."
+        } else {
+            "TCOT's dJ*/dr changes sign over the ratios evaluated; r* is where the table says."
+        },
+        o.tcot_ratios
+            .iter()
+            .map(|r| r.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        100.0 * spread(CostKind::Mcot, false),
+        100.0 * spread(CostKind::Tcot, false),
+        100.0 * spread(CostKind::Mcot, true),
+        input
+            .designs
+            .iter()
+            .find(|d| (d.cost, d.leg) == (CostKind::Mcot, LegKind::Parallel))
+            .and_then(|d| d.design.as_ref().ok())
+            .map_or(String::new(), |f| format!(
+                " The parallel leg's costs are the same for r and 1/r (swapping its links \
+                 mirrors it), so r = 1 is stationary: MCOT's search ends there, at r* = {:.6}; \
+                 for TCOT it is a maximum, and the interval's two ends (each the other's 1/r) \
+                 are equal minimisers.",
+                f.ratio
+            ))
+    );
 }
 
 fn conclusion(

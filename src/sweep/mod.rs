@@ -198,8 +198,10 @@ pub fn run_sweep(
 fn solve_case(case: &Case, plan: &SweepPlan<'_>) -> Result<Solved, String> {
     let result =
         solve_gait(&case.problem, plan.options, &mut std::io::sink()).map_err(|e| e.to_string())?;
-    let sensitivity = (!plan.sensitivity.is_empty() && result.status.is_success())
-        .then(|| cost_sensitivity(&case.problem, plan.options, &result).map_err(|e| e.to_string()));
+    let sensitivity = (!plan.sensitivity.is_empty() && result.status.is_success()).then(|| {
+        cost_sensitivity(&case.problem, plan.options, &result, plan.sensitivity)
+            .map_err(|e| e.to_string())
+    });
     Ok(Solved {
         result,
         sensitivity,

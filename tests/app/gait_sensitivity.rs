@@ -4,8 +4,8 @@
 //! 10⁻⁴, each re-solve warm-started from the solved trajectory), TCOT and MCOT, three legs.
 
 use stride::gait::{
-    CostKind, GaitOptions, GaitProblem, Leg, LegKind, cost_sensitivity, gait_settings, solve_gait,
-    solve_gait_with,
+    CostKind, GaitOptions, GaitProblem, Leg, LegKind, StepParameter, cost_sensitivity,
+    gait_settings, solve_gait, solve_gait_with,
 };
 use stride::ipm::{Settings, Status};
 
@@ -36,7 +36,12 @@ fn the_optimal_cost_moves_with_speed_step_and_ratio_as_its_sensitivity_says() {
             let sink = &mut std::io::sink();
             let at = solve_gait(&problem, &options, sink).unwrap();
             assert_eq!(at.status, Status::Optimal, "{cost} {kind}");
-            let s = cost_sensitivity(&problem, &options, &at).unwrap();
+            let all = [
+                StepParameter::Ratio,
+                StepParameter::Speed,
+                StepParameter::Step,
+            ];
+            let s = cost_sensitivity(&problem, &options, &at, &all).unwrap();
             assert!(
                 (s.cost - at.cost).abs() <= 1e-9 * at.cost,
                 "{cost} {kind}: the parametric optimum {} is not the solved {}",
@@ -72,7 +77,7 @@ fn the_optimal_cost_moves_with_speed_step_and_ratio_as_its_sensitivity_says() {
             for (what, exact, central) in [
                 ("V", s.speed, by_speed),
                 ("D", s.step, by_step),
-                ("r", s.ratio, by_ratio),
+                ("r", s.ratio.unwrap(), by_ratio),
             ] {
                 // A consistent leg's MCOT hardly depends on r (its motors deliver F ℓ̇ whatever
                 // the links, eq 20; only the cos⁻¹ smoothing sees them), so dJ*/dr is near
@@ -82,8 +87,10 @@ fn the_optimal_cost_moves_with_speed_step_and_ratio_as_its_sensitivity_says() {
                     _ => central.abs(),
                 };
                 let error = (exact - central).abs() / scale;
+                let plain = (exact - central).abs() / central.abs();
                 println!(
-                    "{cost} {kind}: dJ*/d{what} = {exact:.10e}, central {central:.10e}, {error:.1e}"
+                    "{cost} {kind}: dJ*/d{what} = {exact:.10e}, central {central:.10e}, \
+                     {error:.1e} ({plain:.1e} of |central|)"
                 );
                 assert!(
                     error < 1e-5,

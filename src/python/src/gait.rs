@@ -136,7 +136,10 @@ pub fn gait_solve(
             let profile = GaitProfile::sample(&problem, &result.trajectory, samples)?;
             let sensitivity = match parameters.is_empty() {
                 true => None,
-                false => Some(cost_sensitivity(&problem, &options, &result)?.to_json(&parameters)),
+                false => Some(
+                    cost_sensitivity(&problem, &options, &result, &parameters)?
+                        .to_json(&parameters),
+                ),
             };
             Ok::<_, stride::gait::GaitError>((result, profile, sensitivity))
         })

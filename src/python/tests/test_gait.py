@@ -92,18 +92,18 @@ def test_invalid_problem_raises_model_error():
 
 
 def test_sensitivity_equals_stride_solve_and_names_its_parameters(rust_binary):
-    """``sensitivity=("speed", "step")`` gives the numbers of ``stride solve --sensitivity``
-    (checked against re-solved central differences in the Rust tests); the leg ratio is not
-    available yet and an unknown name is an OptionError naming the argument."""
+    """``sensitivity=("ratio", "speed", "step")`` gives the numbers of ``stride solve
+    --sensitivity`` (checked against re-solved central differences in the Rust tests); an
+    unknown name is an OptionError naming the argument."""
     case = CASES[0]
-    args = [*cli_args(case), "--sensitivity", "speed,step"]
+    args = [*cli_args(case), "--sensitivity", "ratio,speed,step"]
     out = subprocess.run([rust_binary, *args], capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     reference = json.loads(out.stdout)["sensitivity"]
-    sol = stride.gait.solve(**case, sensitivity=("speed", "step"))
-    assert set(sol.sensitivity) == {"speed", "step"}
-    for name in ("speed", "step"):
+    sol = stride.gait.solve(**case, sensitivity=("ratio", "speed", "step"))
+    assert set(sol.sensitivity) == {"ratio", "speed", "step"}
+    for name in ("ratio", "speed", "step"):
         assert sol.sensitivity[name] == pytest.approx(reference[name], rel=1e-9)
     assert stride.gait.solve(**case).sensitivity == {}
     with pytest.raises(stride.OptionError, match="sensitivity"):
-        stride.gait.solve(**case, sensitivity="ratio")
+        stride.gait.solve(**case, sensitivity="mass")

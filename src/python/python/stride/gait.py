@@ -44,8 +44,9 @@ class GaitSolution:
     report: dict = field(default_factory=dict)
     """The best start's ``SolveReport``."""
     sensitivity: dict = field(default_factory=dict)
-    """dJ*/dp of the optimal cost for the parameters asked for (``speed``: dJ*/dV, ``step``:
-    dJ*/dD), exact, by the parametric sensitivity of the optimum; empty unless asked for."""
+    """dJ*/dp of the optimal cost for the parameters asked for (``ratio``: dJ*/dr, ``speed``:
+    dJ*/dV, ``step``: dJ*/dD), exact, by the parametric sensitivity of the optimum; empty unless
+    asked for."""
 
     @property
     def success(self) -> bool:
@@ -84,8 +85,8 @@ def solve(
     ``tcot``, ``mcot`` or ``mcot-leg``; ``transcription``: ``multiple`` or ``single``;
     ``method``: ``ipm`` or ``sqp``; ``options``: solver options by IPOPT's name on top of the
     gait's settings (as ``stride solve --option``); ``samples``: profile points per interval;
-    ``verbose``: print the solver log of every start; ``sensitivity``: ``"speed"``, ``"step"``
-    or both, the derivatives of the optimal cost returned in ``sensitivity`` (as ``stride
+    ``verbose``: print the solver log of every start; ``sensitivity``: any of ``"ratio"``,
+    ``"speed"`` and ``"step"``, the derivatives of the optimal cost returned in ``sensitivity`` (as ``stride
     solve --sensitivity``). The GIL is released during the solve and
     Ctrl-C stops it (``KeyboardInterrupt``). Bad arguments raise :class:`stride.OptionError`
     or :class:`stride.ModelError` naming the argument.
