@@ -72,9 +72,10 @@ fn gait_evaluations(c: &mut Criterion) {
     group.finish();
 }
 
-/// The cost of one sensitivity of a gait optimum (T and D, N = 20, multiple shooting) against
-/// one re-solve at a perturbed parameter (the speed 10⁻⁴ higher, warm-started primal-dual from
-/// the optimum), what a central difference needs two of per parameter.
+/// The cost of one sensitivity of a gait optimum (T and D, or T, D and r; N = 20, multiple
+/// shooting) against one re-solve at a perturbed parameter (the speed 10⁻⁴ higher,
+/// warm-started primal-dual from the optimum), what a central difference needs two of per
+/// parameter. With r a parameter the cost's leg maps are of (X, Y, r): both are dearer.
 fn gait_sensitivity(c: &mut Criterion) {
     let mut group = c.benchmark_group("gait/sensitivity-n20");
     group.sample_size(20);
@@ -82,39 +83,42 @@ fn gait_sensitivity(c: &mut Criterion) {
         print_level: 0,
         ..gait_settings()
     };
-    for cost in [CostKind::Tcot, CostKind::Mcot] {
-        let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), cost);
-        problem.nodes = 20;
-        let parametric = |problem: &GaitProblem| {
-            let t = problem.transcription(Transcription::Multiple);
-            let step = StepParameters {
-                problem: problem.clone(),
-                ratio: false,
-            };
-            OcpNlp::new(OcpModel::new(step, t).unwrap()).unwrap()
-        };
-        let nlp = parametric(&problem);
-        let (solution, report) =
-            solve_controlled(&nlp, &settings, SolveControl::default()).unwrap();
-        assert_eq!(report.status, Status::Optimal);
-        let q = nlp.model().layout().parameters().start;
-        let parameters = [Parameter::Variable(q), Parameter::Variable(q + 1)];
-        group.bench_function(BenchmarkId::new("sensitivity", cost.name()), |b| {
-            b.iter(|| sensitivity(black_box(&nlp), &solution, &parameters).unwrap())
-        });
-        let mut perturbed = problem.clone();
-        perturbed.speed *= 1.0 + 1e-4;
-        let resolve = parametric(&perturbed);
-        let warm = WarmStart::from_solution(&solution);
-        group.bench_function(BenchmarkId::new("warm-re-solve", cost.name()), |b| {
-            b.iter(|| {
-                let control = SolveControl {
-                    warm_start: Some(&warm),
-                    ..SolveControl::default()
+    for (ratio, which) in [(false, "T,D"), (true, "T,D,r")] {
+        for cost in [CostKind::Tcot, CostKind::Mcot] {
+            let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), cost);
+            problem.nodes = 20;
+            let parametric = |problem: &GaitProblem| {
+                let t = problem.transcription(Transcription::Multiple);
+                let step = StepParameters {
+                    problem: problem.clone(),
+                    ratio,
                 };
-                solve_controlled(black_box(&resolve), &settings, control).unwrap()
-            })
-        });
+                OcpNlp::new(OcpModel::new(step, t).unwrap()).unwrap()
+            };
+            let nlp = parametric(&problem);
+            let (solution, report) =
+                solve_controlled(&nlp, &settings, SolveControl::default()).unwrap();
+            assert_eq!(report.status, Status::Optimal);
+            let q = nlp.model().layout().parameters();
+            let parameters: Vec<Parameter> = q.map(Parameter::Variable).collect();
+            let id = |what: &str| BenchmarkId::new(format!("{what}/{which}"), cost.name());
+            group.bench_function(id("sensitivity"), |b| {
+                b.iter(|| sensitivity(black_box(&nlp), &solution, &parameters).unwrap())
+            });
+            let mut perturbed = problem.clone();
+            perturbed.speed *= 1.0 + 1e-4;
+            let resolve = parametric(&perturbed);
+            let warm = WarmStart::from_solution(&solution);
+            group.bench_function(id("warm-re-solve"), |b| {
+                b.iter(|| {
+                    let control = SolveControl {
+                        warm_start: Some(&warm),
+                        ..SolveControl::default()
+                    };
+                    solve_controlled(black_box(&resolve), &settings, control).unwrap()
+                })
+            });
+        }
     }
     group.finish();
 }
