@@ -14,7 +14,7 @@
 //! way, and a minimiser against it is reported with the reason ([`Design::limit`]).
 
 use super::problem::{GaitError, GaitProblem};
-use super::sensitivity::{StepParameter, cost_sensitivity, is_weakly_active, ratio_derivative};
+use super::sensitivity::{StepParameter, cost_sensitivity, first_order_suffices, ratio_derivative};
 use super::solve::{GaitOptions, GaitResult, solve_gait, solve_gait_with};
 use crate::gait::Leg;
 use serde::Serialize;
@@ -67,7 +67,8 @@ pub struct DesignStep {
     pub cost: f64,
     /// dJ*/dr.
     pub dcost_dratio: f64,
-    /// d²J*/dr²; `None` where a bound is weakly active and J* has no second derivative.
+    /// d²J*/dr²; `None` where the full sensitivity was refused (a weakly active bound,
+    /// dependent active gradients).
     pub d2cost_dratio2: Option<f64>,
     /// Solver iterations of the step's solve.
     pub iterations: usize,
@@ -272,7 +273,8 @@ impl Side {
 /// The next ratio: the Newton step r − J′/J″ if the curvature is positive and it stays
 /// strictly inside the bracket; else, on the side the derivative points to, the interval's
 /// end while it is not evaluated, halfway to a barrier, or the bracket's midpoint. Without a
-/// curvature (a weakly active bound) J″ is the secant of J′ through the previous evaluation.
+/// curvature ([`DesignStep::d2cost_dratio2`]) J″ is the secant of J′ through the previous
+/// evaluation.
 /// A Newton step of positive curvature that overshoots towards an unevaluated end moves r by
 /// at most the factor [`MAX_FACTOR`]: the quadratic model is trusted that far, not to the end.
 fn next_ratio(step: &DesignStep, previous: Option<&DesignStep>, below: Side, above: Side) -> f64 {
@@ -323,9 +325,10 @@ struct Search<'a> {
 }
 
 impl Search<'_> {
-    /// Solves the step at `ratio` and differentiates its optimum. Where a bound is weakly
-    /// active J* has no second derivative: dJ*/dr comes from the multipliers alone
-    /// ([`ratio_derivative`]) and the curvature is `None`.
+    /// Solves the step at `ratio` and differentiates its optimum. Where the full sensitivity
+    /// is refused (a weakly active bound, dependent active gradients: J* need not have a
+    /// second derivative there) dJ*/dr = ∂f/∂r alone is taken ([`ratio_derivative`]) and the
+    /// curvature is `None`.
     fn evaluate(&mut self, ratio: f64) -> Result<DesignStep, GaitError> {
         let outcome = self.solve_and_differentiate(ratio);
         match outcome {
@@ -349,7 +352,7 @@ impl Search<'_> {
         let (dcost_dratio, d2cost_dratio2) =
             match cost_sensitivity(&problem, self.options, &result, RATIO) {
                 Ok(s) => (s.ratio.unwrap_or(f64::NAN), s.ratio_curvature),
-                Err(e) if is_weakly_active(&e) => {
+                Err(e) if first_order_suffices(&e) => {
                     (ratio_derivative(&problem, self.options, &result)?, None)
                 }
                 Err(e) => return Err(e),

@@ -128,9 +128,11 @@ pub fn cost_sensitivity(
     })
 }
 
-/// dJ*/dr alone, from the multipliers of the optimum `result`
-/// ([`objective_derivatives`]): it stands in for [`cost_sensitivity`] where that refuses a
-/// weakly active bound, at which J* keeps its first derivative though not its second.
+/// dJ*/dr alone, ∂L/∂r at the optimum `result` ([`objective_derivatives`]). r enters the
+/// cost only, not the constraints, so ∂L/∂r = ∂f/∂r whatever the multipliers: it needs
+/// neither unique multipliers (LICQ) nor strict complementarity, and stands in for
+/// [`cost_sensitivity`] where that refuses the optimum ([`first_order_suffices`]) — J* keeps
+/// its first derivative there, not necessarily its second.
 pub fn ratio_derivative(
     problem: &GaitProblem,
     options: &GaitOptions,
@@ -140,10 +142,14 @@ pub fn ratio_derivative(
     Ok(objective_derivatives(&nlp, &solution, &[p(RATIO)]).map_err(solve_error)?[0])
 }
 
-/// Whether `error` is [`cost_sensitivity`]'s refusal of a weakly active bound.
-pub fn is_weakly_active(error: &GaitError) -> bool {
-    matches!(error, GaitError::Solve(e)
-        if matches!(e.downcast_ref(), Some(SensitivityError::WeaklyActive { .. })))
+/// Whether `error` is [`cost_sensitivity`]'s refusal of an optimum for an assumption that
+/// [`ratio_derivative`] does not need: a weakly active bound, or a KKT matrix of the wrong
+/// inertia (dependent active gradients, or a singular reduced Hessian).
+pub fn first_order_suffices(error: &GaitError) -> bool {
+    matches!(error, GaitError::Solve(e) if matches!(
+        e.downcast_ref(),
+        Some(SensitivityError::WeaklyActive { .. } | SensitivityError::Inertia { .. })
+    ))
 }
 
 fn solve_error(e: SensitivityError) -> GaitError {

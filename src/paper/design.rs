@@ -5,7 +5,7 @@
 use super::figures::find;
 use super::study::{Case, StudyOptions, parallel_jobs};
 use crate::gait::design::{Design, DesignOptions, design_ratio};
-use crate::gait::sensitivity::is_weakly_active;
+use crate::gait::sensitivity::first_order_suffices;
 use crate::gait::{
     CostKind, GaitError, GaitProblem, GaitResult, Leg, LegKind, StepParameter, cost_sensitivity,
     ratio_derivative, solve_gait,
@@ -34,29 +34,45 @@ pub struct RatioDesign {
     pub cost: CostKind,
     /// The leg.
     pub leg: LegKind,
+    /// The speed V.
+    pub speed: f64,
     /// The search, or why it failed.
     pub design: Result<Design, String>,
-    /// The grid's optima, in the order of the study's TCOT ratios.
+    /// The grid's optima, in the order of the study's TCOT ratios (at the detail speed only).
     pub grid: Vec<GridPoint>,
 }
 
-/// r* of every consistent leg for MCOT and TCOT at the detail speed, two jobs at a time.
+/// r* of every consistent leg for MCOT and TCOT at the detail speed, with the grid, and for
+/// TCOT at the study's other speeds too; two jobs at a time. (MCOT's r-dependence is the
+/// cos⁻¹ smoothing's, and its designs cost ten times TCOT's: it is designed at one speed.)
 pub fn run(options: &StudyOptions, cases: &[Case]) -> Vec<RatioDesign> {
-    let jobs: Vec<(CostKind, LegKind)> = [CostKind::Mcot, CostKind::Tcot]
+    let v = options.detail_speed;
+    let mut jobs: Vec<(CostKind, LegKind, f64)> = [CostKind::Mcot, CostKind::Tcot]
         .into_iter()
-        .flat_map(|cost| LEGS.map(|leg| (cost, leg)))
+        .flat_map(|cost| LEGS.map(|leg| (cost, leg, v)))
         .collect();
-    parallel_jobs(&jobs, |&(cost, leg)| one(options, cases, cost, leg))
+    for &speed in options.speeds.iter().filter(|&&speed| speed != v) {
+        jobs.extend(LEGS.map(|leg| (CostKind::Tcot, leg, speed)));
+    }
+    parallel_jobs(&jobs, |&(cost, leg, speed)| {
+        one(options, cases, cost, leg, speed)
+    })
 }
 
-fn one(options: &StudyOptions, cases: &[Case], cost: CostKind, leg: LegKind) -> RatioDesign {
+fn one(
+    options: &StudyOptions,
+    cases: &[Case],
+    cost: CostKind,
+    leg: LegKind,
+    speed: f64,
+) -> RatioDesign {
     let gait = options.gait_options();
     let problem = |ratio: f64| -> Result<GaitProblem, GaitError> {
         let mut p = GaitProblem::paper(Leg::new(leg, ratio)?, cost);
         p.step = options.step;
         p.nodes = options.nodes;
         p.lmin = options.lmin;
-        p.speed = options.detail_speed;
+        p.speed = speed;
         Ok(p)
     };
     let design = problem(options.mcot_ratio)
@@ -68,19 +84,22 @@ fn one(options: &StudyOptions, cases: &[Case], cost: CostKind, leg: LegKind) -> 
             design_ratio(&p, &gait, &start)
         })
         .map_err(|e| e.to_string());
-    let grid = options
-        .tcot_ratios
+    let grid_ratios = match speed == options.detail_speed {
+        true => options.tcot_ratios.as_slice(),
+        false => &[],
+    };
+    let grid = grid_ratios
         .iter()
         .filter_map(|&ratio| {
             let p = problem(ratio).ok()?;
-            let solved = find(cases, cost, leg, ratio, options.detail_speed).map(|c| &c.result);
+            let solved = find(cases, cost, leg, ratio, speed).map(|c| &c.result);
             let result: GaitResult = match solved {
                 Some(result) => result.clone(),
                 None => solve_gait(&p, &gait, &mut std::io::sink()).ok()?,
             };
             let slope = match cost_sensitivity(&p, &gait, &result, &[StepParameter::Ratio]) {
                 Ok(s) => s.ratio,
-                Err(e) if is_weakly_active(&e) => ratio_derivative(&p, &gait, &result).ok(),
+                Err(e) if first_order_suffices(&e) => ratio_derivative(&p, &gait, &result).ok(),
                 Err(_) => None,
             };
             Some(GridPoint {
@@ -93,15 +112,24 @@ fn one(options: &StudyOptions, cases: &[Case], cost: CostKind, leg: LegKind) -> 
     RatioDesign {
         cost,
         leg,
+        speed,
         design,
         grid,
     }
 }
 
-/// `fig9_ratio_design.svg`: J* against r for each cost (rows) and leg (columns) — the design's
-/// evaluations and the grid's optima, the grid's tangents dJ*/dr, and r*.
-pub fn figure(dir: &Path, designs: &[RatioDesign]) -> Result<Option<PathBuf>, PlotError> {
-    let panels: Vec<Panel> = designs.iter().map(panel).collect();
+/// `fig9_ratio_design.svg`: J* against r for each cost (rows) and leg (columns) at the detail
+/// speed — the design's evaluations and the grid's optima, the grid's tangents dJ*/dr, and r*.
+pub fn figure(
+    dir: &Path,
+    designs: &[RatioDesign],
+    detail_speed: f64,
+) -> Result<Option<PathBuf>, PlotError> {
+    let panels: Vec<Panel> = designs
+        .iter()
+        .filter(|d| d.speed == detail_speed)
+        .map(panel)
+        .collect();
     if panels.is_empty() {
         return Ok(None);
     }
@@ -176,6 +204,7 @@ pub fn to_json(designs: &[RatioDesign]) -> String {
             serde_json::json!({
                 "leg": d.leg.name(),
                 "cost_kind": d.cost.name(),
+                "speed": d.speed,
                 "design": design,
                 "grid": grid,
             })

@@ -127,7 +127,11 @@ pub fn run(
     let solves = cases.iter().map(|c| c.result.starts).sum::<usize>()
         + sens.iter().map(|s| s.solves).sum::<usize>();
     let mut files = figures::write_all(&figures_dir, &options.study, &cases)?;
-    files.extend(design::figure(&figures_dir, &designs)?);
+    files.extend(design::figure(
+        &figures_dir,
+        &designs,
+        options.study.detail_speed,
+    )?);
     let json = serde_json::to_string_pretty(&cases).map_err(|e| PaperError::Io {
         path: "results.json".into(),
         source: e.into(),

@@ -6,6 +6,7 @@ use super::design::RatioDesign;
 use super::figures::find;
 use super::sensitivity::Sensitivity;
 use super::study::{Case, StudyOptions};
+use crate::gait::design::Boundary;
 use crate::gait::{CostKind, GaitProfile, LegKind, Transcription};
 use std::fmt::Write;
 
@@ -352,7 +353,8 @@ fn ratio_design(s: &mut String, input: &ReportInput) {
         "|---|---|{}---|---|---|---|---|---|",
         "---|".repeat(grid_header.len())
     );
-    for d in input.designs {
+    let at_detail = |d: &&RatioDesign| d.speed == o.detail_speed;
+    for d in input.designs.iter().filter(at_detail) {
         let grid: Vec<String> = d
             .grid
             .iter()
@@ -365,7 +367,7 @@ fn ratio_design(s: &mut String, input: &ReportInput) {
             Ok(f) => {
                 let place = match (f.boundary, &f.limit) {
                     (Some(b), _) => format!("{b:?} end").to_lowercase(),
-                    (None, Some(_)) => "short of a weakly active bound".into(),
+                    (None, Some(_)) => "short of a ratio it could not evaluate".into(),
                     (None, None) => "interior".into(),
                 };
                 format!(
@@ -389,6 +391,7 @@ fn ratio_design(s: &mut String, input: &ReportInput) {
         input
             .designs
             .iter()
+            .filter(at_detail)
             .filter(|d| d.cost == cost)
             .map(|d| {
                 let search = d
@@ -419,6 +422,7 @@ fn ratio_design(s: &mut String, input: &ReportInput) {
     let tcot_falls = input
         .designs
         .iter()
+        .filter(at_detail)
         .filter(|d| d.cost == CostKind::Tcot)
         .all(|d| slopes(d).iter().all(|&g| g < 0.0));
     let _ = writeln!(
@@ -432,8 +436,7 @@ fn ratio_design(s: &mut String, input: &ReportInput) {
         if tcot_falls {
             "TCOT falls with r for every leg at every ratio evaluated (dJ*/dr < 0 throughout): \
              the longer the second link, the smaller the torques, and its r* lies at the upper \
-             end the leg's folding allows, or short of it where a force bound turns weakly \
-             active (the sensitivity of such an optimum is refused, see the table)."
+             end the leg's folding allows."
         } else {
             "TCOT's dJ*/dr changes sign over the ratios evaluated; r* is where the table says."
         },
@@ -458,6 +461,48 @@ fn ratio_design(s: &mut String, input: &ReportInput) {
                 f.ratio
             ))
     );
+    across_speeds(s, input);
+}
+
+/// TCOT's r* at each of the study's speeds, one row per leg.
+fn across_speeds(s: &mut String, input: &ReportInput) {
+    let speeds = &input.options.speeds;
+    if speeds.len() < 2 {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\nTCOT's r* across the speeds (where: `up` the interval's upper end, `low` its lower \
+         end, `in` interior, `limit` short of a ratio whose optimum could not be evaluated):\n"
+    );
+    let header: Vec<String> = speeds.iter().map(|v| format!("V = {v}")).collect();
+    let _ = writeln!(s, "| leg | {} |", header.join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(speeds.len()));
+    for leg in super::design::LEGS {
+        let cells: Vec<String> = speeds
+            .iter()
+            .map(|&v| {
+                let found = input
+                    .designs
+                    .iter()
+                    .find(|d| (d.cost, d.leg) == (CostKind::Tcot, leg) && d.speed == v);
+                match found.map(|d| &d.design) {
+                    Some(Ok(f)) => {
+                        let place = match (f.boundary, &f.limit) {
+                            (Some(Boundary::Upper), _) => "up",
+                            (Some(Boundary::Lower), _) => "low",
+                            (None, Some(_)) => "limit",
+                            (None, None) => "in",
+                        };
+                        format!("{:.3} ({place})", f.ratio)
+                    }
+                    Some(Err(_)) => "failed".into(),
+                    None => "—".into(),
+                }
+            })
+            .collect();
+        let _ = writeln!(s, "| {leg} | {} |", cells.join(" | "));
+    }
 }
 
 fn conclusion(
