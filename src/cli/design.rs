@@ -52,6 +52,9 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     };
     let found = match design_ratio(&problem, &options, &design) {
         Ok(found) => found,
+        Err(_) if crate::solve::interrupt::stop_requested() => {
+            return Ok(super::interrupt::report("no ratio was reported"));
+        }
         Err(e) => {
             eprintln!("stride design: {e}");
             return Ok(ExitCode::from(1));

@@ -135,6 +135,11 @@ pub fn design_ratio(
     let mut r = design.start.clamp(interval.0, interval.1);
     let mut barrier_error = None;
     let (boundary, limit) = loop {
+        if crate::solve::interrupt::stop_requested() {
+            return Err(GaitError::Invalid(
+                "the design was interrupted before it converged".into(),
+            ));
+        }
         if search.failures > design.max_evaluations {
             return Err(GaitError::Invalid(format!(
                 "the design of the ratio did not converge in {} evaluations",

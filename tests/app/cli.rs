@@ -317,3 +317,30 @@ fn solve_reports_the_sensitivity_of_the_optimal_cost() {
         "unknown sensitivity parameter 'mass'",
     );
 }
+
+/// `stride design --json` prints r*, J*, dJ*/dr, where it lies and every evaluation; TCOT's
+/// serial optimum lies on the interval's upper end with dJ*/dr < 0 there (the library's test,
+/// `tests/app/gait_design.rs`, checks its designs against re-solves). A reversed interval is a
+/// usage error naming the argument.
+#[test]
+fn design_reports_the_optimal_ratio_as_json() {
+    let out = stride(&[
+        "design", "--cost", "tcot", "--nodes", "10", "--starts", "1", "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let d: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+    assert_eq!(d["boundary"], "upper", "{d}");
+    assert_eq!(d["ratio"].as_f64(), d["interval"][1].as_f64());
+    assert!(d["dcost_dratio"].as_f64().unwrap() < 0.0);
+    let history = d["history"].as_array().unwrap();
+    assert_eq!(history.len() as u64, d["solves"].as_u64().unwrap());
+    assert_eq!(history[0]["ratio"].as_f64(), Some(2.0));
+    assert_eq!(
+        (d["leg"].as_str(), d["cost_kind"].as_str()),
+        (Some("serial"), Some("tcot"))
+    );
+    assert_usage_error(
+        &["design", "--ratio-min", "3", "--ratio-max", "2"],
+        "--ratio-min",
+    );
+}
