@@ -5,27 +5,13 @@
 //! independent reference: swapping its links (r → 1/r) mirrors the mechanism and leaves J*
 //! unchanged, so r = 1 is stationary.
 
+use crate::gait_sensitivity::tight_options;
 use stride::gait::design::{Boundary, DesignOptions, design_ratio};
-use stride::gait::{
-    CostKind, GaitOptions, GaitProblem, Leg, LegKind, gait_settings, solve_gait_with,
-};
-use stride::ipm::Settings;
-
-fn options() -> GaitOptions {
-    GaitOptions {
-        starts: 1,
-        settings: Settings {
-            print_level: 0,
-            tol: 1e-10,
-            ..gait_settings()
-        },
-        ..GaitOptions::default()
-    }
-}
+use stride::gait::{CostKind, GaitProblem, Leg, LegKind, solve_gait_with};
 
 #[test]
 fn the_designed_ratio_is_a_minimum_of_the_optimal_cost() {
-    let options = options();
+    let options = tight_options();
     let cases = [
         (LegKind::Serial, CostKind::Tcot),
         (LegKind::Parallel, CostKind::Tcot),

@@ -1,7 +1,8 @@
 //! The gait's optimal cost differentiated in the step's speed V, its length D and the leg's
-//! link ratio r (`stride::gait::cost_sensitivity`, the parametric sensitivity of the optimum through
-//! DOP853's exact derivatives) against central differences of re-solved optima (relative step
-//! 10⁻⁴, each re-solve warm-started from the solved trajectory), TCOT and MCOT, three legs.
+//! link ratio r (`stride::gait::cost_sensitivity`, the parametric sensitivity of the optimum
+//! through DOP853's exact derivatives) against central differences of re-solved optima
+//! (relative step 10⁻⁴, each re-solve warm-started from the solved trajectory), TCOT and MCOT,
+//! four legs.
 
 use stride::gait::{
     CostKind, GaitOptions, GaitProblem, Leg, LegKind, StepParameter, cost_sensitivity,
@@ -9,7 +10,8 @@ use stride::gait::{
 };
 use stride::ipm::{Settings, Status};
 
-fn options() -> GaitOptions {
+/// One start at tol 10⁻¹⁰: the optima that sensitivities and designs are checked at.
+pub(crate) fn tight_options() -> GaitOptions {
     GaitOptions {
         starts: 1,
         settings: Settings {
@@ -23,7 +25,7 @@ fn options() -> GaitOptions {
 
 #[test]
 fn the_optimal_cost_moves_with_speed_step_and_ratio_as_its_sensitivity_says() {
-    let options = options();
+    let options = tight_options();
     for cost in [CostKind::Tcot, CostKind::Mcot] {
         for kind in [
             LegKind::Serial,
