@@ -1,7 +1,7 @@
 //! The leg's link ratio r that minimises the optimal cost of transport J*(r), found by
 //! implicit differentiation instead of a grid: each evaluation solves the step at r (warm from
 //! the last optimum) and takes dJ*/dr and d²J*/dr² from the parametric sensitivity of that
-//! optimum ([`cost_sensitivity`]), exact through DOP853's derivatives. The outer iteration is
+//! optimum ([`ratio_slope`]), exact through DOP853's derivatives. The outer iteration is
 //! Newton's method on dJ*/dr = 0, safeguarded by a bracket: a ratio with dJ*/dr < 0 bounds r*
 //! from below, one with dJ*/dr > 0 from above, and a Newton step that leaves the bracket (or
 //! meets negative curvature) is replaced by bisection, or by a trial at the interval's end while
@@ -14,7 +14,7 @@
 //! way, and a minimiser against it is reported with the reason ([`Design::limit`]).
 
 use super::problem::{GaitError, GaitProblem};
-use super::sensitivity::{StepParameter, cost_sensitivity, first_order_suffices, ratio_derivative};
+use super::sensitivity::ratio_slope;
 use super::solve::{GaitOptions, GaitResult, solve_gait, solve_gait_with};
 use crate::gait::Leg;
 use serde::Serialize;
@@ -313,9 +313,6 @@ fn next_ratio(step: &DesignStep, previous: Option<&DesignStep>, below: Side, abo
     }
 }
 
-/// The sensitivity the search asks for.
-const RATIO: &[StepParameter] = &[StepParameter::Ratio];
-
 /// How far an overshooting Newton step may move r (a factor).
 const MAX_FACTOR: f64 = 4.0;
 
@@ -332,8 +329,7 @@ struct Search<'a> {
 impl Search<'_> {
     /// Solves the step at `ratio` and differentiates its optimum. Where the full sensitivity
     /// is refused (a weakly active bound, dependent active gradients: J* need not have a
-    /// second derivative there) dJ*/dr = ∂f/∂r alone is taken ([`ratio_derivative`]) and the
-    /// curvature is `None`.
+    /// second derivative there) the curvature is `None` ([`ratio_slope`]).
     fn evaluate(&mut self, ratio: f64) -> Result<DesignStep, GaitError> {
         let outcome = self.solve_and_differentiate(ratio);
         match outcome {
@@ -354,14 +350,7 @@ impl Search<'_> {
         let eps_acos = self.problem.biped.leg.eps_acos();
         problem.biped.leg = Leg::new(problem.leg_kind(), ratio)?.with_eps_acos(eps_acos)?;
         let result = self.solve(&problem)?;
-        let (dcost_dratio, d2cost_dratio2) =
-            match cost_sensitivity(&problem, self.options, &result, RATIO) {
-                Ok(s) => (s.ratio.unwrap_or(f64::NAN), s.ratio_curvature),
-                Err(e) if first_order_suffices(&e) => {
-                    (ratio_derivative(&problem, self.options, &result)?, None)
-                }
-                Err(e) => return Err(e),
-            };
+        let (dcost_dratio, d2cost_dratio2) = ratio_slope(&problem, self.options, &result)?;
         let step = DesignStep {
             ratio,
             cost: result.cost,

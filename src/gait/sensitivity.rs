@@ -128,24 +128,31 @@ pub fn cost_sensitivity(
     })
 }
 
-/// dJ*/dr alone, ∂L/∂r at the optimum `result` ([`objective_derivatives`]). r enters the
-/// cost only, not the constraints, so ∂L/∂r = ∂f/∂r whatever the multipliers: it needs
-/// neither unique multipliers (LICQ) nor strict complementarity, and stands in for
-/// [`cost_sensitivity`] where that refuses the optimum ([`first_order_suffices`]) — J* keeps
-/// its first derivative there, not necessarily its second.
-pub fn ratio_derivative(
+/// dJ*/dr at the optimum `result` and d²J*/dr² where it exists. Where [`cost_sensitivity`]
+/// refuses the optimum for a weakly active bound or a KKT matrix of the wrong inertia
+/// (dependent active gradients, a singular reduced Hessian), J* keeps its first derivative,
+/// not necessarily its second: r enters the cost only, not the constraints, so
+/// dJ*/dr = ∂L/∂r = ∂f/∂r whatever the multipliers ([`objective_derivatives`]), and the
+/// curvature is `None`.
+pub fn ratio_slope(
     problem: &GaitProblem,
     options: &GaitOptions,
     result: &GaitResult,
-) -> Result<f64, GaitError> {
-    let (nlp, solution, p) = parametric_optimum(problem, options, result, true)?;
-    Ok(objective_derivatives(&nlp, &solution, &[p(RATIO)]).map_err(solve_error)?[0])
+) -> Result<(f64, Option<f64>), GaitError> {
+    match cost_sensitivity(problem, options, result, &[StepParameter::Ratio]) {
+        Ok(s) => Ok((s.ratio.unwrap_or(f64::NAN), s.ratio_curvature)),
+        Err(e) if first_order_suffices(&e) => {
+            let (nlp, solution, p) = parametric_optimum(problem, options, result, true)?;
+            let by_ratio = objective_derivatives(&nlp, &solution, &[p(RATIO)]);
+            Ok((by_ratio.map_err(solve_error)?[0], None))
+        }
+        Err(e) => Err(e),
+    }
 }
 
 /// Whether `error` is [`cost_sensitivity`]'s refusal of an optimum for an assumption that
-/// [`ratio_derivative`] does not need: a weakly active bound, or a KKT matrix of the wrong
-/// inertia (dependent active gradients, or a singular reduced Hessian).
-pub fn first_order_suffices(error: &GaitError) -> bool {
+/// dJ*/dr alone does not need ([`ratio_slope`]).
+fn first_order_suffices(error: &GaitError) -> bool {
     matches!(error, GaitError::Solve(e) if matches!(
         e.downcast_ref(),
         Some(SensitivityError::WeaklyActive { .. } | SensitivityError::Inertia { .. })

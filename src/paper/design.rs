@@ -5,10 +5,8 @@
 use super::figures::find;
 use super::study::{Case, StudyOptions, parallel_jobs};
 use crate::gait::design::{Design, DesignOptions, design_ratio};
-use crate::gait::sensitivity::first_order_suffices;
 use crate::gait::{
-    CostKind, GaitError, GaitProblem, GaitResult, Leg, LegKind, StepParameter, cost_sensitivity,
-    ratio_derivative, solve_gait,
+    CostKind, GaitError, GaitProblem, GaitResult, Leg, LegKind, ratio_slope, solve_gait,
 };
 use crate::plot::{self, Panel, PlotError, Series};
 use std::path::{Path, PathBuf};
@@ -97,11 +95,7 @@ fn one(
                 Some(result) => result.clone(),
                 None => solve_gait(&p, &gait, &mut std::io::sink()).ok()?,
             };
-            let slope = match cost_sensitivity(&p, &gait, &result, &[StepParameter::Ratio]) {
-                Ok(s) => s.ratio,
-                Err(e) if first_order_suffices(&e) => ratio_derivative(&p, &gait, &result).ok(),
-                Err(_) => None,
-            };
+            let slope = ratio_slope(&p, &gait, &result).ok().map(|(slope, _)| slope);
             Some(GridPoint {
                 ratio,
                 cost: result.cost,

@@ -157,20 +157,17 @@ impl Leg {
     /// ([`transfer_univariate`]); the map of the MCOT integrand that depends on the position
     /// only, so its derivatives can be taken in a narrow dual.
     pub fn power_coefficients<D: Scalar>(&self, position: [D; 2]) -> [D; 2] {
-        let [x, y] = position;
-        let length = (x * x + y * y).sqrt();
-        along_body_velocity(position, transfer_univariate(&RadialPower(self), length))
+        along_body_velocity(position, |length| {
+            transfer_univariate(&RadialPower(self), length)
+        })
     }
 
     /// [`Leg::power_coefficients`] for the leg of this kind with the ratio `r`, differentiated
     /// in `r` too: `(p_ℓ, p_α)(ℓ, r)` is taken in a two-variable dual.
     pub fn power_coefficients_at_ratio<D: Scalar>(&self, position: [D; 2], ratio: D) -> [D; 2] {
-        let [x, y] = position;
-        let length = (x * x + y * y).sqrt();
-        along_body_velocity(
-            position,
-            transfer(&RadialPowerInRatio(self), [length, ratio]),
-        )
+        along_body_velocity(position, |length| {
+            transfer(&RadialPowerInRatio(self), [length, ratio])
+        })
     }
 
     /// Joint angles, speeds and torques for the biped state `(X, Y, Ẋ, Ẏ)` (foot at the origin)
@@ -191,12 +188,15 @@ impl Leg {
     }
 }
 
-/// `[a, b]` of `Γᵀ Θ̇ = F (a Ẋ + b Ẏ)` from the power `(p_ℓ, p_α)` per unit leg force and unit
-/// `ℓ̇`, `α̇` at the body position `(X, Y)`: `ℓ̇ = (X Ẋ + Y Ẏ)/ℓ` and `α̇ = (X Ẏ − Y Ẋ)/ℓ²`.
-fn along_body_velocity<D: Scalar>(position: [D; 2], [p_length, p_angle]: [D; 2]) -> [D; 2] {
+/// `[a, b]` of `Γᵀ Θ̇ = F (a Ẋ + b Ẏ)` at the body position `(X, Y)` from `radial(ℓ)`, the
+/// power `(p_ℓ, p_α)` per unit leg force and unit `ℓ̇`, `α̇`: `ℓ̇ = (X Ẋ + Y Ẏ)/ℓ` and
+/// `α̇ = (X Ẏ − Y Ẋ)/ℓ²`.
+fn along_body_velocity<D: Scalar>(position: [D; 2], radial: impl FnOnce(D) -> [D; 2]) -> [D; 2] {
     let [x, y] = position;
     let length_sq = x * x + y * y;
-    let (p_length, p_angle) = (p_length / length_sq.sqrt(), p_angle / length_sq);
+    let length = length_sq.sqrt();
+    let [p_length, p_angle] = radial(length);
+    let (p_length, p_angle) = (p_length / length, p_angle / length_sq);
     [p_length * x - p_angle * y, p_length * y + p_angle * x]
 }
 
