@@ -22,9 +22,10 @@
 //! face (dependent active rows) shows as a refinement that does not converge, or as active
 //! rows left unmet, and then the polish is declined.
 //!
-//! The same face also solves the next QP outright once the active set has settled
-//! ([`Polisher::solve_on_last_face`]): there P is the exact Hessian, and the inertia of the
-//! face's KKT matrix, not convexity, tells whether the point is a minimiser.
+//! The same face also solves the next QP outright once the active set has settled, or
+//! after a few primal-dual active-set changes of it ([`Polisher::solve_on_last_face`]):
+//! there P is the exact Hessian, and the inertia of the face's KKT matrix, not convexity,
+//! tells whether the point is a minimiser.
 
 use super::point::max_abs;
 use crate::linsol::{FaerLdlt, SymmetricPattern, SymmetricSolver, refine_from};
@@ -50,8 +51,11 @@ const REFINEMENT_STEPS: usize = 10;
 const FEASIBILITY: f64 = 1e-9;
 /// The violation of a row, relative to 1 + |b_k|, that a solution on the last face
 /// ([`Polisher::solve_on_last_face`]) may have: rounding only. An inactive row the step
-/// violates belongs on the face, and only clarabel can put it there.
+/// violates belongs on the face, and [`next_face`] puts it there.
 const FACE_FEASIBILITY: f64 = 1e-13;
+/// The changes of face [`Polisher::solve_on_last_face`] makes before it leaves the QP to
+/// clarabel.
+const FACE_CHANGES: usize = 8;
 
 /// A matrix in compressed-column form (clarabel's layout), read only.
 #[derive(Clone, Copy)]
@@ -168,11 +172,19 @@ impl Polisher {
             .filter(|&k| k < qp.equalities || z[k] > s[k])
             .collect();
         let face = self.face_of(qp, active)?;
-        solve_on(face, qp, FEASIBILITY, &[0.0]).map(|(polished, _)| polished)
+        let (mut polished, _) = solve_on(face, qp, &[0.0])?;
+        is_optimal(qp, &polished.x, &mut polished.z, &face.active, FEASIBILITY).then_some(polished)
     }
 
-    /// The solution of `qp` with P + δI on the last polished face, by the same tests as
-    /// [`Self::polish`], and the δ; `None` also when there is no last face. P need not be
+    /// The solution of `qp` with P + δI on a face reached from the last one, by the same
+    /// tests as [`Self::polish`], and the δ; `None` also when there is no last face. From the
+    /// last face the primal-dual active-set iteration ([`next_face`]) moves to the next
+    /// until a face's solution keeps its rows and signs, at most [`FACE_CHANGES`] times: on
+    /// a singular arc (COPS catmix) the QPs' active sets move a few bounds an iteration, and
+    /// a face that must gain or lose them would otherwise leave every QP to clarabel, whose
+    /// B needs a shift δ ≈ 10⁻³ there and whose steps then crawl (catmix-100: Acceptable
+    /// after 28 iterations, the dual infeasibility stalled at 4.7·10⁻⁷; with the changes
+    /// Optimal after 20, δ falling to 10⁻⁷). P need not be
     /// positive semidefinite here: the inertia test asks P + δI to be positive definite on
     /// the face only, and then a point that passes is a strict local minimiser of the QP with
     /// P + δI (second-order sufficiency, with the multipliers' signs and the inactive rows
@@ -186,9 +198,23 @@ impl Polisher {
         s: &Settings,
     ) -> Option<(Polished, f64)> {
         let shifts = shift_schedule(self.last_shift, s);
-        let (polished, shift) = solve_on(self.face.as_mut()?, qp, FACE_FEASIBILITY, &shifts)?;
-        self.last_shift = shift;
-        Some((polished, shift))
+        let mut active = self.face.as_ref()?.active.clone();
+        for _ in 0..=FACE_CHANGES {
+            let face = self.face_of(qp, active)?;
+            let (polished, shift) = solve_on(face, qp, &shifts)?;
+            let next = next_face(qp, &polished, &face.active, FACE_FEASIBILITY);
+            if next == face.active {
+                let mut z = polished.z;
+                return is_optimal(qp, &polished.x, &mut z, &face.active, FACE_FEASIBILITY).then(
+                    || {
+                        self.last_shift = shift;
+                        (Polished { x: polished.x, z }, shift)
+                    },
+                );
+            }
+            active = next;
+        }
+        None
     }
 
     /// The face of `active`: the last one if the set is the same, else a new analysis.
@@ -228,18 +254,17 @@ fn shift_schedule(last: f64, s: &Settings) -> Vec<f64> {
 }
 
 /// The solution of `qp` with P + δI and the rows of `face` active, and the δ: the first of
-/// `shifts` that gives the face the inertia of a minimiser, if the face is nonsingular and
-/// the solution optimal ([`is_optimal`], the inactive rows met to `feasibility`).
-fn solve_on(
-    face: &mut Face,
-    qp: &ConicQp<'_>,
-    feasibility: f64,
-    shifts: &[f64],
-) -> Option<(Polished, f64)> {
+/// `shifts` that gives the face the inertia of a minimiser, if the face is nonsingular. The
+/// primal block is regularised relative to the largest entry of P and A, the dual block
+/// relative to A's alone: the rows' residual after the regularised solve is ε times their
+/// multipliers, and an ε that follows the Hessian (rocket's reaches 4·10⁷ where the drag
+/// grows with exp(500(1 − h))) left rows unmet by 6·10⁻⁵ that refinement did not remove.
+fn solve_on(face: &mut Face, qp: &ConicQp<'_>, shifts: &[f64]) -> Option<(Polished, f64)> {
     let n = qp.q.len();
     let scale = qp.p.max_abs().max(qp.a.max_abs()).max(1.0);
     let epsilon = REGULARIZATION * scale;
-    let (mut regularized, mut exact) = face_values(qp, &face.active, epsilon);
+    let dual_epsilon = REGULARIZATION * qp.a.max_abs().max(1.0);
+    let (mut regularized, mut exact) = face_values(qp, &face.active, epsilon, dual_epsilon);
     let diagonal = qp.p.values.len()..qp.p.values.len() + n;
     let shift = shifts.iter().copied().find(|&delta| {
         regularized[diagonal.clone()].fill(epsilon + delta);
@@ -274,13 +299,28 @@ fn solve_on(
         duals[k] = y;
     }
     solution.truncate(n);
-    is_optimal(qp, &solution, &mut duals, &face.active, feasibility).then_some((
+    Some((
         Polished {
             x: solution,
             z: duals,
         },
         shift,
     ))
+}
+
+/// The next face of a primal-dual active-set iteration (Hintermüller, Ito & Kunisch 2002)
+/// from the solution `p` on `active`: the rows of `active` but the inequalities whose dual
+/// has the wrong sign, and the inactive rows `p` violates beyond `feasibility`, in row order.
+fn next_face(qp: &ConicQp<'_>, p: &Polished, active: &[usize], feasibility: f64) -> Vec<usize> {
+    let slack = qp.slack(&p.x);
+    let on_face = positions(qp.b.len(), active);
+    let z_scale = 1.0 + max_abs(&p.z);
+    (0..qp.b.len())
+        .filter(|&k| match on_face[k] {
+            Some(_) => k < qp.equalities || p.z[k] >= -FEASIBILITY * z_scale,
+            None => slack[k] < -feasibility * (1.0 + qp.b[k].abs()),
+        })
+        .collect()
 }
 
 /// ‖K‖∞ of the symmetric matrix with the lower triangle `values` on `pattern`: its largest
@@ -320,8 +360,14 @@ fn face_pattern(qp: &ConicQp<'_>, active: &[usize]) -> SymmetricPattern {
     SymmetricPattern::new(n + active.len(), rows, cols)
 }
 
-/// The face's values in [`face_pattern`]'s order, regularised by ±ε and exact.
-fn face_values(qp: &ConicQp<'_>, active: &[usize], epsilon: f64) -> (Vec<f64>, Vec<f64>) {
+/// The face's values in [`face_pattern`]'s order, regularised by `epsilon` on the primal
+/// block and −`dual_epsilon` on the dual block, and exact.
+fn face_values(
+    qp: &ConicQp<'_>,
+    active: &[usize],
+    epsilon: f64,
+    dual_epsilon: f64,
+) -> (Vec<f64>, Vec<f64>) {
     let n = qp.q.len();
     let position = positions(qp.b.len(), active);
     let mut exact: Vec<f64> = qp.p.entries().map(|(_, _, v)| v).collect();
@@ -336,7 +382,7 @@ fn face_values(qp: &ConicQp<'_>, active: &[usize], epsilon: f64) -> (Vec<f64>, V
     exact.extend(std::iter::repeat_n(0.0, active.len()));
     let mut regularized = exact.clone();
     regularized[p_entries..p_entries + n].fill(epsilon);
-    regularized[a_end..].fill(-epsilon);
+    regularized[a_end..].fill(-dual_epsilon);
     (regularized, exact)
 }
 
@@ -518,6 +564,48 @@ mod tests {
             polisher.polish(qp, &[0.0], &[0.0]);
             assert!(polisher.solve_on_last_face(qp, &s).is_none());
         });
+    }
+
+    #[test]
+    fn a_face_solve_gains_the_rows_its_step_violates_and_drops_those_of_the_wrong_sign() {
+        // The QP of the first test: min ½(d₀² + d₁²) − d₀ − d₁ s.t. d₀ + d₁ ≤ 1 (row 0) and
+        // d₀ ≤ b₁ (row 1). With b₁ = 2 the optimum is d = (0.5, 0.5) on row 0 alone; with
+        // b₁ = 0.2 it is d = (0.2, 0.8) with z = (0.2, 0.6) on both rows.
+        let s = Settings::default();
+        let (p, a) = (
+            identity(),
+            Owned {
+                colptr: vec![0, 2, 3],
+                rowval: vec![0, 1, 0],
+                values: vec![1.0, 1.0, 1.0],
+            },
+        );
+        let with = |b: &'static [f64]| ConicQp {
+            p: p.columns(),
+            q: &[-1.0, -1.0],
+            a: a.columns(),
+            b,
+            equalities: 0,
+        };
+        let (loose, tight) = (with(&[1.0, 2.0]), with(&[1.0, 0.2]));
+        let close = |got: &Polished, x: [f64; 2], z: [f64; 2]| {
+            let pairs = got.x.iter().chain(&got.z).zip(x.iter().chain(&z));
+            pairs.for_each(|(g, w)| assert!((g - w).abs() < 1e-14, "{:?} {:?}", got.x, got.z));
+        };
+        let mut polisher = Polisher::default();
+        polisher
+            .polish(&loose, &[1e-6, 1.0], &[0.5, 0.0])
+            .expect("row 0 alone");
+        // From the face {0}, whose step (0.5, 0.5) violates row 1, to {0, 1}.
+        let (solved, _) = polisher
+            .solve_on_last_face(&tight, &s)
+            .expect("gained row 1");
+        close(&solved, [0.2, 0.8], [0.2, 0.6]);
+        // From {0, 1}, whose solution on the loose QP needs z₁ = −3, back to {0}.
+        let (solved, _) = polisher
+            .solve_on_last_face(&loose, &s)
+            .expect("dropped row 1");
+        close(&solved, [0.5, 0.5], [0.5, 0.0]);
     }
 
     #[test]
