@@ -12,6 +12,13 @@
 //! multiplier, say: [`crate::solve::sensitivity`] refuses it) becomes a barrier: the search
 //! keeps to the ratios short of it, halving the distance while the derivative points that
 //! way, and a minimiser against it is reported with the reason ([`Design::limit`]).
+//!
+//! Warm starts follow one branch of local optima through r. Where the step has several (TCOT
+//! at low speeds), the branch the first solve's best start lies on need not stay the best:
+//! the IPM's TCOT parallel design at V = 0.3 ended at r = 8.82 with J* = 7.7·10⁻³, where a
+//! multi-start solve at the same ratio finds 1.35·10⁻³. So the search ends with a multi-start
+//! solve at r* (the guesses and the branch's optimum); a lower optimum there starts the
+//! search again on its branch ([`MAX_BRANCH_CHANGES`] times at most).
 
 use super::problem::{GaitError, GaitProblem};
 use super::sensitivity::ratio_slope;
@@ -92,7 +99,7 @@ pub struct Design {
     pub limit: Option<String>,
     /// The interval searched.
     pub interval: (f64, f64),
-    /// Inner solves (one per evaluation).
+    /// Inner solves: one per evaluation, and the multi-start checks for a better branch at r*.
     pub solves: usize,
     /// Wall time of the whole search, in seconds.
     pub seconds: f64,
@@ -115,7 +122,8 @@ pub fn ratio_interval(problem: &GaitProblem) -> (f64, f64) {
 /// The ratio r* of `problem`'s leg kind and cost that minimises J*, by safeguarded Newton on
 /// dJ*/dr (module documentation). `problem`'s own ratio is ignored; the first solve takes
 /// `options.starts` guesses, the later ones start from the last optimum (and fall back to the
-/// guesses if that start fails).
+/// guesses if that start fails); at r* a multi-start solve checks for a better branch of
+/// optima (module documentation), one more solve in [`Design::solves`].
 pub fn design_ratio(
     problem: &GaitProblem,
     options: &GaitOptions,
@@ -129,12 +137,60 @@ pub fn design_ratio(
         options,
         history: Vec::new(),
         failures: 0,
+        branch_checks: 0,
         last: None,
+        pending: None,
     };
-    let (mut below, mut above) = (Side::end(interval.0), Side::end(interval.1));
     let mut r = design.start.clamp(interval.0, interval.1);
-    let mut barrier_error = None;
+    let mut branch_changes = 0;
     let (boundary, limit) = loop {
+        let end = newton(&mut search, interval, design, r)?;
+        r = search
+            .history
+            .last()
+            .expect("one evaluation at least")
+            .ratio;
+        if branch_changes == MAX_BRANCH_CHANGES || !search.moved_to_a_better_branch(r)? {
+            break end;
+        }
+        branch_changes += 1;
+    };
+    let last = *search.history.last().expect("one evaluation at least");
+    let result = search.last.take().expect("one solve at least");
+    Ok(Design {
+        ratio: last.ratio,
+        cost: last.cost,
+        dcost_dratio: last.dcost_dratio,
+        d2cost_dratio2: last.d2cost_dratio2,
+        boundary,
+        limit,
+        interval,
+        solves: search.history.len() + search.branch_checks,
+        seconds: started.elapsed().as_secs_f64(),
+        history: search.history,
+        result,
+    })
+}
+
+/// How many times the search may move to a better branch of optima at its r*.
+const MAX_BRANCH_CHANGES: usize = 2;
+
+/// How much lower, relative, a multi-start optimum at r* must be to count as another branch
+/// (the same optimum from another start agrees to the solver's tolerance).
+const BRANCH_MARGIN: f64 = 1e-6;
+
+/// The safeguarded Newton iteration on dJ*/dr = 0 from `r`, on the branch of optima the
+/// search's warm starts follow: where it ends (an end of the interval, or against a barrier
+/// with the reason), its last evaluation r*.
+fn newton(
+    search: &mut Search<'_>,
+    interval: (f64, f64),
+    design: &DesignOptions,
+    mut r: f64,
+) -> Result<(Option<Boundary>, Option<String>), GaitError> {
+    let (mut below, mut above) = (Side::end(interval.0), Side::end(interval.1));
+    let mut barrier_error = None;
+    loop {
         if crate::solve::interrupt::stop_requested() {
             return Err(GaitError::Invalid(
                 "the design was interrupted before it converged".into(),
@@ -172,10 +228,10 @@ pub fn design_ratio(
             below = Side::bracket(r);
         }
         if r == interval.0 && step.dcost_dratio > 0.0 {
-            break (Some(Boundary::Lower), None);
+            return Ok((Some(Boundary::Lower), None));
         }
         if r == interval.1 && step.dcost_dratio < 0.0 {
-            break (Some(Boundary::Upper), None);
+            return Ok((Some(Boundary::Upper), None));
         }
         let towards = if step.dcost_dratio > 0.0 {
             below
@@ -183,7 +239,7 @@ pub fn design_ratio(
             above
         };
         if towards.kind == SideKind::Barrier && (towards.at - r).abs() <= design.barrier_gap * r {
-            break (None, barrier_error);
+            return Ok((None, barrier_error));
         }
         let previous = search
             .history
@@ -194,7 +250,7 @@ pub fn design_ratio(
         let converged =
             (next - r).abs() <= design.tolerance * r || above.at - below.at <= design.tolerance * r;
         if converged {
-            break (None, None);
+            return Ok((None, None));
         }
         if search.history.len() >= design.max_evaluations {
             return Err(GaitError::Invalid(format!(
@@ -204,22 +260,7 @@ pub fn design_ratio(
             )));
         }
         r = next;
-    };
-    let last = *search.history.last().expect("one evaluation at least");
-    let result = search.last.take().expect("one solve at least");
-    Ok(Design {
-        ratio: last.ratio,
-        cost: last.cost,
-        dcost_dratio: last.dcost_dratio,
-        d2cost_dratio2: last.d2cost_dratio2,
-        boundary,
-        limit,
-        interval,
-        solves: search.history.len(),
-        seconds: started.elapsed().as_secs_f64(),
-        history: search.history,
-        result,
-    })
+    }
 }
 
 fn validate(interval: (f64, f64), design: &DesignOptions) -> Result<(), GaitError> {
@@ -323,7 +364,12 @@ struct Search<'a> {
     history: Vec<DesignStep>,
     /// Evaluations that failed.
     failures: usize,
+    /// Multi-start solves at an r* ([`Search::moved_to_a_better_branch`]).
+    branch_checks: usize,
     last: Option<GaitResult>,
+    /// An optimum of the next ratio evaluated, already solved: the better branch's at r*,
+    /// taken as it is (a warm start from it re-solved by the IPM can leave it again).
+    pending: Option<GaitResult>,
 }
 
 impl Search<'_> {
@@ -345,7 +391,10 @@ impl Search<'_> {
         }
     }
 
-    fn solve_and_differentiate(&self, ratio: f64) -> Result<(GaitResult, DesignStep), GaitError> {
+    fn solve_and_differentiate(
+        &mut self,
+        ratio: f64,
+    ) -> Result<(GaitResult, DesignStep), GaitError> {
         let mut problem = self.problem.clone();
         let eps_acos = self.problem.biped.leg.eps_acos();
         problem.biped.leg = Leg::new(problem.leg_kind(), ratio)?.with_eps_acos(eps_acos)?;
@@ -361,9 +410,32 @@ impl Search<'_> {
         Ok((result, step))
     }
 
-    /// The step's optimum: warm from the last one, or from the guesses on the first
-    /// evaluation and whenever the warm start fails.
-    fn solve(&self, problem: &GaitProblem) -> Result<GaitResult, GaitError> {
+    /// Solves the step at `ratio` (the last evaluation's) from the guesses and from the last
+    /// optimum, and keeps the best if it is lower than the last optimum by more than
+    /// [`BRANCH_MARGIN`] relative: true if it is; the next evaluation (at `ratio`) then takes
+    /// it as it is ([`Search::pending`]) and the later warm starts follow its branch.
+    fn moved_to_a_better_branch(&mut self, ratio: f64) -> Result<bool, GaitError> {
+        let last = self.last.as_ref().expect("one solve at least");
+        let mut problem = self.problem.clone();
+        let eps_acos = self.problem.biped.leg.eps_acos();
+        problem.biped.leg = Leg::new(problem.leg_kind(), ratio)?.with_eps_acos(eps_acos)?;
+        let sink = &mut std::io::sink();
+        let warm = std::slice::from_ref(&last.trajectory);
+        let best = solve_gait_with(&problem, self.options, warm, sink)?;
+        self.branch_checks += 1;
+        let better = best.status.is_success() && best.cost < last.cost * (1.0 - BRANCH_MARGIN);
+        if better {
+            self.pending = Some(best);
+        }
+        Ok(better)
+    }
+
+    /// The step's optimum: the pending one if there is one, else warm from the last one, or
+    /// from the guesses on the first evaluation and whenever the warm start fails.
+    fn solve(&mut self, problem: &GaitProblem) -> Result<GaitResult, GaitError> {
+        if let Some(result) = self.pending.take() {
+            return Ok(result);
+        }
         let sink = &mut std::io::sink();
         if let Some(last) = &self.last {
             let warm = GaitOptions {

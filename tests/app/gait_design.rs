@@ -69,3 +69,31 @@ fn the_designed_ratio_is_a_minimum_of_the_optimal_cost() {
         }
     }
 }
+
+/// TCOT's step has several local optima at low speeds, and the branch the warm starts follow
+/// from the first solve need not stay the lowest: for the parallel leg at V = 0.3 (N = 40, the
+/// study's size) it reaches the interval's upper end at J* = 7.7·10⁻³, where a solve from the
+/// guesses finds 1.35·10⁻³. The design's J*(r*) must be no higher than a multi-start solve's
+/// at the same ratio (an independent solve: the guesses alone, not the design's optimum).
+#[test]
+fn the_design_ends_on_the_lowest_branch_a_multi_start_solve_finds() {
+    let mut problem = GaitProblem::paper(Leg::new(LegKind::Parallel, 2.0).unwrap(), CostKind::Tcot);
+    problem.speed = 0.3;
+    let options = stride::gait::GaitOptions::default();
+    let d = design_ratio(&problem, &options, &DesignOptions::default()).unwrap();
+    problem.biped.leg = Leg::new(LegKind::Parallel, d.ratio).unwrap();
+    let cold = stride::gait::solve_gait(&problem, &options, &mut std::io::sink()).unwrap();
+    println!(
+        "r* = {:.6} ({:?}), J* = {:.10e} in {} solves; from the guesses: {:.10e}",
+        d.ratio, d.boundary, d.cost, d.solves, cold.cost
+    );
+    assert!(cold.status.is_success());
+    assert!(
+        d.cost <= cold.cost * (1.0 + 1e-6),
+        "the design's J* = {} above the multi-start optimum {} at r* = {}",
+        d.cost,
+        cold.cost,
+        d.ratio
+    );
+    assert_eq!(d.boundary, Some(Boundary::Upper));
+}
