@@ -1,13 +1,15 @@
 //! `stride.gait.solve`: one walking step of the paper's biped, optimised by multi-start as
 //! `stride solve` does (the same problem, the same settings: the same bits), with the node
-//! trajectory and the step sampled in time handed back for NumPy.
+//! trajectory and the step sampled in time handed back for NumPy; `stride.gait.design`: the
+//! link ratio that minimises the optimal cost, as `stride design` finds it.
 
 use crate::{errors, interrupt, options, output::PythonStdout};
 use pyo3::prelude::*;
 use serde::Serialize;
+use stride::gait::design::{DesignOptions, design_ratio, ratio_interval};
 use stride::gait::{
-    CostKind, GaitOptions, GaitProblem, GaitProfile, GaitResult, Leg, LegKind, StepParameter,
-    Transcription, cost_sensitivity, gait_settings, solve_gait,
+    CostKind, GaitError, GaitOptions, GaitProblem, GaitProfile, GaitResult, Leg, LegKind,
+    StepParameter, Transcription, cost_sensitivity, gait_settings, solve_gait,
 };
 
 /// A result of `stride solve --json` and the time series the paper plots.
@@ -161,4 +163,73 @@ pub fn gait_solve(
         sensitivity,
     };
     serde_json::to_string(&out).map_err(|e| errors::solve(e.to_string()))
+}
+
+/// Finds the ratio r* that minimises the optimal cost over `[ratio_min, ratio_max]` (each
+/// `None`: [`ratio_interval`]'s end), starting at `ratio`; returns the design as `stride
+/// design --json` prints it, the optimum at r* under `"result"`.
+#[pyfunction]
+#[pyo3(signature = (leg, ratio, speed, step, cost, nodes, lmin, transcription, starts, method, options, print_level, ratio_min, ratio_max, tolerance))]
+#[allow(clippy::too_many_arguments)]
+pub fn gait_design(
+    py: Python<'_>,
+    leg: &str,
+    ratio: f64,
+    speed: f64,
+    step: f64,
+    cost: &str,
+    nodes: usize,
+    lmin: f64,
+    transcription: &str,
+    starts: usize,
+    method: &str,
+    options: Vec<(String, String)>,
+    print_level: usize,
+    ratio_min: Option<f64>,
+    ratio_max: Option<f64>,
+    tolerance: f64,
+) -> PyResult<String> {
+    let (problem, options) = setup(
+        leg,
+        ratio,
+        speed,
+        step,
+        cost,
+        nodes,
+        lmin,
+        transcription,
+        starts,
+        method,
+        &options,
+        print_level,
+    )?;
+    let (lo, hi) = ratio_interval(&problem);
+    let interval = (ratio_min.unwrap_or(lo), ratio_max.unwrap_or(hi));
+    if !(interval.0 > 0.0 && interval.0 < interval.1) {
+        return Err(errors::option(format!(
+            "invalid value for ratio_min: need 0 < ratio_min < ratio_max, got [{}, {}]",
+            interval.0, interval.1
+        )));
+    }
+    let design = DesignOptions {
+        interval: Some(interval),
+        start: ratio,
+        tolerance,
+        ..DesignOptions::default()
+    };
+    // SAFETY: the search touches no Python object.
+    let found = unsafe { interrupt::detached(py, || design_ratio(&problem, &options, &design)) }?
+        .map_err(|e| match e {
+        GaitError::Invalid(message) => errors::option(message),
+        other => errors::solve(other.to_string()),
+    })?;
+    let failed = |e: serde_json::Error| errors::solve(e.to_string());
+    let mut value = serde_json::to_value(&found).map_err(failed)?;
+    if let Some(object) = value.as_object_mut() {
+        object.insert(
+            "result".into(),
+            serde_json::to_value(&found.result).map_err(failed)?,
+        );
+    }
+    serde_json::to_string(&value).map_err(failed)
 }

@@ -38,6 +38,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(nl::solve_nl, m)?)?;
     m.add_function(wrap_pyfunction!(minimize::minimize, m)?)?;
     m.add_function(wrap_pyfunction!(gait::gait_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(gait::gait_design, m)?)?;
     m.add_function(wrap_pyfunction!(paper::paper, m)?)?;
     m.add_function(wrap_pyfunction!(bench::bench, m)?)?;
     m.add_function(wrap_pyfunction!(gradcheck::gradcheck, m)?)?;

@@ -107,3 +107,26 @@ def test_sensitivity_equals_stride_solve_and_names_its_parameters(rust_binary):
     assert stride.gait.solve(**case).sensitivity == {}
     with pytest.raises(stride.OptionError, match="sensitivity"):
         stride.gait.solve(**case, sensitivity="mass")
+
+
+def test_design_equals_stride_design_and_its_optimum_is_a_minimum(rust_binary):
+    """``stride.gait.design`` finds the ratio of ``stride design --json`` (the same bits); the
+    parallel leg's MCOT is symmetric under swapping its links, J*(r) = J*(1/r), so r* = 1 is an
+    independent reference, and the re-solves at r*(1 ± 1%) are higher."""
+    case = dict(leg="parallel", cost="mcot", speed=0.7, step=0.5, nodes=12, starts=1)
+    args = ["design", "--json", "--leg", "parallel", "--cost", "mcot", "--speed", "0.7",
+            "--step", "0.5", "--nodes", "12", "--starts", "1"]
+    out = subprocess.run([rust_binary, *args], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    reference = json.loads(out.stdout)
+    found = stride.gait.design(**case)
+    assert found.ratio == reference["ratio"] and found.cost == reference["cost"]
+    assert found.solves == reference["solves"] and found.boundary is None
+    assert found.ratio == pytest.approx(1.0, abs=1e-5)
+    assert found.result["ratio"] == found.ratio and found.result["cost"] == found.cost
+    for r in (0.99 * found.ratio, 1.01 * found.ratio):
+        assert stride.gait.solve(ratio=r, **case).cost > found.cost
+    with pytest.raises(stride.OptionError, match="ratio_min"):
+        stride.gait.design(**case, ratio_min=3.0, ratio_max=2.0)
+    with pytest.raises(stride.OptionError, match="tolerance"):
+        stride.gait.design(**case, tolerance=0.0)

@@ -57,6 +57,26 @@ def gait_solve(
     """One gait solve: the result, node trajectory and sampled profile as JSON, with the
     sensitivities of a comma-separated list of step parameters (empty: none)."""
 
+def gait_design(
+    leg: str,
+    ratio: float,
+    speed: float,
+    step: float,
+    cost: str,
+    nodes: int,
+    lmin: float,
+    transcription: str,
+    starts: int,
+    method: str,
+    options: Sequence[Tuple[str, str]],
+    print_level: int,
+    ratio_min: Optional[float],
+    ratio_max: Optional[float],
+    tolerance: float,
+) -> str:
+    """The ratio r* minimising the optimal cost (``stride design --json``'s fields, the
+    optimum at r* under ``result``) as JSON."""
+
 def paper(
     out: str,
     quick: bool,

@@ -1,5 +1,6 @@
 """The paper's walking study from Python: one step optimised by multi-start
-(:func:`solve`, ``stride solve``), design sweeps (:func:`sweep`, ``stride sweep``).
+(:func:`solve`, ``stride solve``), design sweeps (:func:`sweep`, ``stride sweep``), and the
+link ratio that minimises the optimal cost (:func:`design`, ``stride design``).
 
 The defaults are the paper's headline case: serial leg, r = 2, V = 0.7, D = 0.5, TCOT, N = 40,
 L_min = 0.8, multiple shooting, 4 starts, the IPM with the gait's settings (adaptive barrier).
@@ -129,6 +130,104 @@ def solve(
     )
 
 
+@dataclass
+class GaitDesign:
+    """The link ratio r* that minimises the optimal cost J*(r) of a leg kind and cost: the
+    fields of ``stride design --json``."""
+
+    ratio: float
+    """r*."""
+    cost: float
+    """J*(r*)."""
+    dcost_dratio: float
+    """dJ*/dr at r*: zero to the tolerance inside the interval, pointing out at an end."""
+    d2cost_dratio2: float | None
+    """d²J*/dr² at r*; ``None`` where the full sensitivity is refused (a weakly active bound,
+    dependent active gradients)."""
+    boundary: str | None
+    """``"lower"`` or ``"upper"`` if r* is an end of the interval, else ``None``."""
+    limit: str | None
+    """Why the search could not go further, if r* lies against a ratio whose optimum could not
+    be solved or differentiated."""
+    interval: tuple
+    """The interval of r searched."""
+    solves: int
+    """Inner solves, one per evaluation."""
+    seconds: float
+    """Wall time of the search."""
+    history: list = field(default_factory=list)
+    """Every evaluation in order: ``ratio``, ``cost``, ``dcost_dratio``, ``d2cost_dratio2``,
+    ``iterations``."""
+    result: dict = field(default_factory=dict)
+    """The step's optimum at r*: the fields of ``stride solve --json``."""
+
+    def __repr__(self) -> str:
+        r = self.result
+        where = f", on the {self.boundary} end" if self.boundary else ""
+        return (
+            f"GaitDesign({r.get('leg')} {r.get('cost_kind')} V={r.get('speed')}: "
+            f"ratio={self.ratio!r}{where}, cost={self.cost!r}, solves={self.solves})"
+        )
+
+
+def design(
+    leg: str = "serial",
+    cost: str = "tcot",
+    speed: float = 0.7,
+    step: float = 0.5,
+    ratio: float = 2.0,
+    ratio_min: float | None = None,
+    ratio_max: float | None = None,
+    tolerance: float = 1e-6,
+    nodes: int = 40,
+    starts: int = 4,
+    lmin: float = 0.8,
+    transcription: str = "multiple",
+    method: str = "ipm",
+    options: Mapping[str, Any] | None = None,
+    verbose: bool = False,
+) -> GaitDesign:
+    """Finds the ratio r* that minimises the optimal cost J*(r) over ``[ratio_min,
+    ratio_max]`` as ``stride design`` does: safeguarded Newton on dJ*/dr with the exact
+    d²J*/dr² of the parametric sensitivity, starting at ``ratio``, each solve warm-started
+    from the last. The interval defaults to the ratios whose leg folds to ``lmin``, 2 % inside;
+    an optimum on an end is reported with ``boundary``. The other arguments are those of
+    :func:`solve`. The GIL is released during the search and Ctrl-C stops it
+    (``KeyboardInterrupt``); bad arguments raise :class:`stride.OptionError` naming them.
+    """
+    text = _native.gait_design(
+        str(leg),
+        float(ratio),
+        float(speed),
+        float(step),
+        str(cost),
+        int(nodes),
+        float(lmin),
+        str(transcription),
+        int(starts),
+        str(method),
+        pairs(options),
+        5 if verbose else 0,
+        None if ratio_min is None else float(ratio_min),
+        None if ratio_max is None else float(ratio_max),
+        float(tolerance),
+    )
+    d = json.loads(text)
+    return GaitDesign(
+        ratio=d["ratio"],
+        cost=d["cost"],
+        dcost_dratio=d["dcost_dratio"],
+        d2cost_dratio2=d["d2cost_dratio2"],
+        boundary=d["boundary"],
+        limit=d["limit"],
+        interval=tuple(d["interval"]),
+        solves=d["solves"],
+        seconds=d["seconds"],
+        history=d["history"],
+        result=d["result"],
+    )
+
+
 def _values(v) -> list:
     if isinstance(v, (str, bytes)) or not isinstance(v, Iterable):
         return [v]
@@ -170,4 +269,4 @@ def sweep(
     return out
 
 
-__all__ = ["GaitSolution", "solve", "sweep"]
+__all__ = ["GaitDesign", "GaitSolution", "design", "solve", "sweep"]
