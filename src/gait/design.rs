@@ -191,11 +191,7 @@ fn newton(
     let (mut below, mut above) = (Side::end(interval.0), Side::end(interval.1));
     let mut barrier_error = None;
     loop {
-        if crate::solve::interrupt::stop_requested() {
-            return Err(GaitError::Invalid(
-                "the design was interrupted before it converged".into(),
-            ));
-        }
+        stop_if_interrupted()?;
         if search.failures > design.max_evaluations {
             return Err(GaitError::Invalid(format!(
                 "the design of the ratio did not converge in {} evaluations",
@@ -261,6 +257,16 @@ fn newton(
         }
         r = next;
     }
+}
+
+/// An error once Ctrl-C has asked the search to stop.
+fn stop_if_interrupted() -> Result<(), GaitError> {
+    if crate::solve::interrupt::stop_requested() {
+        return Err(GaitError::Invalid(
+            "the design was interrupted before it converged".into(),
+        ));
+    }
+    Ok(())
 }
 
 fn validate(interval: (f64, f64), design: &DesignOptions) -> Result<(), GaitError> {
@@ -395,9 +401,7 @@ impl Search<'_> {
         &mut self,
         ratio: f64,
     ) -> Result<(GaitResult, DesignStep), GaitError> {
-        let mut problem = self.problem.clone();
-        let eps_acos = self.problem.biped.leg.eps_acos();
-        problem.biped.leg = Leg::new(problem.leg_kind(), ratio)?.with_eps_acos(eps_acos)?;
+        let problem = self.at_ratio(ratio)?;
         let result = self.solve(&problem)?;
         let (dcost_dratio, d2cost_dratio2) = ratio_slope(&problem, self.options, &result)?;
         let step = DesignStep {
@@ -410,19 +414,26 @@ impl Search<'_> {
         Ok((result, step))
     }
 
+    /// The problem with the leg's ratio set to `ratio` (its cos⁻¹ smoothing kept).
+    fn at_ratio(&self, ratio: f64) -> Result<GaitProblem, GaitError> {
+        let mut problem = self.problem.clone();
+        let eps_acos = self.problem.biped.leg.eps_acos();
+        problem.biped.leg = Leg::new(problem.leg_kind(), ratio)?.with_eps_acos(eps_acos)?;
+        Ok(problem)
+    }
+
     /// Solves the step at `ratio` (the last evaluation's) from the guesses and from the last
     /// optimum, and keeps the best if it is lower than the last optimum by more than
     /// [`BRANCH_MARGIN`] relative: true if it is; the next evaluation (at `ratio`) then takes
     /// it as it is ([`Search::pending`]) and the later warm starts follow its branch.
     fn moved_to_a_better_branch(&mut self, ratio: f64) -> Result<bool, GaitError> {
+        let problem = self.at_ratio(ratio)?;
         let last = self.last.as_ref().expect("one solve at least");
-        let mut problem = self.problem.clone();
-        let eps_acos = self.problem.biped.leg.eps_acos();
-        problem.biped.leg = Leg::new(problem.leg_kind(), ratio)?.with_eps_acos(eps_acos)?;
         let sink = &mut std::io::sink();
         let warm = std::slice::from_ref(&last.trajectory);
         let best = solve_gait_with(&problem, self.options, warm, sink)?;
         self.branch_checks += 1;
+        stop_if_interrupted()?;
         let better = best.status.is_success() && best.cost < last.cost * (1.0 - BRANCH_MARGIN);
         if better {
             self.pending = Some(best);

@@ -261,3 +261,19 @@ fn accepted(t: Trial, d: &[f64], alpha: f64, trials: usize, tag: char) -> Accept
         tag,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::below_rounding;
+
+    /// A step is below rounding when every |α d_j| is within 10 ε (1 + |x_j|): at x = (1, 10⁶)
+    /// that is 4.4·10⁻¹⁵ and 2.2·10⁻⁹; one component above its bound makes it a real step.
+    #[test]
+    fn a_step_is_below_rounding_when_every_component_is_within_ten_ulps_of_x() {
+        let x = [1.0, 1e6];
+        assert!(below_rounding(&[4e-15, 2e-9], 1.0, &x));
+        assert!(below_rounding(&[4e-5, 2.0], 1e-10, &x));
+        assert!(!below_rounding(&[5e-15, 0.0], 1.0, &x));
+        assert!(!below_rounding(&[0.0, 3e-9], 1.0, &x));
+    }
+}

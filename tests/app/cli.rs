@@ -333,7 +333,8 @@ fn design_reports_the_optimal_ratio_as_json() {
     assert_eq!(d["ratio"].as_f64(), d["interval"][1].as_f64());
     assert!(d["dcost_dratio"].as_f64().unwrap() < 0.0);
     let history = d["history"].as_array().unwrap();
-    assert_eq!(history.len() as u64, d["solves"].as_u64().unwrap());
+    // One solve per evaluation and the multi-start check at r* (no lower branch here).
+    assert_eq!(history.len() as u64 + 1, d["solves"].as_u64().unwrap());
     assert_eq!(history[0]["ratio"].as_f64(), Some(2.0));
     assert_eq!(
         (d["leg"].as_str(), d["cost_kind"].as_str()),

@@ -200,12 +200,14 @@ fn sqp_reaches_the_interior_point_optimum_of_the_gait() {
     }
 }
 
-/// MCOT, parallel-as-printed leg, r = 2, V = 0.4, N = 40, guess 1, by the SQP: from about
-/// iteration 50 the filter rejects every trial and the merit fallback takes α ≈ 10⁻¹⁰, which
-/// leaves x as it is up to rounding, so the next iteration was the same one: 2950 of them to
-/// max_iter (100 s of the full paper study's 183). Such a step now counts as a tiny step, and
-/// two in a row end the start. That path starts from λ₀ = 0 (`constr_mult_init_max=0`); from
-/// the least-squares multipliers the SQP now starts with, this start converges instead.
+/// MCOT, parallel-as-printed leg, r = 2, V = 0.4, N = 40, guess 1, by the SQP from λ₀ = 0
+/// (`constr_mult_init_max=0`): from about iteration 50 the filter rejected every trial and the
+/// merit fallback took α ≈ 10⁻¹⁰, which left x as it was up to rounding, so the next iteration
+/// was the same one: 2950 of them to max_iter (100 s of the full paper study's 183). Such a
+/// step counts as a tiny step since, and two in a row ended the start (`TinyStep`); with the
+/// face step's active-set changes (`sqp::polish`) the start now reaches the optimum instead.
+/// Either way it must end well before max_iter, at the IPM's optimum if it claims one
+/// (`below_rounding` itself: `sqp::line_search`'s tests).
 #[test]
 fn an_sqp_start_whose_steps_no_longer_move_x_ends_instead_of_repeating_its_iterate() {
     let leg = Leg::new(LegKind::ParallelAsPrinted, 2.0).unwrap();
@@ -224,6 +226,18 @@ fn an_sqp_start_whose_steps_no_longer_move_x_ends_instead_of_repeating_its_itera
     };
     let start = stride::gait::solve_guess(&problem, &options, 1, &mut std::io::sink()).unwrap();
     let result = stride::gait::best_of(&problem, &options, vec![start]).unwrap();
-    assert_eq!(result.status, Status::TinyStep);
     assert!(result.iterations < 300, "{} iterations", result.iterations);
+    match result.status {
+        Status::TinyStep => {}
+        Status::Optimal => {
+            let ipm = GaitOptions {
+                starts: 4,
+                ..GaitOptions::default()
+            };
+            let reference = solve_gait(&problem, &ipm, &mut std::io::sink()).unwrap();
+            let rel = (result.cost - reference.cost).abs() / reference.cost;
+            assert!(rel <= 1e-6, "SQP {} vs IPM {}", result.cost, reference.cost);
+        }
+        other => panic!("ended {other:?}"),
+    }
 }

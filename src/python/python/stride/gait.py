@@ -152,7 +152,8 @@ class GaitDesign:
     interval: tuple
     """The interval of r searched."""
     solves: int
-    """Inner solves, one per evaluation."""
+    """Inner solves: one per evaluation, and the multi-start checks for a lower branch of
+    optima at r*."""
     seconds: float
     """Wall time of the search."""
     history: list = field(default_factory=list)
@@ -190,7 +191,8 @@ def design(
     """Finds the ratio r* that minimises the optimal cost J*(r) over ``[ratio_min,
     ratio_max]`` as ``stride design`` does: safeguarded Newton on dJ*/dr with the exact
     d²J*/dr² of the parametric sensitivity, starting at ``ratio``, each solve warm-started
-    from the last. The interval defaults to the ratios whose leg folds to ``lmin``, 2 % inside;
+    from the last, and r* checked by a multi-start solve (a lower optimum there continues the
+    search on its branch). The interval defaults to the ratios whose leg folds to ``lmin``, 2 % inside;
     an optimum on an end is reported with ``boundary``. The other arguments are those of
     :func:`solve`. The GIL is released during the search and Ctrl-C stops it
     (``KeyboardInterrupt``); bad arguments raise :class:`stride.OptionError` naming them.
