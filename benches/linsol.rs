@@ -1,11 +1,16 @@
 //! KKT factorisation, sparse (faer LDLᵀ and the pivoting multifrontal LDLᵀ) vs dense (faer
 //! LBLᵀ): analyze, factor (refactor on an analysed pattern) and solve, on 2-D grid KKT matrices
-//! `[[L + 0.01 I, Aᵀ], [A, −1e-8 I]]` with L the 5-point Laplacian and A 3 nonzeros per row.
+//! `[[L + 0.01 I, Aᵀ], [A, −1e-8 I]]` with L the 5-point Laplacian and A 3 nonzeros per row;
+//! and the fill-reducing orderings (`linsol/ordering`: AMD against METIS, analysis and
+//! factorisation, on 2-D grids up to n = 10⁶ and 3-D grids with the 7-point Laplacian).
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use stride::linsol::{DenseLblt, FaerLdlt, MultifrontalLdlt, SymmetricPattern, SymmetricSolver};
+use stride::linsol::{
+    DenseLblt, FaerLdlt, FaerLdltOptions, MultifrontalLdlt, Ordering, SymmetricPattern,
+    SymmetricSolver,
+};
 
 /// Grid KKT of side `s`: s² primal unknowns, s²/2 constraints; lower-triangle triplets.
 struct Kkt {
@@ -14,7 +19,13 @@ struct Kkt {
 }
 
 fn grid_kkt(s: usize) -> Kkt {
-    let nx = s * s;
+    grid_kkt_of(&[s, s])
+}
+
+/// Grid KKT with `sides` points along each axis: the (2d + 1)-point Laplacian of the grid's
+/// N points plus 0.01 I, and N/2 constraint rows of 3 entries.
+fn grid_kkt_of(sides: &[usize]) -> Kkt {
+    let nx: usize = sides.iter().product();
     let m = nx / 2;
     let (mut rows, mut cols, mut values) = (vec![], vec![], vec![]);
     let mut push = |r: usize, c: usize, v: f64| {
@@ -22,18 +33,18 @@ fn grid_kkt(s: usize) -> Kkt {
         cols.push(r.min(c));
         values.push(v);
     };
-    for i in 0..s {
-        for j in 0..s {
-            let k = i * s + j;
-            push(k, k, 4.01);
-            if j + 1 < s {
-                push(k + 1, k, -1.0);
-            }
-            if i + 1 < s {
-                push(k + s, k, -1.0);
+    let strides: Vec<usize> = (0..sides.len())
+        .map(|d| sides[..d].iter().product())
+        .collect();
+    for k in 0..nx {
+        push(k, k, 2.0 * sides.len() as f64 + 0.01);
+        for (&side, &step) in sides.iter().zip(&strides) {
+            if (k / step) % side + 1 < side {
+                push(k + step, k, -1.0);
             }
         }
     }
+    let s = sides[0];
     for r in 0..m {
         for (c, v) in [(2 * r, 1.0), (2 * r + 1, -0.5), ((2 * r + s) % nx, 0.25)] {
             push(nx + r, c, v);
@@ -108,5 +119,46 @@ fn kkt_factorisation(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, kkt_factorisation);
+/// faer's LDLᵀ under each ordering: `analyze` (the ordering and the symbolic factor, once
+/// per solve) and `factor` (every iteration), with the factor's size printed.
+fn orderings(c: &mut Criterion) {
+    let grids: [&[usize]; 5] = [
+        &[82, 82],
+        &[258, 258],
+        &[816, 816],
+        &[22, 22, 22],
+        &[30, 30, 30],
+    ];
+    for sides in grids {
+        let kkt = grid_kkt_of(sides);
+        let n = kkt.pattern.n;
+        let label = format!("{}d-{n}", sides.len());
+        let mut group = c.benchmark_group("linsol/ordering");
+        group.sample_size(10);
+        for (name, ordering) in [("amd", Ordering::Amd), ("metis", Ordering::Metis)] {
+            let make = || {
+                FaerLdlt::with_options(FaerLdltOptions {
+                    ordering,
+                    ..Default::default()
+                })
+            };
+            group.bench_function(BenchmarkId::new(format!("{name}/analyze"), &label), |b| {
+                b.iter(|| make().analyze(black_box(&kkt.pattern)).unwrap())
+            });
+            let mut solver = make();
+            solver.analyze(&kkt.pattern).unwrap();
+            solver.factor(&kkt.values).unwrap();
+            println!(
+                "linsol/ordering {name} {label}: factor entries {}",
+                solver.factor_nnz().unwrap()
+            );
+            group.bench_function(BenchmarkId::new(format!("{name}/factor"), &label), |b| {
+                b.iter(|| solver.factor(black_box(&kkt.values)).unwrap())
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, kkt_factorisation, orderings);
 criterion_main!(benches);

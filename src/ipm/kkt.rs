@@ -12,8 +12,8 @@
 use super::lbfgs::{LowRank, Woodbury};
 use super::problem::Problem;
 use crate::linsol::{
-    Inertia, LinearSolverChoice, LinsolError, SymmetricPattern, SymmetricSolver, refine_from,
-    solve_refined,
+    Inertia, LinearSolverChoice, LinsolError, Ordering, SymmetricPattern, SymmetricSolver,
+    refine_from, solve_refined,
 };
 use crate::solve::{KktStats, Settings};
 
@@ -75,7 +75,11 @@ pub(crate) struct Kkt {
 
 impl Kkt {
     /// The pattern of the KKT matrix for `problem`, analysed once.
-    pub fn new(problem: &Problem<'_>, choice: LinearSolverChoice) -> Result<Self, LinsolError> {
+    pub fn new(
+        problem: &Problem<'_>,
+        choice: LinearSolverChoice,
+        ordering: Ordering,
+    ) -> Result<Self, LinsolError> {
         let (nw, m) = (problem.nw(), problem.m);
         let mut rows: Vec<usize> = (0..nw + m).collect();
         let mut cols = rows.clone();
@@ -97,7 +101,7 @@ impl Kkt {
             rows,
             cols,
         };
-        let mut solver = choice.build();
+        let mut solver = choice.build(ordering);
         solver.analyze(&pattern)?;
         let mut values = vec![0.0; pattern.nnz()];
         values[slack_start..].fill(-1.0);

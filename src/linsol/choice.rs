@@ -3,7 +3,10 @@
 use std::fmt;
 use std::str::FromStr;
 
-use super::{DenseLblt, FaerLdlt, LinsolError, MultifrontalLdlt, SymmetricSolver};
+use super::{
+    DenseLblt, FaerLdlt, FaerLdltOptions, LinsolError, MultifrontalLdlt, MultifrontalOptions,
+    Ordering, SymmetricSolver,
+};
 
 /// Which backend the option `linear_solver` selects.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -19,12 +22,19 @@ pub enum LinearSolverChoice {
 }
 
 impl LinearSolverChoice {
-    /// A fresh solver of this kind with default options.
-    pub fn build(self) -> Box<dyn SymmetricSolver> {
+    /// A fresh solver of this kind with default options and the fill-reducing `ordering`
+    /// (which the dense solver has no use for).
+    pub fn build(self, ordering: Ordering) -> Box<dyn SymmetricSolver> {
         match self {
-            Self::Faer => Box::new(FaerLdlt::new()),
+            Self::Faer => Box::new(FaerLdlt::with_options(FaerLdltOptions {
+                ordering,
+                ..Default::default()
+            })),
             Self::Dense => Box::new(DenseLblt::new()),
-            Self::Multifrontal => Box::new(MultifrontalLdlt::new()),
+            Self::Multifrontal => Box::new(MultifrontalLdlt::with_options(MultifrontalOptions {
+                ordering,
+                ..Default::default()
+            })),
         }
     }
 

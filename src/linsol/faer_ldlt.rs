@@ -1,4 +1,4 @@
-//! Sparse LDLᵀ without pivoting (faer, AMD ordering) with the inertia read off the signs of D.
+//! Sparse LDLᵀ without pivoting (faer; AMD or METIS ordering, [`super::ordering`]) with the inertia read off the signs of D.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
@@ -6,12 +6,12 @@ use faer::sparse::SparseColMatRef;
 use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
-    factorize_symbolic_cholesky, supernodal::SupernodalLdltRef,
+    LdltRef, SymbolicCholesky, SymbolicCholeskyRaw, supernodal::SupernodalLdltRef,
 };
 use faer::{Conj, MatMut, Par, Side};
 
 use super::csc::LowerCsc;
+use super::ordering::{self, Ordering};
 use super::pattern::{check_rhs, check_values};
 use super::{Inertia, LinsolError, SymmetricPattern, SymmetricSolver};
 
@@ -27,6 +27,27 @@ pub enum FactorKind {
     Simplicial,
 }
 
+/// Whether faer's numeric factorisation runs on rayon's threads. Measured on this project's
+/// 2-core machine the parallel factor has the serial one's bits (inertia, factor, solves) and
+/// wins only where the elimination fronts are large: 3-D grid KKT matrices 1.25× (n = 4·10⁴)
+/// and 1.6× (10⁵) faster, 2-D ones 1.3–1.4× slower (10⁵ and 10⁶), where most of the work is
+/// in fronts too small to split.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FactorThreads {
+    /// Parallel where the factorisation's operations per column reach
+    /// [`PARALLEL_MIN_WORK`] (3-D grids measured: 1.3·10⁵ and 3.3·10⁵; 2-D grids: 6·10³
+    /// and 3·10⁴), on rayon's threads; serial otherwise or with one thread.
+    #[default]
+    Auto,
+    /// Always serial.
+    Serial,
+    /// Parallel whenever rayon has more than one thread.
+    Parallel,
+}
+
+/// The operations per column from which [`FactorThreads::Auto`] factorises in parallel.
+pub const PARALLEL_MIN_WORK: f64 = 1e5;
+
 /// Tuning of [`FaerLdlt`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FaerLdltOptions {
@@ -40,6 +61,10 @@ pub struct FaerLdltOptions {
     /// The replacement of a (near-)zero pivot. The default 2⁻²⁷ ≈ 7.45e-9 is deliberately
     /// not a round number: replaced pivots are recognised by being exactly ±it.
     pub regularization: f64,
+    /// The fill-reducing ordering.
+    pub ordering: Ordering,
+    /// Serial or parallel numeric factorisation.
+    pub threads: FactorThreads,
 }
 
 impl Default for FaerLdltOptions {
@@ -48,11 +73,14 @@ impl Default for FaerLdltOptions {
             kind: FactorKind::Auto,
             zero_pivot_tol: 1e-13,
             regularization: 2f64.powi(-27),
+            ordering: Ordering::Auto,
+            threads: FactorThreads::Auto,
         }
     }
 }
 
-/// Sparse LDLᵀ (faer, AMD ordering, no pivoting, `Par::Seq`) meant for the regularised
+/// Sparse LDLᵀ (faer, AMD or METIS ordering, no pivoting, serial or parallel by
+/// [`FactorThreads`]) meant for the regularised
 /// quasi-definite KKT matrix `[[H + δw I, Aᵀ], [A, −δc I]]`.
 ///
 /// The inertia comes from the signs of D. Pivots that are zero up to
@@ -77,6 +105,8 @@ struct Analysis {
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     mem: MemBuffer,
+    /// The parallelism of the numeric factorisation.
+    par: Par,
     factored: bool,
     /// Pivots of the last factor replaced by ±`regularization`.
     regularized: usize,
@@ -126,9 +156,10 @@ impl SymmetricSolver for FaerLdlt {
         self.state = None;
         pattern.validate()?;
         let csc = LowerCsc::new(pattern);
-        let symbolic = symbolic_factor(&csc, self.options.kind)?;
+        let symbolic = symbolic_factor(&csc, self.options.kind, self.options.ordering)?;
         let l_values = vec![0.0; symbolic.len_val()];
-        let mem = MemBuffer::new(scratch(&symbolic));
+        let par = parallelism(self.options.threads, &symbolic);
+        let mem = MemBuffer::new(scratch(&symbolic, par));
         let pattern_nnz = pattern.nnz();
         let factored = false;
         self.state = Some(Analysis {
@@ -137,6 +168,7 @@ impl SymmetricSolver for FaerLdlt {
             symbolic,
             l_values,
             mem,
+            par,
             factored,
             regularized: 0,
         });
@@ -202,25 +234,36 @@ pub(crate) fn finite_solution(x: &[f64]) -> Result<(), LinsolError> {
 fn symbolic_factor(
     csc: &LowerCsc,
     kind: FactorKind,
+    ordering: Ordering,
 ) -> Result<SymbolicCholesky<usize>, LinsolError> {
-    let structure =
-        SymbolicSparseColMatRef::new_checked(csc.n, csc.n, &csc.col_ptr, None, &csc.row_idx);
     let threshold = match kind {
         FactorKind::Auto => SupernodalThreshold::AUTO,
         FactorKind::Supernodal => SupernodalThreshold::FORCE_SUPERNODAL,
         FactorKind::Simplicial => SupernodalThreshold::FORCE_SIMPLICIAL,
     };
-    let params = CholeskySymbolicParams {
-        supernodal_flop_ratio_threshold: threshold,
-        ..Default::default()
-    };
-    factorize_symbolic_cholesky(structure, Side::Lower, SymmetricOrdering::Amd, params)
-        .map_err(|e| LinsolError::Analysis(format!("{e:?}")))
+    ordering::analyze(csc, ordering, threshold)
 }
 
-fn scratch(symbolic: &SymbolicCholesky<usize>) -> StackReq {
+/// The parallelism `threads` asks for on `symbolic` (see [`FactorThreads`]).
+fn parallelism(threads: FactorThreads, symbolic: &SymbolicCholesky<usize>) -> Par {
+    let available = rayon::current_num_threads();
+    let parallel = match threads {
+        FactorThreads::Serial => false,
+        FactorThreads::Parallel => true,
+        FactorThreads::Auto => {
+            ordering::operations(symbolic) >= PARALLEL_MIN_WORK * symbolic.nrows() as f64
+        }
+    };
+    if parallel && available > 1 {
+        Par::rayon(available)
+    } else {
+        Par::Seq
+    }
+}
+
+fn scratch(symbolic: &SymbolicCholesky<usize>, par: Par) -> StackReq {
     StackReq::any_of(&[
-        symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
+        symbolic.factorize_numeric_ldlt_scratch::<f64>(par, Default::default()),
         symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
     ])
 }
@@ -241,7 +284,7 @@ fn numeric_factor(state: &mut Analysis, eps: f64, delta: f64) -> Result<(), Lins
         matrix,
         Side::Lower,
         regularization,
-        Par::Seq,
+        state.par,
         stack,
         Default::default(),
     );
@@ -292,5 +335,75 @@ fn pivots(symbolic: &SymbolicCholesky<usize>, l_values: &[f64]) -> Vec<f64> {
             }
             d
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linsol::ordering::tests::grid;
+
+    /// The pattern and values of a grid Laplacian plus I (positive definite).
+    fn laplacian(sides: &[usize]) -> (SymmetricPattern, Vec<f64>) {
+        let csc = grid(sides);
+        let (mut rows, mut cols, mut values) = (vec![], vec![], vec![]);
+        for j in 0..csc.n {
+            for &i in &csc.row_idx[csc.col_ptr[j]..csc.col_ptr[j + 1]] {
+                rows.push(i);
+                cols.push(j);
+                values.push(if i == j {
+                    1.0 + 2.0 * sides.len() as f64
+                } else {
+                    -1.0
+                });
+            }
+        }
+        (SymmetricPattern::new(csc.n, rows, cols), values)
+    }
+
+    fn factor_and_solve(
+        threads: FactorThreads,
+        pattern: &SymmetricPattern,
+        values: &[f64],
+    ) -> (Inertia, Vec<f64>, Par) {
+        let mut solver = FaerLdlt::with_options(FaerLdltOptions {
+            threads,
+            ..Default::default()
+        });
+        solver.analyze(pattern).unwrap();
+        let inertia = solver.factor(values).unwrap();
+        let mut x: Vec<f64> = (0..pattern.n).map(|i| (i % 7) as f64 - 3.0).collect();
+        solver.solve(&mut x).unwrap();
+        let par = solver.state.as_ref().unwrap().par;
+        (inertia, x, par)
+    }
+
+    /// On a 3-D grid (34³: 1.4·10⁵ operations per column) the automatic choice factorises in parallel on two threads, and
+    /// the factor solves to the serial one's bits; on a 2-D grid it stays serial.
+    #[test]
+    fn a_parallel_factorisation_has_the_serial_bits_and_is_chosen_for_3d_grids_only() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let (pattern, values) = laplacian(&[34, 34, 34]);
+            let (inertia, serial, par) = factor_and_solve(FactorThreads::Serial, &pattern, &values);
+            assert!(matches!(par, Par::Seq));
+            assert_eq!(inertia.positive, pattern.n);
+            let (auto_inertia, parallel, par) =
+                factor_and_solve(FactorThreads::Auto, &pattern, &values);
+            assert!(matches!(par, Par::Rayon(_)));
+            assert_eq!(auto_inertia, inertia);
+            assert!(
+                serial
+                    .iter()
+                    .zip(&parallel)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+            );
+            let (pattern, values) = laplacian(&[200, 200]);
+            let (_, _, par) = factor_and_solve(FactorThreads::Auto, &pattern, &values);
+            assert!(matches!(par, Par::Seq));
+        });
     }
 }

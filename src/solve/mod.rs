@@ -37,8 +37,8 @@ pub use report::{IterationRecord, KktStats, Solution, SolveReport, Timings};
 pub use scaling::Scaling;
 pub use session::Session;
 pub use settings::{
-    AlgorithmKind, FixedVariableTreatment, HessianApproximation, LinearSolver, MuStrategy,
-    NlpScalingMethod, Settings, SettingsError, SqpGlobalization, YesNo,
+    AlgorithmKind, FixedVariableTreatment, HessianApproximation, LinearSolver, LinearSolverOrder,
+    MuStrategy, NlpScalingMethod, Settings, SettingsError, SqpGlobalization, YesNo,
 };
 pub(crate) use settings::{read_options_file, with_origin};
 pub use status::Status;

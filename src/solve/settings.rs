@@ -300,8 +300,13 @@ settings! {
     nlp_scaling_min_value: f64 = 1e-8, [0.0, 1.0];
     /// A further factor on the objective (on top of gradient-based scaling).
     obj_scaling_factor: f64 = 1.0, [f64::MIN_POSITIVE, f64::INFINITY];
-    /// Linear solver: `faer` (sparse LDLᵀ, the default) or `dense` (dense LBLᵀ).
+    /// Linear solver: `faer` (sparse LDLᵀ, the default), `multifrontal` (pivoting sparse
+    /// LDLᵀ) or `dense` (dense LBLᵀ).
     linear_solver: LinearSolver = LinearSolver::Faer, [..];
+    /// The fill-reducing ordering of the sparse linear solvers: `auto` (the default), `amd`
+    /// or `metis`; see [`LinearSolverOrder`]. Named after IPOPT's `ma86_order` and
+    /// `ma97_order`, whose values these are.
+    linear_solver_order: LinearSolverOrder = LinearSolverOrder::Auto, [..];
     /// stride's own: how the SQP method accepts steps, `filter` (the default) or `merit`;
     /// see [`SqpGlobalization`].
     sqp_globalization: SqpGlobalization = SqpGlobalization::Filter, [..];
@@ -503,6 +508,20 @@ choice! {
         Dense = "dense",
         /// stride's multifrontal LDLᵀ with threshold pivoting.
         Multifrontal = "multifrontal",
+    }
+}
+
+choice! {
+    /// The fill-reducing ordering of the sparse KKT factorisations (`linear_solver_order`).
+    LinearSolverOrder {
+        /// Approximate minimum degree, or METIS's nested dissection where the matrix has
+        /// 10 000 unknowns or more, AMD's factor is as dense as a 3-D grid's and METIS's
+        /// takes fewer operations ([`crate::linsol::Ordering::Auto`]).
+        Auto = "auto",
+        /// Approximate minimum degree.
+        Amd = "amd",
+        /// METIS's nested dissection.
+        Metis = "metis",
     }
 }
 

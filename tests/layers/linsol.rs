@@ -4,8 +4,8 @@
 use nalgebra::DMatrix;
 use stride::linsol::{
     DenseLblt, FactorKind, FaerLdlt, FaerLdltOptions, Inertia, LinearSolverChoice, LinsolError,
-    MultifrontalLdlt, SymmetricPattern, SymmetricSolver, residual_ratio, solve_refined,
-    symmetric_matvec,
+    MultifrontalLdlt, MultifrontalOptions, Ordering, SymmetricPattern, SymmetricSolver,
+    residual_ratio, solve_refined, symmetric_matvec,
 };
 use stride_reference::symmetric_eigenvalues;
 
@@ -120,8 +120,25 @@ fn faer_with(kind: FactorKind) -> FaerLdlt {
     })
 }
 
+/// Every backend, the sparse ones also with METIS's ordering forced (their default, `Auto`,
+/// keeps AMD at the sizes tested here).
 fn all_solvers() -> Vec<(&'static str, Box<dyn SymmetricSolver>)> {
+    let metis = Ordering::Metis;
     vec![
+        (
+            "faer-metis",
+            Box::new(FaerLdlt::with_options(FaerLdltOptions {
+                ordering: metis,
+                ..Default::default()
+            })),
+        ),
+        (
+            "multifrontal-metis",
+            Box::new(MultifrontalLdlt::with_options(MultifrontalOptions {
+                ordering: metis,
+                ..Default::default()
+            })),
+        ),
         ("faer-auto", Box::new(faer_with(FactorKind::Auto))),
         (
             "faer-supernodal",
@@ -461,7 +478,7 @@ fn large_hessian_scale_keeps_small_regularisation_pivots() {
         // The residual floor is about ε·‖K‖·‖x‖ (‖y‖ ~ 1e4 here), far above 1e-14·‖b‖. The
         // pivoted backends meet it with room to spare; the multifrontal one accepts pivot
         // growth up to 1/u = 1e8 (IPOPT's MA27 threshold) and is held to the ratio asked for.
-        if name == "multifrontal" {
+        if name.starts_with("multifrontal") {
             assert!(r.converged && r.residual < 1e-8, "{name}: {r:?}");
         } else {
             assert!(r.residual < 1e-9, "{name}: {r:?}");
@@ -743,10 +760,18 @@ fn linear_solver_choice_parses_and_builds() {
     assert_eq!(err, LinsolError::UnknownSolver("ma57".into()));
     assert!(err.to_string().contains("\"multifrontal\""), "{err}");
     assert_eq!(LinearSolverChoice::default(), LinearSolverChoice::Faer);
-    assert_eq!(LinearSolverChoice::Faer.build().name(), "faer-ldlt");
-    assert_eq!(LinearSolverChoice::Dense.build().name(), "dense-lblt");
     assert_eq!(
-        LinearSolverChoice::Multifrontal.build().name(),
+        LinearSolverChoice::Faer.build(Ordering::Auto).name(),
+        "faer-ldlt"
+    );
+    assert_eq!(
+        LinearSolverChoice::Dense.build(Ordering::Auto).name(),
+        "dense-lblt"
+    );
+    assert_eq!(
+        LinearSolverChoice::Multifrontal
+            .build(Ordering::Auto)
+            .name(),
         "multifrontal-ldlt"
     );
     assert_eq!(LinearSolverChoice::Dense.to_string(), "dense");

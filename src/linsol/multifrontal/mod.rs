@@ -1,8 +1,8 @@
 //! Multifrontal sparse LDLᵀ with threshold pivoting and delayed pivots.
 //!
-//! The assembly tree is faer's supernodal elimination structure of the AMD-ordered matrix: one
-//! dense front per supernode, holding the supernode's columns (fully summed) and the rows of
-//! its pattern. Fronts are factorised children first ([`front`]); a child's Schur complement
+//! The assembly tree is faer's supernodal elimination structure of the matrix, ordered by AMD
+//! or METIS ([`super::ordering`]): one dense front per supernode, holding the supernode's
+//! columns (fully summed) and the rows of its pattern. Fronts are factorised children first ([`front`]); a child's Schur complement
 //! is added into its parent's front (extend-add), and the columns a child could not pivot
 //! stably are delayed into the parent's fully-summed set (Duff & Reid 1983, the scheme of MA27
 //! and MA57, which IPOPT uses). Unlike [`super::FaerLdlt`] this needs no quasi-definite form:
@@ -11,15 +11,12 @@
 
 mod front;
 
-use faer::Side;
-use faer::sparse::SymbolicSparseColMatRef;
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, SymbolicCholeskyRaw, SymmetricOrdering, factorize_symbolic_cholesky,
-};
+use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw;
 
 use super::csc::LowerCsc;
 use super::faer_ldlt::finite_solution;
+use super::ordering::{self, Ordering};
 use super::pattern::{check_rhs, check_values};
 use super::{Inertia, LinsolError, SymmetricPattern, SymmetricSolver};
 use front::{Front, Pivot, pivot_width};
@@ -41,6 +38,8 @@ pub struct MultifrontalOptions {
     /// columns after it by one matrix product (a 2×2 partner beyond the block is brought
     /// into it). Default 32.
     pub block_size: usize,
+    /// The fill-reducing ordering of the assembly tree.
+    pub ordering: Ordering,
 }
 
 impl Default for MultifrontalOptions {
@@ -50,6 +49,7 @@ impl Default for MultifrontalOptions {
             pivot_tol_max: 1e-4,
             zero_pivot_tol: 1e-13,
             block_size: 32,
+            ordering: Ordering::Auto,
         }
     }
 }
@@ -156,7 +156,7 @@ impl SymmetricSolver for MultifrontalLdlt {
         self.state = None;
         pattern.validate()?;
         let csc = LowerCsc::new(pattern);
-        let (fwd, supernodes) = assembly_tree(&csc)?;
+        let (fwd, supernodes) = assembly_tree(&csc, self.options.ordering)?;
         self.state = Some(Analysis {
             pattern_nnz: pattern.nnz(),
             work: Workspace {
@@ -237,16 +237,11 @@ impl SymmetricSolver for MultifrontalLdlt {
 
 /// The AMD permutation and faer's supernodes as an assembly tree, with each original entry
 /// filed under the front it is summed into.
-fn assembly_tree(csc: &LowerCsc) -> Result<(Vec<usize>, Vec<Supernode>), LinsolError> {
-    let structure =
-        SymbolicSparseColMatRef::new_checked(csc.n, csc.n, &csc.col_ptr, None, &csc.row_idx);
-    let params = CholeskySymbolicParams {
-        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-        ..Default::default()
-    };
-    let symbolic =
-        factorize_symbolic_cholesky(structure, Side::Lower, SymmetricOrdering::Amd, params)
-            .map_err(|e| LinsolError::Analysis(format!("{e:?}")))?;
+fn assembly_tree(
+    csc: &LowerCsc,
+    ordering: Ordering,
+) -> Result<(Vec<usize>, Vec<Supernode>), LinsolError> {
+    let symbolic = ordering::analyze(csc, ordering, SupernodalThreshold::FORCE_SUPERNODAL)?;
     let (fwd, inv) = match symbolic.perm() {
         Some(perm) => {
             let (fwd, inv) = perm.arrays();
