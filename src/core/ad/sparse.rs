@@ -626,10 +626,17 @@ pub struct ElementHessians {
 }
 
 impl ElementHessians {
-    /// The kept Hessians of element `k` if they were taken at `x`.
-    fn at(&self, x: &[f64], k: usize) -> Option<&[f64]> {
+    /// These Hessians if they were taken at `x`: one comparison of the point per evaluation,
+    /// not per element (per element it made a Hessian evaluation O(n²): minimal surface at
+    /// n = 10⁵ spent 96% of its solve here).
+    fn taken_at(&self, x: &[f64]) -> Option<&Self> {
+        (self.x == x).then_some(self)
+    }
+
+    /// The kept Hessians of element `k`, if kept.
+    fn element(&self, k: usize) -> Option<&[f64]> {
         let local = self.local.get(k).filter(|h| !h.is_empty())?;
-        (self.x == x).then_some(local.as_slice())
+        Some(local.as_slice())
     }
 }
 
@@ -725,6 +732,7 @@ impl SparseHessian {
         vals: &mut [f64],
     ) -> EvalResult<()> {
         vals.fill(0.0);
+        let kept = kept.taken_at(x);
         let (mut xl, mut local, mut grad) = (Vec::new(), Vec::new(), Vec::new());
         let mut we = Vec::new();
         for (k, ((id, e), slots)) in self.structure.iter().zip(&self.slots).enumerate() {
@@ -734,7 +742,7 @@ impl SparseHessian {
                 continue;
             }
             let n = e.vars.len();
-            if let Some(hessians) = kept.at(x, k) {
+            if let Some(hessians) = kept.and_then(|kept| kept.element(k)) {
                 let packed = n * (n + 1) / 2;
                 for (p, slot) in slots.iter().enumerate() {
                     let mut sum = 0.0;
