@@ -8,8 +8,8 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use stride::linsol::{
-    DenseLblt, FaerLdlt, FaerLdltOptions, MultifrontalLdlt, Ordering, SymmetricPattern,
-    SymmetricSolver,
+    DenseLblt, FactorThreads, FaerLdlt, FaerLdltOptions, MultifrontalLdlt, Ordering,
+    SymmetricPattern, SymmetricSolver,
 };
 
 /// Grid KKT of side `s`: s² primal unknowns, s²/2 constraints; lower-triangle triplets.
@@ -120,14 +120,16 @@ fn kkt_factorisation(c: &mut Criterion) {
 }
 
 /// faer's LDLᵀ under each ordering: `analyze` (the ordering and the symbolic factor, once
-/// per solve) and `factor` (every iteration), with the factor's size printed.
+/// per solve), `factor` (every iteration) serial and `factor-parallel` on rayon's threads,
+/// with the factor's size printed.
 fn orderings(c: &mut Criterion) {
-    let grids: [&[usize]; 5] = [
+    let grids: [&[usize]; 6] = [
         &[82, 82],
         &[258, 258],
         &[816, 816],
         &[22, 22, 22],
         &[30, 30, 30],
+        &[40, 40, 40],
     ];
     for sides in grids {
         let kkt = grid_kkt_of(sides);
@@ -136,25 +138,35 @@ fn orderings(c: &mut Criterion) {
         let mut group = c.benchmark_group("linsol/ordering");
         group.sample_size(10);
         for (name, ordering) in [("amd", Ordering::Amd), ("metis", Ordering::Metis)] {
-            let make = || {
+            let make = |threads| {
                 FaerLdlt::with_options(FaerLdltOptions {
                     ordering,
+                    threads,
                     ..Default::default()
                 })
             };
             group.bench_function(BenchmarkId::new(format!("{name}/analyze"), &label), |b| {
-                b.iter(|| make().analyze(black_box(&kkt.pattern)).unwrap())
+                b.iter(|| {
+                    make(FactorThreads::Serial)
+                        .analyze(black_box(&kkt.pattern))
+                        .unwrap()
+                })
             });
-            let mut solver = make();
-            solver.analyze(&kkt.pattern).unwrap();
-            solver.factor(&kkt.values).unwrap();
-            println!(
-                "linsol/ordering {name} {label}: factor entries {}",
-                solver.factor_nnz().unwrap()
-            );
-            group.bench_function(BenchmarkId::new(format!("{name}/factor"), &label), |b| {
-                b.iter(|| solver.factor(black_box(&kkt.values)).unwrap())
-            });
+            for (kind, threads) in [
+                ("factor", FactorThreads::Serial),
+                ("factor-parallel", FactorThreads::Parallel),
+            ] {
+                let mut solver = make(threads);
+                solver.analyze(&kkt.pattern).unwrap();
+                solver.factor(&kkt.values).unwrap();
+                println!(
+                    "linsol/ordering {name} {label}: factor entries {}",
+                    solver.factor_nnz().unwrap()
+                );
+                group.bench_function(BenchmarkId::new(format!("{name}/{kind}"), &label), |b| {
+                    b.iter(|| solver.factor(black_box(&kkt.values)).unwrap())
+                });
+            }
         }
         group.finish();
     }

@@ -29,9 +29,10 @@ pub enum FactorKind {
 
 /// Whether faer's numeric factorisation runs on rayon's threads. Measured on this project's
 /// 2-core machine the parallel factor has the serial one's bits (inertia, factor, solves) and
-/// wins only where the elimination fronts are large: 3-D grid KKT matrices 1.25× (n = 4·10⁴)
-/// and 1.6× (10⁵) faster, 2-D ones 1.3–1.4× slower (10⁵ and 10⁶), where most of the work is
-/// in fronts too small to split.
+/// wins only where the elimination fronts are large: 3-D grid KKT matrices 1.3× (n = 4·10⁴)
+/// and 1.7× (10⁵, AMD) faster, 2-D ones up to 1.4× slower (10⁵) or level (10⁶), where most of
+/// the work is in fronts too small to split (benches/README.md, "Orderings and a parallel
+/// factor").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FactorThreads {
     /// Parallel where the factorisation's operations per column reach

@@ -41,10 +41,10 @@ pub const AUTO_MIN_ORDER: usize = 10_000;
 
 /// The entries per column of AMD's factor from which [`Ordering::Auto`] computes METIS's
 /// ordering too. On 2-D grid KKT matrices AMD's factor holds 18–58 per column (n = 10⁴–10⁶)
-/// and METIS's 20–30% fewer entries factorised no faster with faer (n = 10⁶: 2.4 s against
-/// 2.0 s), while its ordering cost 6 times AMD's analysis (9.0 s against 1.5 s); on 3-D grids
-/// AMD's holds 170–290, and METIS's factor took 51 ms against 104 (n = 1.6·10⁴) and 332 ms
-/// against 509 (4·10⁴), its ordering paid for by the first or second factorisation.
+/// and METIS's 20–30% fewer entries factorised no faster with faer, while its ordering cost
+/// about 6.5 times AMD's whole analysis; on 3-D grids AMD's holds 170–470 and METIS's factor
+/// was 1.1–2.7 times faster, its ordering paid for within one or two factorisations
+/// (benches/README.md, "Orderings and a parallel factor").
 pub const AUTO_MIN_DENSITY: usize = 150;
 
 /// The symbolic factorisation of the lower-triangle structure `csc` under `ordering`, with
