@@ -1,7 +1,7 @@
 //! Fill-reducing orderings of the sparse factorisations and the symbolic analysis under them:
 //! faer's approximate minimum degree (AMD), METIS's nested dissection (built from METIS's
-//! vendored sources by `metis-sys`, no system library), or whichever of the two gives the
-//! smaller factor.
+//! vendored sources by `metis-sys`, no system library), or a choice between them by the
+//! structure of the matrix ([`Ordering::Auto`]).
 //!
 //! On 2-D and 3-D grids nested dissection has asymptotically less fill than minimum degree
 //! (George 1973: O(n log n) entries and O(n^1.5) work on a 2-D grid), which is why MUMPS orders
@@ -36,7 +36,7 @@ pub enum Ordering {
 }
 
 /// The size from which [`Ordering::Auto`] considers METIS: below it a factorisation costs
-/// little whatever the ordering (benches/README.md, "Orderings").
+/// little whatever the ordering.
 pub const AUTO_MIN_ORDER: usize = 10_000;
 
 /// The entries per column of AMD's factor from which [`Ordering::Auto`] computes METIS's
