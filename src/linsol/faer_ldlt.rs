@@ -1,4 +1,5 @@
-//! Sparse LDLᵀ without pivoting (faer; AMD or METIS ordering, [`super::ordering`]) with the inertia read off the signs of D.
+//! Sparse LDLᵀ without pivoting (faer; AMD or METIS ordering, [`super::ordering`]) with the
+//! inertia read off the signs of D.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
@@ -81,8 +82,8 @@ impl Default for FaerLdltOptions {
 }
 
 /// Sparse LDLᵀ (faer, AMD or METIS ordering, no pivoting, serial or parallel by
-/// [`FactorThreads`]) meant for the regularised
-/// quasi-definite KKT matrix `[[H + δw I, Aᵀ], [A, −δc I]]`.
+/// [`FactorThreads`]) meant for the regularised quasi-definite KKT matrix
+/// `[[H + δw I, Aᵀ], [A, −δc I]]`.
 ///
 /// The inertia comes from the signs of D. Pivots that are zero up to
 /// [`FaerLdltOptions::zero_pivot_tol`] are replaced by a tiny ±δ and counted with that sign
