@@ -95,18 +95,10 @@ def solve(
     import numpy as np
 
     text = _native.gait_solve(
-        str(leg),
-        float(ratio),
-        float(speed),
-        float(step),
-        str(cost),
-        int(nodes),
-        float(lmin),
-        str(transcription),
-        int(starts),
-        str(method),
-        pairs(options),
-        5 if verbose else 0,
+        *_problem(
+            leg, ratio, speed, step, cost, nodes, lmin, transcription, starts, method, options,
+            verbose,
+        ),
         int(samples),
         ",".join(str(p) for p in _values(sensitivity)) if sensitivity else "",
     )
@@ -198,18 +190,10 @@ def design(
     (``KeyboardInterrupt``); bad arguments raise :class:`stride.OptionError` naming them.
     """
     text = _native.gait_design(
-        str(leg),
-        float(ratio),
-        float(speed),
-        float(step),
-        str(cost),
-        int(nodes),
-        float(lmin),
-        str(transcription),
-        int(starts),
-        str(method),
-        pairs(options),
-        5 if verbose else 0,
+        *_problem(
+            leg, ratio, speed, step, cost, nodes, lmin, transcription, starts, method, options,
+            verbose,
+        ),
         None if ratio_min is None else float(ratio_min),
         None if ratio_max is None else float(ratio_max),
         float(tolerance),
@@ -227,6 +211,27 @@ def design(
         seconds=d["seconds"],
         history=d["history"],
         result=d["result"],
+    )
+
+
+def _problem(
+    leg, ratio, speed, step, cost, nodes, lmin, transcription, starts, method, options, verbose
+) -> tuple:
+    """The leading arguments of the native gait calls, which describe the step problem and its
+    solver, converted to the types the extension takes."""
+    return (
+        str(leg),
+        float(ratio),
+        float(speed),
+        float(step),
+        str(cost),
+        int(nodes),
+        float(lmin),
+        str(transcription),
+        int(starts),
+        str(method),
+        pairs(options),
+        5 if verbose else 0,
     )
 
 
