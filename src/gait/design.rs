@@ -11,14 +11,20 @@
 //! A ratio whose optimum cannot be solved or differentiated (an active bound with a zero
 //! multiplier, say: [`crate::solve::sensitivity`] refuses it) becomes a barrier: the search
 //! keeps to the ratios short of it, halving the distance while the derivative points that
-//! way, and a minimiser against it is reported with the reason ([`Design::limit`]).
+//! way, and a minimiser against it is reported with the reason ([`Design::limit`]). So does a
+//! ratio whose optimum is higher than the current one's although dJ*/dr pointed there and
+//! still points the same way: the branch of optima the search follows ended on the way, and
+//! the solve found another (the symmetric leg's MCOT at V = 0.3: J* falls to 0.0225 at
+//! r = 0.12 and is 0.0352 at the interval's end, 0.1133, from every start); the search goes
+//! back to the current optimum and on towards the barrier by halves.
 //!
 //! Warm starts follow one branch of local optima through r. Where the step has several (TCOT
 //! at low speeds), the branch the first solve's best start lies on need not stay the best:
 //! the IPM's TCOT parallel design at V = 0.3 ended at r = 8.82 with J* = 7.7·10⁻³, where a
 //! multi-start solve at the same ratio finds 1.35·10⁻³. So the search ends with a multi-start
-//! solve at r* (the guesses and the branch's optimum); a lower optimum there starts the
-//! search again on its branch ([`MAX_BRANCH_CHANGES`] times at most).
+//! solve at r* (the guesses and the branch's optimum), and one at the interval's end first
+//! where it stopped against a barrier; a lower optimum there starts the search again on its
+//! branch ([`MAX_BRANCH_CHANGES`] times at most).
 
 use super::problem::{GaitError, GaitProblem};
 use super::sensitivity::ratio_slope;
@@ -138,25 +144,39 @@ pub fn design_ratio(
         history: Vec::new(),
         failures: 0,
         branch_checks: 0,
-        last: None,
+        current: None,
+        before: None,
         pending: None,
     };
     let mut r = design.start.clamp(interval.0, interval.1);
     let mut branch_changes = 0;
     let (boundary, limit) = loop {
         let end = newton(&mut search, interval, design, r)?;
-        r = search
-            .history
-            .last()
-            .expect("one evaluation at least")
-            .ratio;
-        if branch_changes == MAX_BRANCH_CHANGES || !search.moved_to_a_better_branch(r)? {
+        let at = search.current_step().expect("one evaluation at least");
+        // Stopped against a barrier: the interval's end beyond it, then r* itself.
+        let far_end = if at.dcost_dratio < 0.0 {
+            interval.1
+        } else {
+            interval.0
+        };
+        let beyond = end.1.is_some().then_some(far_end);
+        if branch_changes == MAX_BRANCH_CHANGES {
             break end;
         }
+        let mut moved = None;
+        for candidate in beyond.into_iter().chain([at.ratio]) {
+            if search.moved_to_a_better_branch(candidate)? {
+                moved = Some(candidate);
+                break;
+            }
+        }
+        let Some(candidate) = moved else {
+            break end;
+        };
+        r = candidate;
         branch_changes += 1;
     };
-    let last = *search.history.last().expect("one evaluation at least");
-    let result = search.last.take().expect("one solve at least");
+    let (last, result) = search.current.take().expect("one evaluation at least");
     Ok(Design {
         ratio: last.ratio,
         cost: last.cost,
@@ -181,7 +201,7 @@ const BRANCH_MARGIN: f64 = 1e-6;
 
 /// The safeguarded Newton iteration on dJ*/dr = 0 from `r`, on the branch of optima the
 /// search's warm starts follow: where it ends (an end of the interval, or against a barrier
-/// with the reason), its last evaluation r*.
+/// with the reason), the evaluation it stands on ([`Search::current`]) r*.
 fn newton(
     search: &mut Search<'_>,
     interval: (f64, f64),
@@ -198,12 +218,23 @@ fn newton(
                 design.max_evaluations
             )));
         }
-        let step = match search.evaluate(r) {
-            Ok(step) => step,
-            Err(e) => {
-                let Some(good) = search.history.last().copied() else {
-                    return Err(e);
-                };
+        let from = search.current_step();
+        let step = match (search.evaluate(r), from) {
+            (Ok(step), Some(good)) if rose(&good, &step) => {
+                search.step_back();
+                let risen = format!(
+                    "J* = {:.6e} warm from r = {} (J* = {:.6e}, dJ*/dr pointing there)",
+                    step.cost, good.ratio, good.cost
+                );
+                search.evaluate_again(r, &good, risen)
+            }
+            (Err(e), Some(_)) => Err(e.to_string()),
+            (Err(e), None) => return Err(e),
+            (Ok(step), _) => Ok(step),
+        };
+        let step = match (step, from) {
+            (Ok(step), _) => step,
+            (Err(reason), Some(good)) => {
                 let barrier = Side {
                     at: r,
                     kind: SideKind::Barrier,
@@ -213,10 +244,14 @@ fn newton(
                 } else {
                     below = barrier;
                 }
-                barrier_error = Some(format!("at r = {r}: {e}"));
+                barrier_error = Some(format!("at r = {r}: {reason}"));
+                if (r - good.ratio).abs() <= design.barrier_gap * good.ratio {
+                    return Ok((None, barrier_error));
+                }
                 r = 0.5 * (r + good.ratio);
                 continue;
             }
+            (Err(_), None) => unreachable!("a first evaluation's failure has returned"),
         };
         if step.dcost_dratio > 0.0 {
             above = Side::bracket(r);
@@ -237,12 +272,7 @@ fn newton(
         if towards.kind == SideKind::Barrier && (towards.at - r).abs() <= design.barrier_gap * r {
             return Ok((None, barrier_error));
         }
-        let previous = search
-            .history
-            .len()
-            .checked_sub(2)
-            .map(|k| &search.history[k]);
-        let next = next_ratio(&step, previous, below, above);
+        let next = next_ratio(&step, search.before_step().as_ref(), below, above);
         let converged =
             (next - r).abs() <= design.tolerance * r || above.at - below.at <= design.tolerance * r;
         if converged {
@@ -257,6 +287,15 @@ fn newton(
         }
         r = next;
     }
+}
+
+/// Whether `step`, taken from `from` the way dJ*/dr pointed, ended higher with dJ*/dr still
+/// pointing the same way (by [`BRANCH_MARGIN`] relative): not the smooth J* of one branch past
+/// its minimiser, whose derivative would have turned.
+fn rose(from: &DesignStep, step: &DesignStep) -> bool {
+    let downhill = (step.ratio - from.ratio) * from.dcost_dratio < 0.0;
+    let same_way = step.dcost_dratio * from.dcost_dratio > 0.0;
+    downhill && same_way && step.cost > from.cost * (1.0 + BRANCH_MARGIN)
 }
 
 /// An error once Ctrl-C has asked the search to stop.
@@ -372,7 +411,11 @@ struct Search<'a> {
     failures: usize,
     /// Multi-start solves at an r* ([`Search::moved_to_a_better_branch`]).
     branch_checks: usize,
-    last: Option<GaitResult>,
+    /// The evaluation the search stands on, with its optimum (the warm start of the next
+    /// solve): the last one, unless it rose ([`rose`]) and the search stepped back.
+    current: Option<(DesignStep, GaitResult)>,
+    /// The one it stood on before, for the secant of dJ*/dr.
+    before: Option<(DesignStep, GaitResult)>,
     /// An optimum of the next ratio evaluated, already solved: the better branch's at r*,
     /// taken as it is (a warm start from it re-solved by the IPM can leave it again).
     pending: Option<GaitResult>,
@@ -387,7 +430,7 @@ impl Search<'_> {
         match outcome {
             Ok((result, step)) => {
                 self.history.push(step);
-                self.last = Some(result);
+                self.before = self.current.replace((step, result));
                 Ok(step)
             }
             Err(e) => {
@@ -395,6 +438,53 @@ impl Search<'_> {
                 Err(e)
             }
         }
+    }
+
+    /// The evaluation the search stands on.
+    fn current_step(&self) -> Option<DesignStep> {
+        self.current.as_ref().map(|(step, _)| *step)
+    }
+
+    /// The evaluation it stood on before.
+    fn before_step(&self) -> Option<DesignStep> {
+        self.before.as_ref().map(|(step, _)| *step)
+    }
+
+    /// Back to the evaluation before the last, whose optimum the next solve starts from.
+    fn step_back(&mut self) {
+        self.current = self.before.take();
+    }
+
+    /// Where the evaluation at `ratio` from `good`'s optimum rose from it ([`rose`], `first`
+    /// saying how): evaluates `ratio` again from the guesses and `good`'s optimum
+    /// (a warm start can leave its branch where a cold one finds it again). The new
+    /// evaluation if it succeeded and did not rise; else why not, the search standing on
+    /// `good`.
+    fn evaluate_again(
+        &mut self,
+        ratio: f64,
+        good: &DesignStep,
+        first: String,
+    ) -> Result<DesignStep, String> {
+        let why = |again: String| format!("{first}; from the guesses: {again}");
+        let problem = self.at_ratio(ratio).map_err(|e| why(e.to_string()))?;
+        let (_, from) = self.current.as_ref().expect("the search stands on `good`");
+        let warm = std::slice::from_ref(&from.trajectory);
+        let result = solve_gait_with(&problem, self.options, warm, &mut std::io::sink())
+            .map_err(|e| why(e.to_string()))?;
+        if !result.status.is_success() {
+            return Err(why(format!("the solve ended {:?}", result.status)));
+        }
+        self.pending = Some(result);
+        let again = self.evaluate(ratio).map_err(|e| why(e.to_string()))?;
+        if rose(good, &again) {
+            self.step_back();
+            return Err(why(format!(
+                "J* = {:.6e}, higher too (the branch of optima ends between them)",
+                again.cost
+            )));
+        }
+        Ok(again)
     }
 
     fn solve_and_differentiate(
@@ -422,13 +512,14 @@ impl Search<'_> {
         Ok(problem)
     }
 
-    /// Solves the step at `ratio` (the last evaluation's) from the guesses and from the last
-    /// optimum, and keeps the best if it is lower than the last optimum by more than
+    /// Solves the step at `ratio` (the current evaluation's, or the interval's end beyond a
+    /// barrier) from the guesses and from the current optimum, and keeps the best if it is
+    /// lower than that optimum by more than
     /// [`BRANCH_MARGIN`] relative: true if it is; the next evaluation (at `ratio`) then takes
     /// it as it is ([`Search::pending`]) and the later warm starts follow its branch.
     fn moved_to_a_better_branch(&mut self, ratio: f64) -> Result<bool, GaitError> {
         let problem = self.at_ratio(ratio)?;
-        let last = self.last.as_ref().expect("one solve at least");
+        let (_, last) = self.current.as_ref().expect("one solve at least");
         let sink = &mut std::io::sink();
         let warm = std::slice::from_ref(&last.trajectory);
         let best = solve_gait_with(&problem, self.options, warm, sink)?;
@@ -441,14 +532,14 @@ impl Search<'_> {
         Ok(better)
     }
 
-    /// The step's optimum: the pending one if there is one, else warm from the last one, or
+    /// The step's optimum: the pending one if there is one, else warm from the current one, or
     /// from the guesses on the first evaluation and whenever the warm start fails.
     fn solve(&mut self, problem: &GaitProblem) -> Result<GaitResult, GaitError> {
         if let Some(result) = self.pending.take() {
             return Ok(result);
         }
         let sink = &mut std::io::sink();
-        if let Some(last) = &self.last {
+        if let Some((_, last)) = &self.current {
             let warm = GaitOptions {
                 starts: 0,
                 ..self.options.clone()

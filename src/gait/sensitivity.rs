@@ -163,6 +163,56 @@ fn solve_error(e: SensitivityError) -> GaitError {
     GaitError::Solve(Box::new(e))
 }
 
+/// How closely, relative, the parametric re-solve's J* must agree with the solved optimum's
+/// to be taken for the same optimum. Both stop at the solver's tolerance on the scaled KKT
+/// error, which leaves TCOT's small, flat optima at low speeds up to 2·10⁻⁴ apart (parallel
+/// leg at V = 0.3, r = 7: 1.55424e-3 against 1.55451e-3); another local optimum is much
+/// further away (the symmetric leg's MCOT at V = 0.3, r = 0.124: 0.02266 re-solved to
+/// 0.03604; the parallel leg's TCOT at V = 0.3, r = 8.82: 1.349e-3 to 7.67e-3).
+const RESOLVE_AGREEMENT: f64 = 1e-3;
+
+/// The parametric NLP solved from the optimum packed into its start, whose J* is `cost`:
+/// first with the barrier started near its end (μ₀ = 10⁻⁵, the start pushed 10⁻⁸ into its
+/// bounds, so that the iterates stay by the optimum), then, if that fails or leaves it, as
+/// the optimum was solved (μ₀ = 0.1, pushed 10⁻²). Each of the two has left optima of the
+/// gait that the other kept (the symmetric leg's MCOT at V = 0.3, r = 0.124, and the parallel
+/// leg's TCOT at V = 0.3, r = 6.56). Reaching another optimum is an error: its sensitivity
+/// would not be this one's.
+fn resolve_at_the_optimum(
+    nlp: &OcpNlp,
+    settings: &crate::solve::Settings,
+    cost: f64,
+) -> Result<Solution, GaitError> {
+    let quiet = crate::solve::Settings {
+        print_level: 0,
+        ..settings.clone()
+    };
+    let near = crate::solve::Settings {
+        mu_init: 1e-5,
+        bound_push: 1e-8,
+        bound_frac: 1e-8,
+        ..quiet.clone()
+    };
+    let mut failure = String::new();
+    for settings in [near, quiet] {
+        let (solution, report) = solve_with_output(nlp, &settings, &mut std::io::sink())?;
+        let resolved = solution.objective;
+        if !report.status.is_success() {
+            failure = format!("ended {:?}", report.status);
+        } else if (resolved - cost).abs() > RESOLVE_AGREEMENT * cost.abs() {
+            failure = format!(
+                "left the optimum: J* = {cost:e}, re-solved {resolved:e} (another local \
+                 optimum; its sensitivity would not be this optimum's)"
+            );
+        } else {
+            return Ok(solution);
+        }
+    }
+    Err(GaitError::Invalid(format!(
+        "the parametric re-solve of the optimum {failure}"
+    )))
+}
+
 /// The step re-solved as [`StepParameters`] (with r a parameter if `with_ratio`) from
 /// `result`'s trajectory, its solution, and the parameter of index `k` (of
 /// [`StepParameters`]) as a [`Parameter`].
@@ -183,17 +233,7 @@ fn parametric_optimum(
     let mut start = result.trajectory.pack(&model)?;
     start[parameters.clone()].copy_from_slice(&values);
     let nlp = OcpNlp::new(model.with_start(start)?)?;
-    let settings = crate::solve::Settings {
-        print_level: 0,
-        ..options.settings.clone()
-    };
-    let (solution, report) = solve_with_output(&nlp, &settings, &mut std::io::sink())?;
-    if !report.status.is_success() {
-        return Err(GaitError::Invalid(format!(
-            "the parametric re-solve of the optimum ended {:?}",
-            report.status
-        )));
-    }
+    let solution = resolve_at_the_optimum(&nlp, &options.settings, result.cost)?;
     let first = parameters.start;
     Ok((nlp, solution, move |k: usize| {
         Parameter::Variable(first + k)

@@ -120,6 +120,14 @@ impl FaerLdlt {
         Self::with_options(FaerLdltOptions::default())
     }
 
+    /// A solver with the default options but the fill-reducing `ordering`.
+    pub fn with_ordering(ordering: Ordering) -> Self {
+        Self::with_options(FaerLdltOptions {
+            ordering,
+            ..Default::default()
+        })
+    }
+
     /// A solver with the given options.
     pub fn with_options(options: FaerLdltOptions) -> Self {
         Self {

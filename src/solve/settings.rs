@@ -530,6 +530,16 @@ choice! {
     }
 }
 
+impl From<LinearSolverOrder> for crate::linsol::Ordering {
+    fn from(order: LinearSolverOrder) -> Self {
+        match order {
+            LinearSolverOrder::Auto => Self::Auto,
+            LinearSolverOrder::Amd => Self::Amd,
+            LinearSolverOrder::Metis => Self::Metis,
+        }
+    }
+}
+
 impl Settings {
     /// Reads an IPOPT-style options file (`name value` per line, `#` starts a comment) on top
     /// of these settings; errors name the file and line.

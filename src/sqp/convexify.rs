@@ -17,7 +17,7 @@
 //! Positive definiteness is read from the inertia of `linsol`'s LDLᵀ factorisation, the
 //! interior-point method's machinery.
 
-use crate::linsol::{FaerLdlt, LinsolError, SymmetricPattern, SymmetricSolver};
+use crate::linsol::{FaerLdlt, LinsolError, Ordering, SymmetricPattern, SymmetricSolver};
 use crate::solve::Settings;
 
 /// The constraint rows and the variable bounds predicted active.
@@ -209,6 +209,7 @@ impl Convexifier {
         hessian: (&[usize], &[usize]),
         jacobian: (&[usize], &[usize]),
         equalities: &[bool],
+        ordering: Ordering,
     ) -> Result<Self, LinsolError> {
         let hessian_nnz = hessian.0.len();
         let products = Products::new(n, hessian_nnz, jacobian);
@@ -221,7 +222,7 @@ impl Convexifier {
             cols.iter().copied().chain(0..n).collect(),
         );
         pattern.validate()?;
-        let mut solver = FaerLdlt::new();
+        let mut solver = FaerLdlt::with_ordering(ordering);
         solver.analyze(&pattern)?;
         Ok(Self {
             n,
@@ -426,7 +427,7 @@ mod tests {
     fn a_definite_hessian_is_kept_and_an_indefinite_one_is_shifted_past_its_eigenvalue() {
         // [[2, 1], [1, 2]] has eigenvalues 1 and 3; [[1, 2], [2, 1]] has −1 and 3.
         let (rows, cols) = ([0, 1, 1], [0, 0, 1]);
-        let mut c = Convexifier::new(2, (&rows, &cols), (&[], &[]), &[]).unwrap();
+        let mut c = Convexifier::new(2, (&rows, &cols), (&[], &[]), &[], Ordering::Auto).unwrap();
         let s = Settings::default();
         let none = Active {
             rows: &[],
@@ -448,7 +449,7 @@ mod tests {
         // [[1, 1.01], [1.01, 1]] (eigenvalue −0.01) is definite with δ₁₀₀₀₀ / 3 too, but needs
         // far less.
         let (rows, cols) = ([0, 1, 1], [0, 0, 1]);
-        let mut c = Convexifier::new(2, (&rows, &cols), (&[], &[]), &[]).unwrap();
+        let mut c = Convexifier::new(2, (&rows, &cols), (&[], &[]), &[], Ordering::Auto).unwrap();
         let s = Settings::default();
         let none = Active {
             rows: &[],
@@ -482,7 +483,9 @@ mod tests {
         };
         let s = Settings::default();
         let delta = |equality: bool| {
-            let mut c = Convexifier::new(2, (&rows, &cols), (&[0], &[0]), &[equality]).unwrap();
+            let mut c =
+                Convexifier::new(2, (&rows, &cols), (&[0], &[0]), &[equality], Ordering::Auto)
+                    .unwrap();
             let b = c.convexify(&h, &[1.0], row, &s).unwrap();
             (b.delta, b.rho)
         };
@@ -505,7 +508,8 @@ mod tests {
         // H = diag(1, −1) with the active row J = (0, 1): positive on J's null space, so
         // H + ρJᵀJ = diag(1, ρ − 1) is definite for ρ > 1 without any shift.
         let (rows, cols) = ([0, 1], [0, 1]);
-        let mut c = Convexifier::new(2, (&rows, &cols), (&[0], &[1]), &[false]).unwrap();
+        let mut c =
+            Convexifier::new(2, (&rows, &cols), (&[0], &[1]), &[false], Ordering::Auto).unwrap();
         let row = Active {
             rows: &[true],
             bounds: &[false, false],
@@ -538,7 +542,14 @@ mod tests {
         let mut jc: Vec<usize> = (0..n).collect();
         jr.extend([1, 1]);
         jc.extend([3, 7]);
-        let c = Convexifier::new(n, (&diagonal, &diagonal), (&jr, &jc), &[true, true]).unwrap();
+        let c = Convexifier::new(
+            n,
+            (&diagonal, &diagonal),
+            (&jr, &jc),
+            &[true, true],
+            Ordering::Auto,
+        )
+        .unwrap();
         assert_eq!(c.penalised(), &[false, true]);
         assert_eq!(c.pattern().0.len(), n + 3);
     }

@@ -10,6 +10,7 @@
 //! [`QpSubproblem`] on the extended variables (d, p, q), built once when first needed.
 
 use super::qp::{QpData, QpFailure, QpShape, QpSolution, QpSubproblem};
+use crate::linsol::Ordering;
 use crate::nlp::Bounds;
 
 /// The elastic QP of one NLP.
@@ -30,9 +31,15 @@ pub(super) struct ElasticStep {
 }
 
 impl ElasticQp {
-    /// The elastic QP of `shape` (`tolerance` as for [`QpSubproblem::new`]) with elastic
-    /// variables on its first `m` rows (the NLP's; rows beyond them are kept exact).
-    pub fn new(shape: &QpShape<'_>, m: usize, tolerance: f64) -> Result<Self, QpFailure> {
+    /// The elastic QP of `shape` (`tolerance` and `ordering` as for [`QpSubproblem::new`])
+    /// with elastic variables on its first `m` rows (the NLP's; rows beyond them are kept
+    /// exact).
+    pub fn new(
+        shape: &QpShape<'_>,
+        m: usize,
+        tolerance: f64,
+        ordering: Ordering,
+    ) -> Result<Self, QpFailure> {
         let n = shape.n;
         let (jr, jc) = shape.jacobian;
         let rows: Vec<usize> = jr.iter().copied().chain(0..m).chain(0..m).collect();
@@ -54,7 +61,7 @@ impl ElasticQp {
             constraint_bounds: shape.constraint_bounds,
             variable_bounds: &variable_bounds,
         };
-        let qp = QpSubproblem::new(&extended, tolerance)?;
+        let qp = QpSubproblem::new(&extended, tolerance, ordering)?;
         let jacobian = vec![0.0; jr.len()]
             .into_iter()
             .chain(vec![1.0; m])

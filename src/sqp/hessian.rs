@@ -183,6 +183,7 @@ impl HessianModel {
                         (hess.rows(), hess.cols()),
                         (jac.rows(), jac.cols()),
                         &equalities(&info.constraint_bounds),
+                        s.linear_solver_order.into(),
                     )?),
                     hessian: vec![0.0; hess.nnz()],
                 })

@@ -78,7 +78,7 @@ pub(super) fn least_squares_multipliers(nlp: &dyn Nlp, point: &Point, s: &Settin
     let pattern = SymmetricPattern::new(n + rows.len(), pr, pc);
     let mut regularized = exact.clone();
     regularized[diagonal_start..].fill(-REGULARIZATION);
-    let mut solver = FaerLdlt::new();
+    let mut solver = FaerLdlt::with_ordering(s.linear_solver_order.into());
     let rhs: Vec<f64> = point
         .grad
         .iter()

@@ -28,7 +28,7 @@
 //! tells whether the point is a minimiser.
 
 use super::point::max_abs;
-use crate::linsol::{FaerLdlt, SymmetricPattern, SymmetricSolver, refine_from};
+use crate::linsol::{FaerLdlt, Ordering, SymmetricPattern, SymmetricSolver, refine_from};
 use crate::solve::Settings;
 
 /// ε of the regularised factorisation, relative to max(1, the largest entry of P and A).
@@ -158,12 +158,22 @@ struct Face {
 /// Polishes QP solutions; keeps the last active face's symbolic analysis.
 #[derive(Default)]
 pub(super) struct Polisher {
+    /// The fill-reducing ordering of each face's factorisation.
+    ordering: Ordering,
     face: Option<Face>,
     /// The shift δ of the last solve on the last face ([`Polisher::solve_on_last_face`]).
     last_shift: f64,
 }
 
 impl Polisher {
+    /// A polisher whose faces are factorised with the fill-reducing `ordering`.
+    pub fn new(ordering: Ordering) -> Self {
+        Self {
+            ordering,
+            ..Self::default()
+        }
+    }
+
     /// The exact solution of `qp` on the active set of clarabel's approximate solution
     /// (slacks `s`, duals `z`), or `None` if that set is not the optimal one or its face is
     /// singular.
@@ -222,7 +232,7 @@ impl Polisher {
         if self.face.as_ref().is_none_or(|f| f.active != active) {
             self.face = None;
             let pattern = face_pattern(qp, &active);
-            let mut solver = FaerLdlt::new();
+            let mut solver = FaerLdlt::with_ordering(self.ordering);
             solver.analyze(&pattern).ok()?;
             self.face = Some(Face {
                 active,

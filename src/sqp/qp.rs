@@ -23,6 +23,7 @@ use clarabel::solver::{
 
 use super::point::clip_to_bounds;
 use super::polish::{Columns, ConicQp, Polisher};
+use crate::linsol::Ordering;
 use crate::nlp::Bounds;
 use crate::solve::Settings;
 
@@ -205,8 +206,9 @@ pub struct QpSubproblem {
 }
 
 impl QpSubproblem {
-    /// The QP structure of `shape`; `tolerance` is clarabel's gap and feasibility tolerance.
-    pub fn new(shape: &QpShape<'_>, tolerance: f64) -> Result<Self, QpFailure> {
+    /// The QP structure of `shape`; `tolerance` is clarabel's gap and feasibility tolerance,
+    /// `ordering` the fill-reducing ordering of the polish's factorisations.
+    pub fn new(shape: &QpShape<'_>, tolerance: f64, ordering: Ordering) -> Result<Self, QpFailure> {
         let n = shape.n;
         let m = shape.constraint_bounds.lower.len();
         check_shape(shape, m)?;
@@ -239,7 +241,7 @@ impl QpSubproblem {
             a_scatter,
             solver: None,
             settings,
-            polisher: Polisher::default(),
+            polisher: Polisher::new(ordering),
         })
     }
 
@@ -639,7 +641,7 @@ mod tests {
         constraints: &[f64],
         x: &[f64],
     ) -> Result<QpSolution, QpFailure> {
-        let mut qp = QpSubproblem::new(shape, 1e-10)?;
+        let mut qp = QpSubproblem::new(shape, 1e-10, Ordering::Auto)?;
         qp.solve(&QpData {
             hessian,
             diagonal: &vec![0.0; shape.n],
@@ -757,7 +759,7 @@ mod tests {
         };
         let first = ([2.0, 1.0], [-3.0, -1.0], [1.0, 2.0], [0.2], [0.1, -0.3]);
         let second = ([1.0, 4.0], [-1.0, -5.0], [2.0, -1.0], [0.7], [0.5, 0.4]);
-        let mut qp = QpSubproblem::new(&shape, 1e-10).unwrap();
+        let mut qp = QpSubproblem::new(&shape, 1e-10, Ordering::Auto).unwrap();
         for (h, g, j, c, x) in [&first, &second] {
             let reused = qp
                 .solve(&QpData {
@@ -786,7 +788,8 @@ mod tests {
         // The QP of `active_bounds_and_ranges_have_multipliers_of_ipopts_signs` with no time
         // left: clarabel stops at its first check.
         let (_, _, h) = identity(2);
-        let mut qp = on_bound_and_range(|shape| QpSubproblem::new(shape, 1e-10).unwrap());
+        let mut qp =
+            on_bound_and_range(|shape| QpSubproblem::new(shape, 1e-10, Ordering::Auto).unwrap());
         qp.set_time_limit(0.0).unwrap();
         let r = qp.solve(&QpData {
             hessian: &h,

@@ -257,9 +257,10 @@ impl Qps {
         };
         let tolerance = (s.tol * 1e-2).clamp(1e-12, 1e-8);
         let problem = |e: QpFailure| SolveError::Problem(e.to_string());
+        let ordering = s.linear_solver_order.into();
         Ok(Self {
-            regular: QpSubproblem::new(&regular_shape, tolerance).map_err(problem)?,
-            elastic: ElasticQp::new(&shape, info.m(), tolerance).map_err(problem)?,
+            regular: QpSubproblem::new(&regular_shape, tolerance, ordering).map_err(problem)?,
+            elastic: ElasticQp::new(&shape, info.m(), tolerance, ordering).map_err(problem)?,
             lift,
             bounds,
             weak_steps: 0,

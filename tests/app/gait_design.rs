@@ -75,6 +75,9 @@ fn the_designed_ratio_is_a_minimum_of_the_optimal_cost() {
 /// study's size) it reaches the interval's upper end at J* = 7.7·10⁻³, where a solve from the
 /// guesses finds 1.35·10⁻³. The design's J*(r*) must be no higher than a multi-start solve's
 /// at the same ratio (an independent solve: the guesses alone, not the design's optimum).
+/// r* is the upper end, or a ratio short of it with the reason: above r ≈ 7.4 the parametric
+/// re-solve that gives dJ*/dr leaves these optima (at r = 8.82 it reaches the 7.7·10⁻³ branch
+/// from the 1.35·10⁻³ optimum), and a slope of another optimum is refused, not used.
 #[test]
 fn the_design_ends_on_the_lowest_branch_a_multi_start_solve_finds() {
     let mut problem = GaitProblem::paper(Leg::new(LegKind::Parallel, 2.0).unwrap(), CostKind::Tcot);
@@ -95,5 +98,41 @@ fn the_design_ends_on_the_lowest_branch_a_multi_start_solve_finds() {
         cold.cost,
         d.ratio
     );
-    assert_eq!(d.boundary, Some(Boundary::Upper));
+    assert!(
+        d.boundary == Some(Boundary::Upper)
+            || (d.limit.is_some() && d.dcost_dratio < 0.0 && d.ratio > 5.0),
+        "{d:?}"
+    );
+}
+
+/// The symmetric leg's MCOT at V = 0.3 falls with r towards the interval's lower end, where
+/// a warm start from r = 2 lands on a higher branch of optima (J* = 0.0377 at r = 0.1133
+/// against 0.0248 at r = 0.2, N = 20) with dJ*/dr > 0 there too: the search once ended on it
+/// as a "boundary optimum". A trial that rises although dJ*/dr pointed to it is now solved
+/// again from the guesses (which find the lower branch, 0.0233) or becomes a barrier. The
+/// design must end below an independent multi-start solve at a ratio it passed downhill.
+#[test]
+fn a_design_does_not_end_on_a_higher_branch_it_stepped_onto() {
+    let mut problem =
+        GaitProblem::paper(Leg::new(LegKind::Symmetric, 2.0).unwrap(), CostKind::Mcot);
+    problem.speed = 0.3;
+    problem.nodes = 20;
+    let options = stride::gait::GaitOptions::default();
+    let d = design_ratio(&problem, &options, &DesignOptions::default()).unwrap();
+    let mut passed = problem.clone();
+    passed.biped.leg = Leg::new(LegKind::Symmetric, 0.2).unwrap();
+    let cold = stride::gait::solve_gait(&passed, &options, &mut std::io::sink()).unwrap();
+    println!(
+        "r* = {:.6} ({:?}, {:?}), J* = {:.10e} in {} solves; J*(0.2) from the guesses {:.10e}",
+        d.ratio, d.boundary, d.limit, d.cost, d.solves, cold.cost
+    );
+    assert!(cold.status.is_success());
+    assert!(
+        d.cost < cold.cost,
+        "the design's J* = {} at r* = {} is above the optimum {} at r = 0.2",
+        d.cost,
+        d.ratio,
+        cold.cost
+    );
+    assert!(d.ratio < 0.2, "r* = {}", d.ratio);
 }
