@@ -12,11 +12,11 @@
 
 use super::problem::{GaitError, GaitProblem};
 use super::solve::{GaitOptions, GaitResult};
-use crate::algorithms::solve_with_output;
+use crate::algorithms::solve_controlled;
 use crate::gait::parametric::{DURATION, RATIO, STEP, StepParameters};
 use crate::ocp::{OcpModel, OcpNlp};
-use crate::solve::Solution;
 use crate::solve::sensitivity::{Parameter, SensitivityError, objective_derivatives, sensitivity};
+use crate::solve::{Settings, Solution, SolveControl, WarmStart};
 use serde::Serialize;
 
 /// A parameter of the step a sensitivity can be asked for.
@@ -171,31 +171,55 @@ fn solve_error(e: SensitivityError) -> GaitError {
 /// 0.03604; the parallel leg's TCOT at V = 0.3, r = 8.82: 1.349e-3 to 7.67e-3).
 const RESOLVE_AGREEMENT: f64 = 1e-3;
 
-/// The parametric NLP solved from the optimum packed into its start, whose J* is `cost`:
-/// first with the barrier started near its end (μ₀ = 10⁻⁵, the start pushed 10⁻⁸ into its
-/// bounds, so that the iterates stay by the optimum), then, if that fails or leaves it, as
-/// the optimum was solved (μ₀ = 0.1, pushed 10⁻²). Each of the two has left optima of the
-/// gait that the other kept (the symmetric leg's MCOT at V = 0.3, r = 0.124, and the parallel
-/// leg's TCOT at V = 0.3, r = 6.56). Reaching another optimum is an error: its sensitivity
-/// would not be this one's.
+/// The parametric NLP solved from the optimum `result` (packed into its start, J* = `cost`),
+/// trying in turn: a warm start from the optimum's primal-dual point (the parameters' bound
+/// multipliers zero, μ₀ = 10⁻⁹, nothing pushed further than 10⁻⁹), which keeps the optimum
+/// where the parametric problem's rows are the solved one's; the primal point with the
+/// barrier started near its end (μ₀ = 10⁻⁵, pushed 10⁻⁸); and the primal point as the
+/// optimum was solved. From the primal point alone the re-solve has reached other optima (the
+/// symmetric leg's MCOT at V = 0.3, r = 0.124: 0.02266 → 0.03604; the parallel leg's TCOT at
+/// V = 0.3, r = 8.82: 1.349·10⁻³ → 7.67·10⁻³). Reaching another optimum is an error: its
+/// sensitivity would not be this one's.
 fn resolve_at_the_optimum(
     nlp: &OcpNlp,
-    settings: &crate::solve::Settings,
-    cost: f64,
+    settings: &Settings,
+    result: &GaitResult,
+    start: &[f64],
 ) -> Result<Solution, GaitError> {
-    let quiet = crate::solve::Settings {
+    let cost = result.cost;
+    let quiet = Settings {
         print_level: 0,
         ..settings.clone()
     };
-    let near = crate::solve::Settings {
+    let warm = warm_start(nlp, result, start);
+    let pinned = Settings {
+        warm_start_bound_push: 1e-9,
+        warm_start_bound_frac: 1e-9,
+        warm_start_slack_bound_push: 1e-9,
+        warm_start_slack_bound_frac: 1e-9,
+        warm_start_mult_bound_push: 1e-9,
+        ..quiet.clone()
+    };
+    let near = Settings {
         mu_init: 1e-5,
         bound_push: 1e-8,
         bound_frac: 1e-8,
         ..quiet.clone()
     };
+    let attempts = [
+        warm.as_ref().map(|w| (pinned, Some(w))),
+        Some((near, None)),
+        Some((quiet, None)),
+    ];
     let mut failure = String::new();
-    for settings in [near, quiet] {
-        let (solution, report) = solve_with_output(nlp, &settings, &mut std::io::sink())?;
+    for (settings, warm_start) in attempts.into_iter().flatten() {
+        let sink = &mut std::io::sink();
+        let control = SolveControl {
+            out: Some(sink),
+            warm_start,
+            ..SolveControl::default()
+        };
+        let (solution, report) = solve_controlled(nlp, &settings, control)?;
         let resolved = solution.objective;
         if !report.status.is_success() {
             failure = format!("ended {:?}", report.status);
@@ -211,6 +235,39 @@ fn resolve_at_the_optimum(
     Err(GaitError::Invalid(format!(
         "the parametric re-solve of the optimum {failure}"
     )))
+}
+
+/// The optimum's primal-dual point in the parametric NLP's layout (its variables, then the
+/// parameters at their values with zero bound multipliers), if the solved problem's rows and
+/// variables are the parametric one's but for the parameters; `None` otherwise.
+fn warm_start(nlp: &OcpNlp, result: &GaitResult, start: &[f64]) -> Option<WarmStart> {
+    use crate::nlp::Nlp;
+    let info = nlp.info();
+    let (n, m) = (info.n(), info.m());
+    let duals = &result.duals;
+    let solved = result.x.values.len();
+    let fits = duals.lambda.len() == m
+        && duals.z_lower.len() == solved
+        && duals.z_upper.len() == solved
+        && solved <= n
+        && start.len() == n;
+    if !fits {
+        return None;
+    }
+    let x = start.to_vec();
+    let padded = |z: &[f64]| {
+        z.iter()
+            .copied()
+            .chain(std::iter::repeat_n(0.0, n - solved))
+            .collect()
+    };
+    Some(WarmStart {
+        x,
+        lambda: duals.lambda.clone(),
+        z_lower: padded(&duals.z_lower),
+        z_upper: padded(&duals.z_upper),
+        mu: Some(1e-9),
+    })
 }
 
 /// The step re-solved as [`StepParameters`] (with r a parameter if `with_ratio`) from
@@ -232,8 +289,8 @@ fn parametric_optimum(
     let parameters = model.layout().parameters();
     let mut start = result.trajectory.pack(&model)?;
     start[parameters.clone()].copy_from_slice(&values);
-    let nlp = OcpNlp::new(model.with_start(start)?)?;
-    let solution = resolve_at_the_optimum(&nlp, &options.settings, result.cost)?;
+    let nlp = OcpNlp::new(model.with_start(start.clone())?)?;
+    let solution = resolve_at_the_optimum(&nlp, &options.settings, result, &start)?;
     let first = parameters.start;
     Ok((nlp, solution, move |k: usize| {
         Parameter::Variable(first + k)

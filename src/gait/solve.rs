@@ -118,6 +118,21 @@ pub struct GaitResult {
     /// The solver report of the best start.
     #[serde(skip)]
     pub report: SolveReport,
+    /// The multipliers of the best start's solution, the dual half of a warm start.
+    #[serde(skip)]
+    pub duals: Duals,
+}
+
+/// A solution's multipliers (IPOPT's signs): of the constraints, and of the lower and upper
+/// variable bounds.
+#[derive(Debug, Clone, Default)]
+pub struct Duals {
+    /// Of the constraints.
+    pub lambda: Vec<f64>,
+    /// Of the lower variable bounds.
+    pub z_lower: Vec<f64>,
+    /// Of the upper variable bounds.
+    pub z_upper: Vec<f64>,
 }
 
 fn successful(status: Status) -> bool {
@@ -228,6 +243,7 @@ struct Run {
     x: Vec<f64>,
     names: Vec<String>,
     nodes: NodeTrajectory<f64>,
+    duals: Duals,
 }
 
 /// Index of the best start: successful before failed, then the lowest cost, the first of
@@ -263,6 +279,11 @@ fn solve_from(
         nodes,
         x: sol.x,
         names: nlp.info().variable_names.clone(),
+        duals: Duals {
+            lambda: sol.lambda,
+            z_lower: sol.z_lower,
+            z_upper: sol.z_upper,
+        },
     };
     Ok((run, report))
 }
@@ -316,6 +337,7 @@ fn summarise(
         },
         trajectory: run.nodes,
         report,
+        duals: run.duals,
     })
 }
 

@@ -74,10 +74,10 @@ fn the_designed_ratio_is_a_minimum_of_the_optimal_cost() {
 /// from the first solve need not stay the lowest: for the parallel leg at V = 0.3 (N = 40, the
 /// study's size) it reaches the interval's upper end at J* = 7.7·10⁻³, where a solve from the
 /// guesses finds 1.35·10⁻³. The design's J*(r*) must be no higher than a multi-start solve's
-/// at the same ratio (an independent solve: the guesses alone, not the design's optimum).
-/// r* is the upper end, or a ratio short of it with the reason: above r ≈ 7.4 the parametric
-/// re-solve that gives dJ*/dr leaves these optima (at r = 8.82 it reaches the 7.7·10⁻³ branch
-/// from the 1.35·10⁻³ optimum), and a slope of another optimum is refused, not used.
+/// at the same ratio (an independent solve: the guesses alone, not the design's optimum), and
+/// r* the upper end, with dJ*/dr there from the 1.35·10⁻³ optimum itself: re-solved from its
+/// primal point alone, the parametric problem that gives the slope reached the 7.7·10⁻³
+/// branch, and the slope of another optimum is refused, not used.
 #[test]
 fn the_design_ends_on_the_lowest_branch_a_multi_start_solve_finds() {
     let mut problem = GaitProblem::paper(Leg::new(LegKind::Parallel, 2.0).unwrap(), CostKind::Tcot);
@@ -98,11 +98,7 @@ fn the_design_ends_on_the_lowest_branch_a_multi_start_solve_finds() {
         cold.cost,
         d.ratio
     );
-    assert!(
-        d.boundary == Some(Boundary::Upper)
-            || (d.limit.is_some() && d.dcost_dratio < 0.0 && d.ratio > 5.0),
-        "{d:?}"
-    );
+    assert_eq!(d.boundary, Some(Boundary::Upper));
 }
 
 /// The symmetric leg's MCOT at V = 0.3 falls with r towards the interval's lower end, where
