@@ -226,15 +226,17 @@ fn newton(
                     "J* = {:.6e} warm from r = {} (J* = {:.6e}, dJ*/dr pointing there)",
                     step.cost, good.ratio, good.cost
                 );
-                search.evaluate_again(r, &good, risen)
+                search
+                    .evaluate_again(r, &good, risen)
+                    .map_err(|why| (good, why))
             }
-            (Err(e), Some(_)) => Err(e.to_string()),
+            (Err(e), Some(good)) => Err((good, e.to_string())),
             (Err(e), None) => return Err(e),
             (Ok(step), _) => Ok(step),
         };
-        let step = match (step, from) {
-            (Ok(step), _) => step,
-            (Err(reason), Some(good)) => {
+        let step = match step {
+            Ok(step) => step,
+            Err((good, reason)) => {
                 let barrier = Side {
                     at: r,
                     kind: SideKind::Barrier,
@@ -251,7 +253,6 @@ fn newton(
                 r = 0.5 * (r + good.ratio);
                 continue;
             }
-            (Err(_), None) => unreachable!("a first evaluation's failure has returned"),
         };
         if step.dcost_dratio > 0.0 {
             above = Side::bracket(r);
@@ -467,10 +468,8 @@ impl Search<'_> {
         first: String,
     ) -> Result<DesignStep, String> {
         let why = |again: String| format!("{first}; from the guesses: {again}");
-        let problem = self.at_ratio(ratio).map_err(|e| why(e.to_string()))?;
-        let (_, from) = self.current.as_ref().expect("the search stands on `good`");
-        let warm = std::slice::from_ref(&from.trajectory);
-        let result = solve_gait_with(&problem, self.options, warm, &mut std::io::sink())
+        let result = self
+            .solve_from_the_guesses(ratio)
             .map_err(|e| why(e.to_string()))?;
         if !result.status.is_success() {
             return Err(why(format!("the solve ended {:?}", result.status)));
@@ -518,18 +517,23 @@ impl Search<'_> {
     /// [`BRANCH_MARGIN`] relative: true if it is; the next evaluation (at `ratio`) then takes
     /// it as it is ([`Search::pending`]) and the later warm starts follow its branch.
     fn moved_to_a_better_branch(&mut self, ratio: f64) -> Result<bool, GaitError> {
-        let problem = self.at_ratio(ratio)?;
-        let (_, last) = self.current.as_ref().expect("one solve at least");
-        let sink = &mut std::io::sink();
-        let warm = std::slice::from_ref(&last.trajectory);
-        let best = solve_gait_with(&problem, self.options, warm, sink)?;
+        let best = self.solve_from_the_guesses(ratio)?;
         self.branch_checks += 1;
         stop_if_interrupted()?;
-        let better = best.status.is_success() && best.cost < last.cost * (1.0 - BRANCH_MARGIN);
+        let (_, current) = self.current.as_ref().expect("one solve at least");
+        let better = best.status.is_success() && best.cost < current.cost * (1.0 - BRANCH_MARGIN);
         if better {
             self.pending = Some(best);
         }
         Ok(better)
+    }
+
+    /// The step at `ratio` solved from the guesses and from the current optimum (the best).
+    fn solve_from_the_guesses(&self, ratio: f64) -> Result<GaitResult, GaitError> {
+        let problem = self.at_ratio(ratio)?;
+        let (_, current) = self.current.as_ref().expect("one solve at least");
+        let warm = std::slice::from_ref(&current.trajectory);
+        solve_gait_with(&problem, self.options, warm, &mut std::io::sink())
     }
 
     /// The step's optimum: the pending one if there is one, else warm from the current one, or

@@ -14,6 +14,7 @@ use super::problem::{GaitError, GaitProblem};
 use super::solve::{GaitOptions, GaitResult};
 use crate::algorithms::solve_controlled;
 use crate::gait::parametric::{DURATION, RATIO, STEP, StepParameters};
+use crate::nlp::Nlp;
 use crate::ocp::{OcpModel, OcpNlp};
 use crate::solve::sensitivity::{Parameter, SensitivityError, objective_derivatives, sensitivity};
 use crate::solve::{Settings, Solution, SolveControl, WarmStart};
@@ -241,31 +242,28 @@ fn resolve_at_the_optimum(
 /// parameters at their values with zero bound multipliers), if the solved problem's rows and
 /// variables are the parametric one's but for the parameters; `None` otherwise.
 fn warm_start(nlp: &OcpNlp, result: &GaitResult, start: &[f64]) -> Option<WarmStart> {
-    use crate::nlp::Nlp;
     let info = nlp.info();
     let (n, m) = (info.n(), info.m());
-    let duals = &result.duals;
-    let solved = result.x.values.len();
-    let fits = duals.lambda.len() == m
-        && duals.z_lower.len() == solved
-        && duals.z_upper.len() == solved
-        && solved <= n
-        && start.len() == n;
+    let solved = &result.point;
+    let k = solved.x.len();
+    let fits = solved.lambda.len() == m
+        && solved.z_lower.len() == k
+        && solved.z_upper.len() == k
+        && k <= n;
     if !fits {
         return None;
     }
-    let x = start.to_vec();
     let padded = |z: &[f64]| {
         z.iter()
             .copied()
-            .chain(std::iter::repeat_n(0.0, n - solved))
+            .chain(std::iter::repeat_n(0.0, n - k))
             .collect()
     };
     Some(WarmStart {
-        x,
-        lambda: duals.lambda.clone(),
-        z_lower: padded(&duals.z_lower),
-        z_upper: padded(&duals.z_upper),
+        x: start.to_vec(),
+        lambda: solved.lambda.clone(),
+        z_lower: padded(&solved.z_lower),
+        z_upper: padded(&solved.z_upper),
         mu: Some(1e-9),
     })
 }

@@ -8,7 +8,7 @@ use super::trajectory::NodeTrajectory;
 use crate::algorithms::solve_with_output;
 use crate::nlp::Nlp;
 use crate::ocp::OcpNlp;
-use crate::solve::{MuStrategy, Settings, SolveReport, Status};
+use crate::solve::{MuStrategy, Settings, SolveReport, Status, WarmStart};
 use serde::Serialize;
 use std::io::Write;
 
@@ -118,21 +118,9 @@ pub struct GaitResult {
     /// The solver report of the best start.
     #[serde(skip)]
     pub report: SolveReport,
-    /// The multipliers of the best start's solution, the dual half of a warm start.
+    /// The best start's primal-dual solution, to warm-start a re-solve from.
     #[serde(skip)]
-    pub duals: Duals,
-}
-
-/// A solution's multipliers (IPOPT's signs): of the constraints, and of the lower and upper
-/// variable bounds.
-#[derive(Debug, Clone, Default)]
-pub struct Duals {
-    /// Of the constraints.
-    pub lambda: Vec<f64>,
-    /// Of the lower variable bounds.
-    pub z_lower: Vec<f64>,
-    /// Of the upper variable bounds.
-    pub z_upper: Vec<f64>,
+    pub point: WarmStart,
 }
 
 fn successful(status: Status) -> bool {
@@ -243,7 +231,7 @@ struct Run {
     x: Vec<f64>,
     names: Vec<String>,
     nodes: NodeTrajectory<f64>,
-    duals: Duals,
+    point: WarmStart,
 }
 
 /// Index of the best start: successful before failed, then the lowest cost, the first of
@@ -274,16 +262,13 @@ fn solve_from(
             source,
         }
     })?;
+    let point = WarmStart::from_solution(&sol);
     let run = Run {
         cost: sol.objective,
         nodes,
         x: sol.x,
         names: nlp.info().variable_names.clone(),
-        duals: Duals {
-            lambda: sol.lambda,
-            z_lower: sol.z_lower,
-            z_upper: sol.z_upper,
-        },
+        point,
     };
     Ok((run, report))
 }
@@ -337,7 +322,7 @@ fn summarise(
         },
         trajectory: run.nodes,
         report,
-        duals: run.duals,
+        point: run.point,
     })
 }
 
