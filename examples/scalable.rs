@@ -1,14 +1,15 @@
 //! Large sparse solves: time per iteration, share of time in the linear solver, peak memory.
 //!
 //! `cargo run --release --example scalable -- MODEL SIZE` with MODEL one of `brachistochrone`
-//! (SIZE intervals), `minimal-surface`, `elliptic-control` (SIZE cells per side), `rosenbrock`
+//! (SIZE intervals), `minimal-surface`, `elliptic-control`, `torsion-3d` (SIZE cells per side:
+//! (SIZE − 1)³ variables for the cube), `rosenbrock`
 //! (SIZE variables), `chain` (SIZE segments); any further arguments are options,
 //! `NAME=VALUE` (e.g. `algorithm=sqp`).
 
 use stride::algorithms::solve;
 use stride::ipm::{Settings, SolveReport};
 use stride::models::{
-    Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, MinimalSurface,
+    Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, MinimalSurface, Torsion3d,
 };
 use stride::nlp::{Model, ModelNlp};
 
@@ -74,6 +75,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             options,
         ),
         "elliptic-control" => run(EllipticControl::new(size.unwrap_or(225)), options),
+        "torsion-3d" => run(
+            Torsion3d {
+                cells: size.unwrap_or(47),
+            },
+            options,
+        ),
         "rosenbrock" => run(
             ChainedRosenbrock {
                 n: size.unwrap_or(100_000),

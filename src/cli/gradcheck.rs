@@ -6,7 +6,7 @@ use crate::ad::fd::Scheme;
 use crate::gait::{CostKind, GaitError, GaitProblem, Leg, LegKind, Transcription};
 use crate::models::{
     self, Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, Hs071, MinimalSurface,
-    OdeChain,
+    OdeChain, Torsion3d,
 };
 use crate::nlp::check::{
     CheckOptions, CheckPoint, CheckProgress, CheckReport, EntryCheck, SweepRow,
@@ -29,7 +29,7 @@ pub struct Args {
     model: String,
     /// Size of the scalable models: variables (rosenbrock), state dimension (ode-chain),
     /// segments (hanging-chain), intervals (brachistochrone), cells per side (minimal-surface,
-    /// elliptic-control), intervals N (gait, gait-single: the paper's TCOT problem, serial
+    /// elliptic-control, torsion-3d), intervals N (gait, gait-single: the paper's TCOT problem, serial
     /// leg, r = 2).
     #[arg(long, default_value_t = 8)]
     n: usize,
@@ -175,6 +175,7 @@ fn check_named(name: &str, n: usize, options: &CheckOptions) -> Result<CheckRepo
         "brachistochrone" => check_model(Brachistochrone::new(n.max(1)), options),
         "minimal-surface" => check_model(MinimalSurface { cells: grid(n)? }, options),
         "elliptic-control" => check_model(EllipticControl::new(grid(n)?), options),
+        "torsion-3d" => check_model(Torsion3d { cells: grid(n)? }, options),
         "gait" | "gait-single" => {
             let kind = if name == "gait" {
                 Transcription::Multiple

@@ -180,6 +180,7 @@ fn gradcheck_tables_for_all_models() {
         "brachistochrone-8",
         "minimal-surface-8",
         "elliptic-control-8",
+        "torsion-3d-8",
     ];
     for name in names {
         assert!(

@@ -7,7 +7,7 @@ use stride::ad::{EvalResult, Scalar};
 use stride::algorithms::solve_with_output;
 use stride::algorithms::{solve, solve_controlled};
 use stride::ipm::{Flow, Settings, Snapshot, SolveControl, Status};
-use stride::models::{HangingChain, Hs071};
+use stride::models::{HangingChain, Hs071, Torsion3d};
 use stride::nlp::{Block, Bounds, Model, ModelNlp, Structure};
 use stride_hs as hs;
 
@@ -430,4 +430,35 @@ fn the_sqp_method_solves_the_hanging_chain_of_1000_segments() {
         "f = {} against the catenary's {continuous}",
         sol.objective
     );
+}
+
+/// `linear_solver_order` reaches the SQP's own LDLᵀ factorisations (the convexification's
+/// inertia test and the polish's faces): on the 3-D torsion QP, a grid where AMD and nested
+/// dissection order the Hessian differently, the two orderings reach the same optimum by
+/// different roundings. Were the option ignored, the two solves would be the same bits, as
+/// `auto` and `amd` are (auto keeps AMD below 10⁴ columns).
+#[test]
+fn the_sqp_factorisations_follow_linear_solver_order() {
+    let nlp = ModelNlp::exact(Torsion3d { cells: 12 }).unwrap();
+    let solved = |order: &str| {
+        let (sol, report) = solve(&nlp, &sqp(&[("linear_solver_order", order)])).unwrap();
+        assert_eq!(report.status, Status::Optimal, "{order}");
+        sol
+    };
+    let (amd, metis) = (solved("amd"), solved("metis"));
+    let worst = amd
+        .x
+        .iter()
+        .zip(&metis.x)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-7, "max |x_amd − x_metis| = {worst}");
+    assert!(
+        (amd.objective - metis.objective).abs() <= 1e-10 * amd.objective.abs(),
+        "{} against {}",
+        amd.objective,
+        metis.objective
+    );
+    assert!(worst > 0.0, "the orderings gave the same bits");
+    assert_eq!(solved("auto").x, amd.x, "auto is AMD at this size");
 }

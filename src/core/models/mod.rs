@@ -10,6 +10,7 @@ mod hs071;
 mod minimal_surface;
 mod ode_chain;
 mod rosenbrock;
+mod torsion_3d;
 
 pub use brachistochrone::Brachistochrone;
 pub use elliptic_control::EllipticControl;
@@ -18,9 +19,10 @@ pub use hs071::Hs071;
 pub use minimal_surface::MinimalSurface;
 pub use ode_chain::OdeChain;
 pub use rosenbrock::ChainedRosenbrock;
+pub use torsion_3d::Torsion3d;
 
 /// Names of the built-in models, for `--model`.
-pub const NAMES: [&str; 7] = [
+pub const NAMES: [&str; 8] = [
     "rosenbrock",
     "hs071",
     "ode-chain",
@@ -28,4 +30,5 @@ pub const NAMES: [&str; 7] = [
     "brachistochrone",
     "minimal-surface",
     "elliptic-control",
+    "torsion-3d",
 ];
