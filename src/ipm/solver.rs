@@ -22,12 +22,11 @@ use super::restoration::{
 };
 use super::scaling::scaling_at;
 use super::warm_start::warm_point;
-use crate::linsol::LinearSolverChoice;
 use crate::nlp::Nlp;
 use crate::solve::phase::failed_phase_status;
 use crate::solve::{
-    Errors, Flow, HessianApproximation, IterationRecord, LinearSolver, Outcome, PhaseKind, Session,
-    Settings, Snapshot, Solution, SolveError, Status, WarmStart,
+    Errors, Flow, HessianApproximation, IterationRecord, Outcome, PhaseKind, Session, Settings,
+    Snapshot, Solution, SolveError, Status, WarmStart,
 };
 
 impl From<EvalFailure> for SolveError {
@@ -138,7 +137,7 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
                 kkt.reset();
                 kkt
             }
-            None => Kkt::new(&p, linear_solver(s), s.linear_solver_order.into())?,
+            None => Kkt::new(&p, s.linear_solver.into(), s.linear_solver_order.into())?,
         };
         let (mut it, mu) = match warm {
             Some(warm) => warm_point(&p, s, warm)?,
@@ -725,13 +724,5 @@ impl<'a, 'x, 'c> Solver<'a, 'x, 'c> {
             linear_solver_seconds: self.kkt.seconds(),
             history,
         }
-    }
-}
-
-fn linear_solver(s: &Settings) -> LinearSolverChoice {
-    match s.linear_solver {
-        LinearSolver::Dense => LinearSolverChoice::Dense,
-        LinearSolver::Faer => LinearSolverChoice::Faer,
-        LinearSolver::Multifrontal => LinearSolverChoice::Multifrontal,
     }
 }

@@ -530,6 +530,16 @@ choice! {
     }
 }
 
+impl From<LinearSolver> for crate::linsol::LinearSolverChoice {
+    fn from(solver: LinearSolver) -> Self {
+        match solver {
+            LinearSolver::Faer => Self::Faer,
+            LinearSolver::Dense => Self::Dense,
+            LinearSolver::Multifrontal => Self::Multifrontal,
+        }
+    }
+}
+
 impl From<LinearSolverOrder> for crate::linsol::Ordering {
     fn from(order: LinearSolverOrder) -> Self {
         match order {
