@@ -18,6 +18,7 @@ mod inertia;
 mod multifrontal;
 mod ordering;
 mod pattern;
+mod postorder;
 mod refine;
 mod solver;
 

@@ -19,6 +19,7 @@ use faer::sparse::linalg::cholesky::{
 
 use super::LinsolError;
 use super::csc::LowerCsc;
+use super::postorder::postordered;
 
 /// The fill-reducing ordering of a sparse factorisation (the option `linear_solver_order`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -56,8 +57,8 @@ pub(super) fn analyze(
 ) -> Result<SymbolicCholesky<usize>, LinsolError> {
     match ordering {
         Ordering::Amd => symbolic(csc, SymmetricOrdering::Amd, threshold),
-        Ordering::Metis => match nested_dissection(csc)? {
-            Some((fwd, inv)) => with_permutation(csc, &fwd, &inv, threshold),
+        Ordering::Metis => match nested_dissection(csc, threshold)? {
+            Some(metis) => Ok(metis),
             None => symbolic(csc, SymmetricOrdering::Amd, threshold),
         },
         Ordering::Auto => {
@@ -65,10 +66,9 @@ pub(super) fn analyze(
             if csc.n < AUTO_MIN_ORDER || amd.len_val() < AUTO_MIN_DENSITY * csc.n {
                 return Ok(amd);
             }
-            let Some((fwd, inv)) = nested_dissection(csc)? else {
+            let Some(metis) = nested_dissection(csc, threshold)? else {
                 return Ok(amd);
             };
-            let metis = with_permutation(csc, &fwd, &inv, threshold)?;
             Ok(if operations(&metis) < operations(&amd) {
                 metis
             } else {
@@ -111,18 +111,20 @@ fn symbolic(
         .map_err(|e| LinsolError::Analysis(format!("{e:?}")))
 }
 
-fn with_permutation(
+/// The symbolic factorisation under METIS's nested dissection, postordered
+/// ([`postordered`]: the same fill, its supernodes contiguous); `None` for a matrix without
+/// off-diagonal entries, where there is nothing to order.
+fn nested_dissection(
     csc: &LowerCsc,
-    fwd: &[usize],
-    inv: &[usize],
     threshold: SupernodalThreshold,
-) -> Result<SymbolicCholesky<usize>, LinsolError> {
-    let perm = PermRef::new_checked(fwd, inv, csc.n);
-    symbolic(csc, SymmetricOrdering::Custom(perm), threshold)
+) -> Result<Option<SymbolicCholesky<usize>>, LinsolError> {
+    let Some(metis) = metis_node_nd(csc)? else {
+        return Ok(None);
+    };
+    let (fwd, inv) = postordered(csc, &metis);
+    let perm = PermRef::new_checked(&fwd, &inv, csc.n);
+    symbolic(csc, SymmetricOrdering::Custom(perm), threshold).map(Some)
 }
-
-/// A permutation as (forward, inverse): `forward[p]` is the original index at position p.
-type Permutation = (Vec<usize>, Vec<usize>);
 
 /// Serialises the calls into METIS: its random-number generator (GKlib's Mersenne twister) is
 /// one global state, seeded at the start of each call, so two orderings computed at once on
@@ -131,10 +133,9 @@ type Permutation = (Vec<usize>, Vec<usize>);
 static METIS: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// METIS's nested-dissection permutation of the graph of `csc` (an edge per off-diagonal
-/// entry): `fwd[p]` is the original index at permuted position p, `inv` its inverse (METIS's
-/// `perm` and `iperm`). `None` for a matrix without off-diagonal entries, where there is
-/// nothing to order.
-fn nested_dissection(csc: &LowerCsc) -> Result<Option<Permutation>, LinsolError> {
+/// entry): `fwd[p]` is the original index at permuted position p (METIS's `perm`). `None`
+/// for a matrix without off-diagonal entries.
+fn metis_node_nd(csc: &LowerCsc) -> Result<Option<Vec<usize>>, LinsolError> {
     let n = csc.n;
     let (xadj, adjncy) = adjacency(csc)?;
     if adjncy.is_empty() {
@@ -168,9 +169,7 @@ fn nested_dissection(csc: &LowerCsc) -> Result<Option<Permutation>, LinsolError>
             "METIS_NodeND failed with status {status}"
         )));
     }
-    let to_usize =
-        |v: Vec<metis_sys::idx_t>| -> Vec<usize> { v.into_iter().map(|i| i as usize).collect() };
-    Ok(Some((to_usize(perm), to_usize(iperm))))
+    Ok(Some(perm.into_iter().map(|i| i as usize).collect()))
 }
 
 /// The symmetric adjacency structure of `csc` in METIS's compressed form (both directions of
@@ -254,16 +253,12 @@ pub(super) mod tests {
         LowerCsc::new(&SymmetricPattern::new(n, rows, cols))
     }
 
-    /// METIS returns a permutation and its inverse, and on a 2-D grid (150 × 150) its factor
-    /// is smaller than AMD's, as George's bound predicts; the automatic choice keeps AMD
-    /// there, whose factor is too sparse for the difference to pay for METIS's ordering.
+    /// On a 2-D grid (150 × 150) METIS's factor is smaller than AMD's, as George's bound
+    /// predicts; the automatic choice keeps AMD there, whose factor is too sparse for the
+    /// difference to pay for METIS's ordering.
     #[test]
     fn nested_dissection_has_less_fill_than_amd_on_a_2d_grid_yet_auto_keeps_amd() {
         let csc = grid(&[150, 150]);
-        let (fwd, inv) = nested_dissection(&csc).unwrap().unwrap();
-        for (p, &i) in fwd.iter().enumerate() {
-            assert_eq!(inv[i], p);
-        }
         let amd = analyze(&csc, Ordering::Amd, SupernodalThreshold::AUTO).unwrap();
         let metis = analyze(&csc, Ordering::Metis, SupernodalThreshold::AUTO).unwrap();
         assert!(
@@ -295,12 +290,42 @@ pub(super) mod tests {
         assert_eq!(auto.len_val(), metis.len_val());
     }
 
+    /// METIS's permutation as it comes and postordered: the same entries of L (a postorder
+    /// is an equivalent ordering), in fewer supernodes.
+    #[test]
+    fn postordering_metis_keeps_its_fill_in_fewer_supernodes() {
+        let supernodes = |s: &SymbolicCholesky<usize>| match s.raw() {
+            SymbolicCholeskyRaw::Supernodal(s) => s.n_supernodes(),
+            SymbolicCholeskyRaw::Simplicial(_) => panic!("a grid KKT is supernodal"),
+        };
+        for sides in [&[60, 60][..], &[16, 16, 16]] {
+            let csc = grid(sides);
+            let metis = metis_node_nd(&csc).unwrap().unwrap();
+            let raw_inverse = super::super::postorder::tests::inverse_of(&metis);
+            let perm = || PermRef::new_checked(&metis, &raw_inverse, csc.n);
+            let layout = |threshold| {
+                let raw = symbolic(&csc, SymmetricOrdering::Custom(perm()), threshold).unwrap();
+                let post = nested_dissection(&csc, threshold).unwrap().unwrap();
+                (raw, post)
+            };
+            let (raw, post) = layout(SupernodalThreshold::FORCE_SIMPLICIAL);
+            assert_eq!(post.len_val(), raw.len_val(), "{sides:?}: the entries of L");
+            let (raw, post) = layout(SupernodalThreshold::FORCE_SUPERNODAL);
+            assert!(
+                supernodes(&post) < supernodes(&raw),
+                "{sides:?}: {} supernodes postordered, {} as METIS numbers them",
+                supernodes(&post),
+                supernodes(&raw)
+            );
+        }
+    }
+
     /// A diagonal matrix has no graph to dissect: METIS is not called and AMD's (trivial)
     /// analysis stands.
     #[test]
     fn a_diagonal_matrix_needs_no_dissection() {
         let csc = LowerCsc::new(&SymmetricPattern::new(3, vec![0, 1, 2], vec![0, 1, 2]));
-        assert!(nested_dissection(&csc).unwrap().is_none());
+        assert!(metis_node_nd(&csc).unwrap().is_none());
         assert_eq!(
             analyze(&csc, Ordering::Metis, SupernodalThreshold::AUTO)
                 .unwrap()

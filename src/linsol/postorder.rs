@@ -1,0 +1,161 @@
+//! The elimination tree of a symmetrically permuted matrix and its postorder: the same
+//! ordering renumbered so that every subtree is contiguous and each column's parent follows
+//! its last child.
+//!
+//! A postorder is an equivalent ordering (Liu 1990, "The role of elimination trees in sparse
+//! factorization"): the factor has the same entries and the factorisation the same
+//! operations. What changes is where they are: faer finds a supernode only as a run of
+//! consecutive columns each the parent of the one before, so a permutation that is not
+//! postordered splits the dense fronts of nested dissection into many narrow blocks. METIS's
+//! `METIS_NodeND` numbers each separator after its two halves, but its orderings of the small
+//! leaf subgraphs and of the separators need not follow the elimination tree; CHOLMOD
+//! postorders METIS's permutation for the same reason. faer's own AMD is postordered already.
+
+use super::csc::LowerCsc;
+
+/// No parent: a root of the elimination forest.
+const NONE: usize = usize::MAX;
+
+/// The permutation `(fwd, inv)` of `csc` (`fwd[p]` the original index at position p, `inv`
+/// its inverse) renumbered in a postorder of its elimination tree, children in increasing
+/// order.
+pub(super) fn postordered(csc: &LowerCsc, fwd: &[usize]) -> (Vec<usize>, Vec<usize>) {
+    let inv = inverse(fwd);
+    let parent = elimination_tree(csc, &inv);
+    let post = postorder(&parent);
+    let fwd: Vec<usize> = post.iter().map(|&p| fwd[p]).collect();
+    let inv = inverse(&fwd);
+    (fwd, inv)
+}
+
+fn inverse(perm: &[usize]) -> Vec<usize> {
+    let mut inv = vec![0; perm.len()];
+    for (p, &i) in perm.iter().enumerate() {
+        inv[i] = p;
+    }
+    inv
+}
+
+/// The parent of every column of P A Pᵀ (`inv[i]` the position of original index i) in its
+/// elimination tree, by Liu's algorithm with path compression: column k is the parent of
+/// the root of each subtree that holds a row i < k of column k's upper triangle.
+fn elimination_tree(csc: &LowerCsc, inv: &[usize]) -> Vec<usize> {
+    let n = csc.n;
+    let above = upper_columns(csc, inv);
+    let (mut parent, mut ancestor) = (vec![NONE; n], vec![NONE; n]);
+    for k in 0..n {
+        for &row in &above.rows[above.start[k]..above.start[k + 1]] {
+            let mut i = row;
+            while i != NONE && i < k {
+                let next = ancestor[i];
+                ancestor[i] = k;
+                if next == NONE {
+                    parent[i] = k;
+                }
+                i = next;
+            }
+        }
+    }
+    parent
+}
+
+/// The strictly upper triangle of P A Pᵀ by columns: `rows[start[k]..start[k + 1]]` are
+/// the rows i < k of column k.
+struct UpperColumns {
+    start: Vec<usize>,
+    rows: Vec<usize>,
+}
+
+fn upper_columns(csc: &LowerCsc, inv: &[usize]) -> UpperColumns {
+    let n = csc.n;
+    let entries = || {
+        (0..n).flat_map(move |j| {
+            csc.row_idx[csc.col_ptr[j]..csc.col_ptr[j + 1]]
+                .iter()
+                .filter(move |&&i| i != j)
+                .map(move |&i| {
+                    let (a, b) = (inv[i], inv[j]);
+                    (a.min(b), a.max(b))
+                })
+        })
+    };
+    let mut start = vec![0; n + 1];
+    for (_, col) in entries() {
+        start[col + 1] += 1;
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut next = start[..n].to_vec();
+    let mut rows = vec![0; start[n]];
+    for (row, col) in entries() {
+        rows[next[col]] = row;
+        next[col] += 1;
+    }
+    UpperColumns { start, rows }
+}
+
+/// A depth-first postorder of the forest `parent`: `post[q]` is the node numbered q, every
+/// node after its children, children and roots in increasing order.
+fn postorder(parent: &[usize]) -> Vec<usize> {
+    let n = parent.len();
+    let (mut first_child, mut next_sibling) = (vec![NONE; n], vec![NONE; n]);
+    for j in (0..n).rev() {
+        if parent[j] != NONE {
+            next_sibling[j] = first_child[parent[j]];
+            first_child[parent[j]] = j;
+        }
+    }
+    let mut post = Vec::with_capacity(n);
+    let mut stack = Vec::new();
+    for root in (0..n).filter(|&j| parent[j] == NONE) {
+        stack.push(root);
+        while let Some(&top) = stack.last() {
+            let child = first_child[top];
+            if child == NONE {
+                stack.pop();
+                post.push(top);
+            } else {
+                first_child[top] = next_sibling[child];
+                stack.push(child);
+            }
+        }
+    }
+    post
+}
+
+#[cfg(test)]
+pub(super) mod tests {
+    use super::*;
+    use crate::linsol::SymmetricPattern;
+
+    /// The inverse of a permutation, for tests of other modules.
+    pub(in crate::linsol) fn inverse_of(perm: &[usize]) -> Vec<usize> {
+        inverse(perm)
+    }
+
+    /// Two paths that meet at a hub, numbered alternately: the postorder numbers one path,
+    /// then the other, then the hub, so that within each path every column's parent is the
+    /// next column.
+    #[test]
+    fn a_postorder_numbers_children_before_parents_and_subtrees_contiguously() {
+        // Two separate paths 0 – 2 – 4 and 1 – 3 – 5 joined at 6: the forest of the
+        // identity order is 0 → 2 → 4 → 6 and 1 → 3 → 5 → 6.
+        let edges = [(2, 0), (4, 2), (6, 4), (3, 1), (5, 3), (6, 5)];
+        let (mut rows, mut cols): (Vec<usize>, Vec<usize>) = edges.iter().copied().unzip();
+        rows.extend(0..7);
+        cols.extend(0..7);
+        let csc = LowerCsc::new(&SymmetricPattern::new(7, rows, cols));
+        let identity: Vec<usize> = (0..7).collect();
+        let parent = elimination_tree(&csc, &identity);
+        assert_eq!(parent, vec![2, 3, 4, 5, 6, 6, NONE]);
+        let (fwd, inv) = postordered(&csc, &identity);
+        assert_eq!(fwd, vec![0, 2, 4, 1, 3, 5, 6]);
+        for (p, &i) in fwd.iter().enumerate() {
+            assert_eq!(inv[i], p);
+        }
+        // Renumbered, each column's parent is the next column within a path.
+        let parent = elimination_tree(&csc, &inv);
+        assert_eq!(parent, vec![1, 2, 6, 4, 5, 6, NONE]);
+    }
+}
