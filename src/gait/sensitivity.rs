@@ -96,6 +96,7 @@ impl CostSensitivity {
     }
 
     /// The derivatives in `parameters` as a JSON object keyed by their names.
+    #[cfg(feature = "app")]
     pub fn to_json(&self, parameters: &[StepParameter]) -> serde_json::Value {
         let entries = parameters
             .iter()

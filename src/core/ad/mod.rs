@@ -22,5 +22,5 @@ pub use function::{ScalarFn, VectorFn};
 pub use scalar::Scalar;
 pub use scalars::{ScalarVisitor, visit_scalars};
 pub use smooth::{smooth_abs, smooth_acos, smooth_clamp, smooth_max, smooth_min};
-pub use sparse::{Element, ElementFn, PatternError, SparsityPattern};
+pub use sparse::{Element, ElementFn, PatternError, PatternLocator, SparsityPattern};
 pub use sym_dual2::SymDual2;

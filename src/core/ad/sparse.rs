@@ -48,6 +48,26 @@ pub struct SparsityPattern {
     cols: Vec<usize>,
 }
 
+/// The positions of a [`SparsityPattern`]'s entries by column, for look-ups by the
+/// thousand (the AMPL reader's scatter maps: one per element entry).
+#[derive(Debug, Clone)]
+pub struct PatternLocator<'a> {
+    rows: &'a [usize],
+    column_start: Vec<usize>,
+}
+
+impl PatternLocator<'_> {
+    /// Position of entry `(row, col)` in the value array, if it is in the pattern (as
+    /// [`SparsityPattern::find`]).
+    pub fn find(&self, row: usize, col: usize) -> Option<usize> {
+        let (start, end) = (*self.column_start.get(col)?, self.column_start[col + 1]);
+        self.rows[start..end]
+            .binary_search(&row)
+            .ok()
+            .map(|k| start + k)
+    }
+}
+
 /// Row and column indices that do not form a [`SparsityPattern`].
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum PatternError {
@@ -212,6 +232,22 @@ impl SparsityPattern {
             .binary_search(&row)
             .ok()
             .map(|k| start + k)
+    }
+
+    /// A [`PatternLocator`] for many look-ups: [`find`](Self::find) searches the column
+    /// indices for each, the locator finds the column in O(1).
+    pub fn locator(&self) -> PatternLocator<'_> {
+        let mut column_start = vec![0; self.ncols + 1];
+        for &c in &self.cols {
+            column_start[c + 1] += 1;
+        }
+        for c in 0..self.ncols {
+            column_start[c + 1] += column_start[c];
+        }
+        PatternLocator {
+            rows: &self.rows,
+            column_start,
+        }
     }
 
     /// The entries `keep` selects, in order, as a pattern with `nrows` rows.

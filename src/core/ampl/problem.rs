@@ -307,10 +307,11 @@ impl AmplNlp {
             }
         }
         let jac = pattern(m, n, entries);
+        let jac_at = jac.locator();
         let mut jac_linear = Vec::with_capacity(lin_terms.len());
         for i in 0..m {
             for &(v, c) in &lin_terms[lin_ptr[i]..lin_ptr[i + 1]] {
-                jac_linear.push((jac.find(i, v).expect("in the pattern"), c));
+                jac_linear.push((jac_at.find(i, v).expect("in the pattern"), c));
             }
         }
         // Hessian pattern: each element's lower-triangle pairs.
@@ -326,6 +327,7 @@ impl AmplNlp {
             }
         }
         let hess = pattern(n, n, entries);
+        let hess_at = hess.locator();
         let mut first = Vec::with_capacity(vars.len());
         let mut second = Vec::with_capacity(pairs);
         let mut elements = elements;
@@ -334,15 +336,15 @@ impl AmplNlp {
             match e.row() {
                 Some(r) => first.extend(
                     ev.iter()
-                        .map(|&v| jac.find(r, v as usize).expect("in the pattern") as u32),
+                        .map(|&v| jac_at.find(r, v as usize).expect("in the pattern") as u32),
                 ),
                 None => first.extend_from_slice(ev),
             }
             e.second_start = second.len() as u32;
             for (a, &va) in ev.iter().enumerate() {
                 for &vb in &ev[..=a] {
-                    second
-                        .push(hess.find(va as usize, vb as usize).expect("in the pattern") as u32);
+                    let slot = hess_at.find(va as usize, vb as usize);
+                    second.push(slot.expect("in the pattern") as u32);
                 }
             }
         }
