@@ -301,7 +301,7 @@ pub(super) mod tests {
         for sides in [&[60, 60][..], &[16, 16, 16]] {
             let csc = grid(sides);
             let metis = metis_node_nd(&csc).unwrap().unwrap();
-            let raw_inverse = super::super::postorder::tests::inverse_of(&metis);
+            let raw_inverse = super::super::postorder::inverse(&metis);
             let perm = || PermRef::new_checked(&metis, &raw_inverse, csc.n);
             let layout = |threshold| {
                 let raw = symbolic(&csc, SymmetricOrdering::Custom(perm()), threshold).unwrap();

@@ -28,7 +28,8 @@ pub(super) fn postordered(csc: &LowerCsc, fwd: &[usize]) -> (Vec<usize>, Vec<usi
     (fwd, inv)
 }
 
-fn inverse(perm: &[usize]) -> Vec<usize> {
+/// The inverse of the permutation `perm`.
+pub(super) fn inverse(perm: &[usize]) -> Vec<usize> {
     let mut inv = vec![0; perm.len()];
     for (p, &i) in perm.iter().enumerate() {
         inv[i] = p;
@@ -125,14 +126,9 @@ fn postorder(parent: &[usize]) -> Vec<usize> {
 }
 
 #[cfg(test)]
-pub(super) mod tests {
+mod tests {
     use super::*;
     use crate::linsol::SymmetricPattern;
-
-    /// The inverse of a permutation, for tests of other modules.
-    pub(in crate::linsol) fn inverse_of(perm: &[usize]) -> Vec<usize> {
-        inverse(perm)
-    }
 
     /// Two paths that meet at a hub, numbered alternately: the postorder numbers one path,
     /// then the other, then the hub, so that within each path every column's parent is the
