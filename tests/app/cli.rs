@@ -51,7 +51,7 @@ fn bad_usage_exits_2_with_a_clear_message() {
     );
     assert_usage_error(
         &["gradcheck", "--model", "nope"],
-        "unknown model 'nope' (known: rosenbrock, hs071, ode-chain, hanging-chain, brachistochrone, minimal-surface, elliptic-control, gait, gait-single, all)",
+        "unknown model 'nope' (known: rosenbrock, hs071, ode-chain, hanging-chain, brachistochrone, minimal-surface, elliptic-control, torsion-3d, gait, gait-single, all)",
     );
 }
 
