@@ -90,7 +90,7 @@ def gradcheck(
     """Checks a problem's exact derivatives against finite differences of its own values, as
     ``stride gradcheck`` does: an ``.nl`` file, or a built-in model (``rosenbrock``,
     ``hs071``, ``brachistochrone``, ``minimal-surface``, ``elliptic-control``,
-    ``hanging-chain``, ``ode-chain``, ``gait``, ``gait-single``) of size ``n``.
+    ``torsion-3d``, ``hanging-chain``, ``ode-chain``, ``gait``, ``gait-single``) of size ``n``.
 
     The point is the start perturbed by ``radius`` (seeded by ``seed``), or the start itself
     with ``at_start``; ``scheme`` is ``central`` or ``forward``, ``step`` the relative FD step
