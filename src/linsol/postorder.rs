@@ -11,6 +11,11 @@
 //! leaf subgraphs and of the separators need not follow the elimination tree; CHOLMOD
 //! postorders METIS's permutation for the same reason. faer's own AMD is postordered already.
 
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::SymbolicSparseColMatRef;
+use faer::sparse::linalg::cholesky::simplicial;
+use faer::sparse::linalg::qr;
+
 use super::csc::LowerCsc;
 
 /// No parent: a root of the elimination forest.
@@ -20,9 +25,7 @@ const NONE: usize = usize::MAX;
 /// its inverse) renumbered in a postorder of its elimination tree, children in increasing
 /// order.
 pub(super) fn postordered(csc: &LowerCsc, fwd: &[usize]) -> (Vec<usize>, Vec<usize>) {
-    let inv = inverse(fwd);
-    let parent = elimination_tree(csc, &inv);
-    let post = postorder(&parent);
+    let (_, post) = elimination_tree_and_postorder(csc, &inverse(fwd));
     let fwd: Vec<usize> = post.iter().map(|&p| fwd[p]).collect();
     let inv = inverse(&fwd);
     (fwd, inv)
@@ -37,27 +40,34 @@ pub(super) fn inverse(perm: &[usize]) -> Vec<usize> {
     inv
 }
 
-/// The parent of every column of P A Pᵀ (`inv[i]` the position of original index i) in its
-/// elimination tree, by Liu's algorithm with path compression: column k is the parent of
-/// the root of each subtree that holds a row i < k of column k's upper triangle.
-fn elimination_tree(csc: &LowerCsc, inv: &[usize]) -> Vec<usize> {
+/// The elimination tree of P A Pᵀ (`inv[i]` the position of original index i) as each
+/// column's parent ([`NONE`] for a root), and its depth-first postorder (`post[q]` the
+/// column numbered q, every column after its children, children and roots in increasing
+/// order): faer's symbolic pre-factorisation of the permuted upper triangle, and faer's
+/// postorder of the tree it returns.
+fn elimination_tree_and_postorder(csc: &LowerCsc, inv: &[usize]) -> (Vec<usize>, Vec<usize>) {
     let n = csc.n;
     let above = upper_columns(csc, inv);
-    let (mut parent, mut ancestor) = (vec![NONE; n], vec![NONE; n]);
-    for k in 0..n {
-        for &row in &above.rows[above.start[k]..above.start[k + 1]] {
-            let mut i = row;
-            while i != NONE && i < k {
-                let next = ancestor[i];
-                ancestor[i] = k;
-                if next == NONE {
-                    parent[i] = k;
-                }
-                i = next;
-            }
-        }
-    }
-    parent
+    let upper =
+        SymbolicSparseColMatRef::new_unsorted_checked(n, n, &above.start, None, &above.rows);
+    let (mut etree, mut counts) = (vec![0isize; n], vec![0usize; n]);
+    let mut mem = MemBuffer::new(StackReq::any_of(&[
+        simplicial::prefactorize_symbolic_cholesky_scratch::<usize>(n, above.rows.len()),
+        qr::postorder_scratch::<usize>(n),
+    ]));
+    let tree = simplicial::prefactorize_symbolic_cholesky(
+        &mut etree,
+        &mut counts,
+        upper,
+        MemStack::new(&mut mem),
+    );
+    let mut post = vec![0usize; n];
+    qr::postorder(&mut post, tree, MemStack::new(&mut mem));
+    let parent = etree
+        .iter()
+        .map(|&p| usize::try_from(p).unwrap_or(NONE))
+        .collect();
+    (parent, post)
 }
 
 /// The strictly upper triangle of P A Pᵀ by columns: `rows[start[k]..start[k + 1]]` are
@@ -96,35 +106,6 @@ fn upper_columns(csc: &LowerCsc, inv: &[usize]) -> UpperColumns {
     UpperColumns { start, rows }
 }
 
-/// A depth-first postorder of the forest `parent`: `post[q]` is the node numbered q, every
-/// node after its children, children and roots in increasing order.
-fn postorder(parent: &[usize]) -> Vec<usize> {
-    let n = parent.len();
-    let (mut first_child, mut next_sibling) = (vec![NONE; n], vec![NONE; n]);
-    for j in (0..n).rev() {
-        if parent[j] != NONE {
-            next_sibling[j] = first_child[parent[j]];
-            first_child[parent[j]] = j;
-        }
-    }
-    let mut post = Vec::with_capacity(n);
-    let mut stack = Vec::new();
-    for root in (0..n).filter(|&j| parent[j] == NONE) {
-        stack.push(root);
-        while let Some(&top) = stack.last() {
-            let child = first_child[top];
-            if child == NONE {
-                stack.pop();
-                post.push(top);
-            } else {
-                first_child[top] = next_sibling[child];
-                stack.push(child);
-            }
-        }
-    }
-    post
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -143,7 +124,7 @@ mod tests {
         cols.extend(0..7);
         let csc = LowerCsc::new(&SymmetricPattern::new(7, rows, cols));
         let identity: Vec<usize> = (0..7).collect();
-        let parent = elimination_tree(&csc, &identity);
+        let (parent, _) = elimination_tree_and_postorder(&csc, &identity);
         assert_eq!(parent, vec![2, 3, 4, 5, 6, 6, NONE]);
         let (fwd, inv) = postordered(&csc, &identity);
         assert_eq!(fwd, vec![0, 2, 4, 1, 3, 5, 6]);
@@ -151,7 +132,7 @@ mod tests {
             assert_eq!(inv[i], p);
         }
         // Renumbered, each column's parent is the next column within a path.
-        let parent = elimination_tree(&csc, &inv);
+        let (parent, _) = elimination_tree_and_postorder(&csc, &inv);
         assert_eq!(parent, vec![1, 2, 6, 4, 5, 6, NONE]);
     }
 }
