@@ -200,6 +200,75 @@ fn bounded_matches_unbounded<const B: usize>() {
     assert!(ad::weighted_hessian(&BoundedChain::<B>(B + 1), &x, &vec![1.0; B]).is_err());
 }
 
+/// [`Chain`] declaring between `L` and `B` inputs.
+struct BracketedChain<const L: usize, const B: usize>(usize);
+
+impl<const L: usize, const B: usize> VectorFn for BracketedChain<L, B> {
+    const MIN_INPUTS: usize = L;
+    const MAX_INPUTS: usize = B;
+    fn len_out(&self) -> usize {
+        Chain(self.0).len_out()
+    }
+    fn eval<D: Scalar>(&self, x: &[D], out: &mut [D]) -> EvalResult<()> {
+        Chain(self.0).eval(x, out)
+    }
+}
+
+/// Between its bounds, a bracketed function gets the bits of the unbounded one from every
+/// driver (the width the ladder chooses for n is compiled, at each edge of the ladder); below
+/// its lower bound, an error.
+fn bracketed_matches_unbounded<const L: usize, const B: usize>() {
+    for n in L..=B {
+        let x: Vec<f64> = (0..n).map(|i| 0.3 + 0.17 * i as f64).collect();
+        let w: Vec<f64> = (0..n - 1).map(|r| 1.0 - 0.4 * r as f64).collect();
+        let f = BracketedChain::<L, B>(n);
+        assert_eq!(
+            ad::jacobian(&f, &x).unwrap(),
+            ad::jacobian(&Chain(n), &x).unwrap()
+        );
+        let bracketed = ad::weighted_hessian(&f, &x, &w).unwrap();
+        assert_eq!(
+            bracketed,
+            ad::weighted_hessian(&Chain(n), &x, &w).unwrap(),
+            "L={L} B={B} n={n}"
+        );
+        if n <= ad::drivers::MAX_FUSED_VARS {
+            let fused = fused_of(&f, &x);
+            assert_eq!(fused, fused_of(&Chain(n), &x), "L={L} B={B} n={n}");
+        }
+    }
+    let x = vec![0.5; L - 1];
+    let e = ad::jacobian(&BracketedChain::<L, B>(L - 1), &x).unwrap_err();
+    let expected = format!(
+        "a function declared with at least {L} inputs was called with {}",
+        L - 1
+    );
+    assert_eq!(e.to_string(), expected);
+    assert!(ad::weighted_hessian(&BracketedChain::<L, B>(L - 1), &x, &vec![1.0; L - 2]).is_err());
+}
+
+/// Values, Jacobian and packed Hessians of one fused pass.
+fn fused_of<F: VectorFn>(f: &F, x: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (n, m) = (x.len(), f.len_out());
+    let (mut values, mut jac, mut hessians) = (
+        vec![0.0; m],
+        vec![0.0; m * n],
+        vec![0.0; m * n * (n + 1) / 2],
+    );
+    ad::drivers::jacobian_and_hessians_into(f, x, &mut values, &mut jac, &mut hessians).unwrap();
+    (values, jac, hessians)
+}
+
+#[test]
+fn declared_lower_input_bound_keeps_the_derivatives_and_rejects_fewer_inputs() {
+    bracketed_matches_unbounded::<3, 3>();
+    bracketed_matches_unbounded::<3, 5>();
+    bracketed_matches_unbounded::<5, 9>();
+    bracketed_matches_unbounded::<7, 7>();
+    bracketed_matches_unbounded::<13, 17>();
+    bracketed_matches_unbounded::<17, 40>();
+}
+
 #[test]
 fn declared_input_bound_keeps_the_derivatives_and_rejects_more_inputs() {
     bounded_matches_unbounded::<2>();

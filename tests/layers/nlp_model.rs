@@ -242,9 +242,26 @@ impl Model for UnderDeclared {
     }
 }
 
+/// Σ x_i² over n = 3 variables in one dense element, declaring elements of at least 4.
+struct OverDeclared;
+
+impl Model for OverDeclared {
+    const MIN_ELEMENT_VARS: usize = 4;
+    fn num_variables(&self) -> usize {
+        3
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![1.0; 3]
+    }
+    fn objective<D: Scalar>(&self, x: &[D]) -> EvalResult<D> {
+        Ok(x.iter().fold(D::from(0.0), |s, &v| s + v * v))
+    }
+}
+
 #[test]
-fn declared_element_bound_keeps_derivatives_and_rejects_larger_elements() {
-    // Hs071 declares MAX_ELEMENT_VARS = 4 = n; Dense(Hs071) declares no bound.
+fn declared_element_bounds_keep_derivatives_and_reject_other_elements() {
+    // Hs071 declares MIN_ELEMENT_VARS = MAX_ELEMENT_VARS = 4 = n; Dense(Hs071) declares no
+    // bound.
     let (bounded, unbounded) = (
         ModelNlp::exact(Hs071).unwrap(),
         ModelNlp::exact(Dense(Hs071)).unwrap(),
@@ -260,6 +277,11 @@ fn declared_element_bound_keeps_derivatives_and_rejects_larger_elements() {
     assert_eq!(
         e,
         "model 'model': objective term 0 has 3 variables but the model declares MAX_ELEMENT_VARS = 2"
+    );
+    let e = error_of(OverDeclared);
+    assert_eq!(
+        e,
+        "model 'model': objective term 0 has 3 variables but the model declares MIN_ELEMENT_VARS = 4"
     );
 }
 

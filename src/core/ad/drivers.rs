@@ -7,7 +7,8 @@
 //!   `Copy` stack value and a gradient costs ⌈n/W⌉ passes of a width-W dual. (Wider duals measured
 //!   slower: at W = 64 the copies of the dual numbers dominate; `benches/ad.rs`.) A function
 //!   that declares `VectorFn::MAX_INPUTS` gets only the widths (and Hessian passes) up to it
-//!   compiled: the rest of the ladder is behind `if const` guards, which rustc does not
+//!   compiled, and one that declares `VectorFn::MIN_INPUTS` only those from the width
+//!   covering it: the rest of the ladder is behind `if const` guards, which rustc does not
 //!   instantiate when false.
 //! * Hessians up to n = 6 take one second-order pass of [`SymDual2`](super::SymDual2) (value,
 //!   gradient and packed lower-triangular Hessian); from 7 to 16 the lower triangle of 4×4
@@ -102,24 +103,25 @@ pub fn jacobian_into<F: VectorFn>(
     jac: &mut [f64],
 ) -> EvalResult<()> {
     let n = within_inputs::<F>(x.len())?;
-    // Each width is compiled only when `F` may have that many inputs (`VectorFn::MAX_INPUTS`);
-    // for any n the width chosen is the smallest of {1, 2, 4, 8, 12, 16} covering it, else 32.
-    if n <= 1 {
+    // Each width is compiled only when `F` may have a number of inputs it is chosen for
+    // (`VectorFn::MIN_INPUTS`, `VectorFn::MAX_INPUTS`); for any n the width chosen is the
+    // smallest of {1, 2, 4, 8, 12, 16} covering it, else 32.
+    if const { F::MIN_INPUTS <= 1 } && n <= 1 {
         return jacobian_chunked::<F, 1>(f, x, values, jac);
     }
-    if n <= 2 {
+    if const { F::MIN_INPUTS <= 2 } && n <= 2 {
         return jacobian_chunked::<F, 2>(f, x, values, jac);
     }
-    if const { F::MAX_INPUTS > 2 } && n <= 4 {
+    if const { F::MAX_INPUTS > 2 && F::MIN_INPUTS <= 4 } && n <= 4 {
         return jacobian_chunked::<F, 4>(f, x, values, jac);
     }
-    if const { F::MAX_INPUTS > 4 } && n <= 8 {
+    if const { F::MAX_INPUTS > 4 && F::MIN_INPUTS <= 8 } && n <= 8 {
         return jacobian_chunked::<F, 8>(f, x, values, jac);
     }
-    if const { F::MAX_INPUTS > 8 } && n <= 12 {
+    if const { F::MAX_INPUTS > 8 && F::MIN_INPUTS <= 12 } && n <= 12 {
         return jacobian_chunked::<F, 12>(f, x, values, jac);
     }
-    if const { F::MAX_INPUTS > 12 } && n <= 16 {
+    if const { F::MAX_INPUTS > 12 && F::MIN_INPUTS <= 16 } && n <= 16 {
         return jacobian_chunked::<F, 16>(f, x, values, jac);
     }
     if const { F::MAX_INPUTS > 16 } {
@@ -131,9 +133,15 @@ pub fn jacobian_into<F: VectorFn>(
     )
 }
 
-/// `n` if a function of type `F` may take `n` inputs ([`VectorFn::MAX_INPUTS`]), else an
-/// error naming both.
+/// `n` if a function of type `F` may take `n` inputs ([`VectorFn::MIN_INPUTS`],
+/// [`VectorFn::MAX_INPUTS`]), else an error naming the bound and `n`.
 fn within_inputs<F: VectorFn>(n: usize) -> EvalResult<usize> {
+    if n < F::MIN_INPUTS {
+        return Err(super::EvalError::new(format!(
+            "a function declared with at least {} inputs was called with {n}",
+            F::MIN_INPUTS
+        )));
+    }
     if n > F::MAX_INPUTS {
         return Err(super::EvalError::new(format!(
             "a function declared with at most {} inputs was called with {n}",
@@ -154,25 +162,25 @@ pub fn weighted_hessian_into<F: VectorFn>(
 ) -> EvalResult<f64> {
     let n = within_inputs::<F>(x.len())?;
     // As in `jacobian_into`, only the passes `F` may need are compiled.
-    if n <= 1 {
+    if const { F::MIN_INPUTS <= 1 } && n <= 1 {
         return hessian_single_pass::<F, 1>(f, x, w, grad, hess);
     }
-    if n <= 2 {
+    if const { F::MIN_INPUTS <= 2 } && n <= 2 {
         return hessian_single_pass::<F, 2>(f, x, w, grad, hess);
     }
-    if const { F::MAX_INPUTS > 2 } && n <= 3 {
+    if const { F::MAX_INPUTS > 2 && F::MIN_INPUTS <= 3 } && n <= 3 {
         return hessian_single_pass::<F, 3>(f, x, w, grad, hess);
     }
-    if const { F::MAX_INPUTS > 3 } && n <= 4 {
+    if const { F::MAX_INPUTS > 3 && F::MIN_INPUTS <= 4 } && n <= 4 {
         return hessian_single_pass::<F, 4>(f, x, w, grad, hess);
     }
-    if const { F::MAX_INPUTS > 4 } && n <= 5 {
+    if const { F::MAX_INPUTS > 4 && F::MIN_INPUTS <= 5 } && n <= 5 {
         return hessian_single_pass::<F, 5>(f, x, w, grad, hess);
     }
-    if const { F::MAX_INPUTS > 5 } && n <= 6 {
+    if const { F::MAX_INPUTS > 5 && F::MIN_INPUTS <= 6 } && n <= 6 {
         return hessian_single_pass::<F, 6>(f, x, w, grad, hess);
     }
-    if const { F::MAX_INPUTS > 6 } && n <= 16 {
+    if const { F::MAX_INPUTS > 6 && F::MIN_INPUTS <= 16 } && n <= 16 {
         return hessian_blocks::<F, 4>(f, x, w, grad, hess);
     }
     if const { F::MAX_INPUTS > 16 } {
@@ -199,22 +207,22 @@ pub fn jacobian_and_hessians_into<F: VectorFn>(
     hessians: &mut [f64],
 ) -> EvalResult<()> {
     let n = within_inputs::<F>(x.len())?;
-    if n <= 1 {
+    if const { F::MIN_INPUTS <= 1 } && n <= 1 {
         return fused_pass::<F, 1>(f, x, values, jac, hessians);
     }
-    if n <= 2 {
+    if const { F::MIN_INPUTS <= 2 } && n <= 2 {
         return fused_pass::<F, 2>(f, x, values, jac, hessians);
     }
-    if const { F::MAX_INPUTS > 2 } && n <= 3 {
+    if const { F::MAX_INPUTS > 2 && F::MIN_INPUTS <= 3 } && n <= 3 {
         return fused_pass::<F, 3>(f, x, values, jac, hessians);
     }
-    if const { F::MAX_INPUTS > 3 } && n <= 4 {
+    if const { F::MAX_INPUTS > 3 && F::MIN_INPUTS <= 4 } && n <= 4 {
         return fused_pass::<F, 4>(f, x, values, jac, hessians);
     }
-    if const { F::MAX_INPUTS > 4 } && n <= 5 {
+    if const { F::MAX_INPUTS > 4 && F::MIN_INPUTS <= 5 } && n <= 5 {
         return fused_pass::<F, 5>(f, x, values, jac, hessians);
     }
-    if const { F::MAX_INPUTS > 5 } && n <= 6 {
+    if const { F::MAX_INPUTS > 5 && F::MIN_INPUTS <= 6 } && n <= 6 {
         return fused_pass::<F, 6>(f, x, values, jac, hessians);
     }
     Err(super::EvalError::new(format!(

@@ -31,6 +31,11 @@ pub trait VectorFn {
     /// compile the dual types of their width ladder only up to it, so a small function costs
     /// a fraction of the compile time; a call with more inputs is an evaluation error.
     const MAX_INPUTS: usize = usize::MAX;
+    /// The fewest inputs the function is ever called with (default 0). With both bounds the
+    /// drivers compile only the widths between them: a dense model of n variables, whose
+    /// every element reads all n, gets one width per pass instead of the whole ladder below
+    /// n. A call with fewer inputs is an evaluation error.
+    const MIN_INPUTS: usize = 0;
     /// Number of outputs m.
     fn len_out(&self) -> usize;
     /// Evaluates `f(x)` into `out` (length [`len_out`](Self::len_out)).

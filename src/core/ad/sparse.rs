@@ -32,6 +32,9 @@ pub trait ElementFn: Sync {
     /// The most variables any element has (default: no bound); see
     /// [`VectorFn::MAX_INPUTS`](super::VectorFn::MAX_INPUTS).
     const MAX_ELEMENT_VARS: usize = usize::MAX;
+    /// The fewest variables any element has (default 0); see
+    /// [`VectorFn::MIN_INPUTS`](super::VectorFn::MIN_INPUTS).
+    const MIN_ELEMENT_VARS: usize = 0;
     /// Evaluates element `e` at its local variables `x` into its local outputs `out`
     /// (`out.len() == rows_e.len()`).
     fn eval_element<D: Scalar>(&self, e: usize, x: &[D], out: &mut [D]) -> EvalResult<()>;
@@ -512,6 +515,7 @@ struct ElementView<'a, F> {
 
 impl<F: ElementFn> VectorFn for ElementView<'_, F> {
     const MAX_INPUTS: usize = F::MAX_ELEMENT_VARS;
+    const MIN_INPUTS: usize = F::MIN_ELEMENT_VARS;
     fn len_out(&self) -> usize {
         self.len_out
     }

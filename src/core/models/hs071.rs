@@ -11,6 +11,7 @@ pub struct Hs071;
 
 impl Model for Hs071 {
     const MAX_ELEMENT_VARS: usize = 4;
+    const MIN_ELEMENT_VARS: usize = 4;
     fn name(&self) -> String {
         "hs071".into()
     }

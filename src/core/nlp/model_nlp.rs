@@ -7,6 +7,7 @@ use crate::ad::sparse::{
     StructureError,
 };
 use crate::ad::{Element, ElementFn, EvalError, EvalResult, Scalar, SparsityPattern};
+use std::ops::RangeInclusive;
 use std::sync::Mutex;
 use thiserror::Error;
 
@@ -121,6 +122,21 @@ pub enum ModelError {
         /// The declared bound.
         max: usize,
     },
+    /// An element has fewer variables than the model declares
+    /// ([`Model::MIN_ELEMENT_VARS`](super::Model::MIN_ELEMENT_VARS)).
+    #[error(
+        "model '{model}': {element} has {vars} variables but the model declares MIN_ELEMENT_VARS = {min}"
+    )]
+    ElementTooSmall {
+        /// Model name.
+        model: String,
+        /// Which element ("objective term k" or "constraint block k").
+        element: String,
+        /// Its number of variables.
+        vars: usize,
+        /// The declared bound.
+        min: usize,
+    },
     /// A constraint row is computed by no block.
     #[error("model '{model}': constraint row '{row}' is not computed by any constraint block")]
     UncoveredRow {
@@ -162,6 +178,7 @@ struct Stacked<'a, M> {
 
 impl<M: Model> ElementFn for Stacked<'_, M> {
     const MAX_ELEMENT_VARS: usize = M::MAX_ELEMENT_VARS;
+    const MIN_ELEMENT_VARS: usize = M::MIN_ELEMENT_VARS;
     fn eval_element<D: Scalar>(&self, e: usize, x: &[D], out: &mut [D]) -> EvalResult<()> {
         if e < self.n_terms {
             out[0] = self.model.objective_term(e, x)?;
@@ -242,7 +259,8 @@ impl<M: Model> ModelNlp<M> {
         let info = ProblemInfo::of_model(&model)?;
         let (n, m) = (info.n(), info.m());
         let structure = model.structure().unwrap_or_else(|| dense_structure(n, m));
-        let (elements, n_terms) = stacked_elements(&info, &structure, M::MAX_ELEMENT_VARS)?;
+        let sizes = M::MIN_ELEMENT_VARS..=M::MAX_ELEMENT_VARS;
+        let (elements, n_terms) = stacked_elements(&info, &structure, sizes)?;
         let stacked = SparseJacobian::new(elements.clone());
         let nlp = Self {
             split: Split::new(stacked.pattern(), m),
@@ -477,16 +495,17 @@ fn check_bounds(
 
 /// The model's objective terms and constraint blocks as the elements of the stacked function
 /// (g, f) — a term's row is m, a block's rows its own and m if it adds to the objective —
-/// after checking that the blocks cover every row at least once and that no element has more
-/// than `max_vars` variables ([`Model::MAX_ELEMENT_VARS`](super::Model::MAX_ELEMENT_VARS)).
+/// after checking that the blocks cover every row at least once and that every element has a
+/// number of variables in `sizes` ([`Model::MIN_ELEMENT_VARS`](super::Model::MIN_ELEMENT_VARS)
+/// ..= [`Model::MAX_ELEMENT_VARS`](super::Model::MAX_ELEMENT_VARS)).
 /// Also the number of objective terms. Not generic, so compiled once for every model.
 fn stacked_elements(
     info: &ProblemInfo,
     structure: &super::Structure,
-    max_vars: usize,
+    sizes: RangeInclusive<usize>,
 ) -> Result<(ElementStructure, usize), ModelError> {
     check_row_coverage(info, structure)?;
-    check_element_sizes(info, structure, max_vars)?;
+    check_element_sizes(info, structure, sizes)?;
     let (n, m) = (info.n(), info.m());
     let terms = structure.objective_terms.iter().map(|vars| Element {
         vars: vars.clone(),
@@ -505,25 +524,35 @@ fn stacked_elements(
     Ok((elements, structure.objective_terms.len()))
 }
 
-/// Every element within `max_vars` variables.
+/// Every element's number of variables in `sizes`.
 fn check_element_sizes(
     info: &ProblemInfo,
     structure: &super::Structure,
-    max_vars: usize,
+    sizes: RangeInclusive<usize>,
 ) -> Result<(), ModelError> {
     let terms = (structure.objective_terms.iter().enumerate())
         .map(|(k, vars)| (format!("objective term {k}"), vars.len()));
     let blocks = (structure.constraint_blocks.iter().enumerate())
         .map(|(k, b)| (format!("constraint block {k}"), b.vars.len()));
-    match terms.chain(blocks).find(|(_, vars)| *vars > max_vars) {
-        Some((element, vars)) => Err(ModelError::ElementTooLarge {
-            model: info.name.clone(),
+    let Some((element, vars)) = terms.chain(blocks).find(|(_, vars)| !sizes.contains(vars)) else {
+        return Ok(());
+    };
+    let model = info.name.clone();
+    Err(if vars > *sizes.end() {
+        ModelError::ElementTooLarge {
+            model,
             element,
             vars,
-            max: max_vars,
-        }),
-        None => Ok(()),
-    }
+            max: *sizes.end(),
+        }
+    } else {
+        ModelError::ElementTooSmall {
+            model,
+            element,
+            vars,
+            min: *sizes.start(),
+        }
+    })
 }
 
 fn check_row_coverage(info: &ProblemInfo, structure: &super::Structure) -> Result<(), ModelError> {

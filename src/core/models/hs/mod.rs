@@ -124,6 +124,7 @@ macro_rules! hs_problem {
 
         impl $crate::nlp::Model for $ty {
             const MAX_ELEMENT_VARS: usize = $n;
+            const MIN_ELEMENT_VARS: usize = $n;
             fn name(&self) -> String {
                 $label.into()
             }
