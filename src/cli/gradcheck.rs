@@ -13,7 +13,7 @@ use crate::nlp::check::{
     check_derivatives_observed,
 };
 use crate::nlp::step_study::FdVerdict;
-use crate::nlp::{Model, ModelNlp, Nlp};
+use crate::nlp::{DerivativeMode, ErasedModel, Model, Nlp};
 use crate::ocp::OcpNlp;
 use std::io::Write;
 use std::path::PathBuf;
@@ -377,9 +377,16 @@ fn grid(n: usize) -> Result<usize, CliError> {
     Ok(n)
 }
 
-fn check_model<M: Model>(model: M, options: &CheckOptions) -> Result<CheckReport, CliError> {
-    let nlp = ModelNlp::exact(model).map_err(|e| CliError::Failed(e.to_string()))?;
-    check_with_progress(&nlp, options)
+/// Checks `model` through [`ErasedModel`], so the command line compiles no `ModelNlp` of its
+/// own per model.
+fn check_model<M: Model + Send + 'static>(
+    model: M,
+    options: &CheckOptions,
+) -> Result<CheckReport, CliError> {
+    let nlp = ErasedModel::new(model)
+        .into_nlp(DerivativeMode::Exact)
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    check_with_progress(nlp.as_ref(), options)
         .map_err(|e| CliError::Failed(format!("evaluation failed: {e}")))
 }
 

@@ -4,6 +4,7 @@
 //! Problem form: minimise f(x) subject to g_L ≤ g(x) ≤ g_U and x_L ≤ x ≤ x_U.
 
 pub mod check;
+mod erased;
 mod model;
 mod model_nlp;
 mod problem;
@@ -13,6 +14,7 @@ pub use check::{
     CheckOptions, CheckPoint, CheckProgress, CheckReport, check_derivatives,
     check_derivatives_observed,
 };
+pub use erased::ErasedModel;
 pub use model::{Block, Bounds, Model, Structure};
 pub use model_nlp::{DerivativeMode, ModelError, ModelNlp};
 pub use problem::{Nlp, ProblemInfo, validate};

@@ -256,10 +256,19 @@ impl<M: Model> ModelNlp<M> {
     /// The model with derivatives computed as `mode` says; validates dimensions, bounds, the
     /// element structure and its consistency with the full functions at the start point.
     pub fn new(model: M, mode: DerivativeMode) -> Result<Self, ModelError> {
+        Self::with_element_sizes(model, mode, M::MIN_ELEMENT_VARS..=M::MAX_ELEMENT_VARS)
+    }
+
+    /// [`ModelNlp::new`] with the elements' numbers of variables checked against `sizes`
+    /// instead of `M`'s declared bounds (an erased model's are its model's).
+    pub(super) fn with_element_sizes(
+        model: M,
+        mode: DerivativeMode,
+        sizes: RangeInclusive<usize>,
+    ) -> Result<Self, ModelError> {
         let info = ProblemInfo::of_model(&model)?;
         let (n, m) = (info.n(), info.m());
         let structure = model.structure().unwrap_or_else(|| dense_structure(n, m));
-        let sizes = M::MIN_ELEMENT_VARS..=M::MAX_ELEMENT_VARS;
         let (elements, n_terms) = stacked_elements(&info, &structure, sizes)?;
         let stacked = SparseJacobian::new(elements.clone());
         let nlp = Self {

@@ -7,11 +7,10 @@
 //! functions at the scalar types the drivers use ([`visit_scalars`]), and the problem's
 //! constant data (dimensions, bounds, names, measurements) is read once.
 
-use std::any::{Any, TypeId};
-use std::marker::PhantomData;
+use std::any::Any;
 use std::sync::Arc;
 
-use crate::ad::{Scalar, ScalarVisitor, visit_scalars};
+use crate::ad::{Scalar, ScalarVisitor, scalar_position, visit_scalars};
 use crate::nlp::Bounds;
 
 use super::problem::{Horizon, Measurement, Ocp};
@@ -67,34 +66,6 @@ impl<P: Ocp + Send + 'static> ScalarVisitor for TableBuilder<P> {
     fn skip(&mut self) {
         self.table.push(None);
     }
-}
-
-/// The position of `D` in the full list of [`visit_scalars`]. Every comparison is between
-/// constants once `D` is known, so the search compiles to its answer.
-struct Position<D> {
-    next: usize,
-    found: Option<usize>,
-    scalar: PhantomData<D>,
-}
-
-impl<D: Scalar> ScalarVisitor for Position<D> {
-    const MAX_INPUTS: usize = usize::MAX;
-    fn visit<T: Scalar>(&mut self) {
-        if TypeId::of::<T>() == TypeId::of::<D>() {
-            self.found = Some(self.next);
-        }
-        self.next += 1;
-    }
-}
-
-fn position<D: Scalar>() -> Option<usize> {
-    let mut search = Position::<D> {
-        next: 0,
-        found: None,
-        scalar: PhantomData,
-    };
-    visit_scalars(&mut search);
-    search.found
 }
 
 /// An [`Ocp`] with its functions compiled for the scalar types stride's drivers use and its
@@ -198,7 +169,7 @@ impl ErasedOcp {
     /// which [`OcpModel::new`](super::OcpModel::new) and the estimators check; a miss is a
     /// bug in stride, not in the problem.
     fn functions<D: Scalar>(&self) -> &dyn Functions<D> {
-        let entry = position::<D>().and_then(|k| self.functions[k].as_ref());
+        let entry = scalar_position::<D>().and_then(|k| self.functions[k].as_ref());
         match entry.and_then(|f| f.downcast_ref::<Arc<dyn Functions<D>>>()) {
             Some(functions) => functions.as_ref(),
             None => panic!(

@@ -3,18 +3,20 @@
 //!
 //! [`SCALABLE`] holds instances of the large sparse families at benchmark sizes.
 //!
-//! The registry is a crate of its own so that the generic model code of the 82 problems (the
-//! dual widths of their derivatives) is compiled once, here, with a profile of its own (default
-//! codegen units; the root manifest), for every test that runs the set and for
-//! `stride bench`, and not into the stride library. The registries are `static`s, not `const`s:
-//! a `const` is copied into every crate that names it, and the constructors it points at, being
-//! generic, were instantiated again in each (88 copies of the derivative code in the library).
+//! The registry is a crate of its own so that the generic model code of the problems is
+//! compiled once, here, for every test that runs the set and for `stride bench`, and not into
+//! the stride library. Each model is erased ([`ErasedModel`]): only its element functions are
+//! compiled here, at the dual types its derivatives use, and `ModelNlp` with the derivative
+//! drivers is stride-core's, compiled once for all of them (the crate: 21 MB and 83 s before,
+//! 6 MB and about 30 s after). The registries are `static`s, not `const`s: a `const` is copied
+//! into every crate that names it, and the constructors it points at, being generic, were
+//! instantiated again in each (88 copies of the derivative code in the library).
 
 use stride_core::models::hs::*;
 use stride_core::models::{
     Brachistochrone, ChainedRosenbrock, EllipticControl, HangingChain, MinimalSurface,
 };
-use stride_core::nlp::{DerivativeMode, ModelError, ModelNlp, Nlp};
+use stride_core::nlp::{DerivativeMode, ErasedModel, ModelError, Nlp};
 
 pub mod cops;
 
@@ -54,7 +56,7 @@ impl std::fmt::Debug for Problem {
 fn build<M: stride_core::nlp::Model + Default + Send + Sync + 'static>(
     mode: DerivativeMode,
 ) -> Result<Box<dyn Nlp + Send + Sync>, ModelError> {
-    Ok(Box::new(ModelNlp::new(M::default(), mode)?))
+    ErasedModel::new(M::default()).into_nlp(mode)
 }
 
 /// Declares the registry: [`PROBLEMS`] in name order.
@@ -86,7 +88,7 @@ fn boxed<M: stride_core::nlp::Model + Send + Sync + 'static>(
     model: M,
     mode: DerivativeMode,
 ) -> Result<Box<dyn Nlp + Send + Sync>, ModelError> {
-    Ok(Box::new(ModelNlp::new(model, mode)?))
+    ErasedModel::new(model).into_nlp(mode)
 }
 
 /// The scalable families at sizes that solve in well under a second each with the default

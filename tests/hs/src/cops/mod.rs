@@ -7,7 +7,7 @@
 //! ANL/MCS-TM-273, 2004) and compare with to [`PUBLISHED_RTOL`]; [`large`] holds the same
 //! problems at larger sizes.
 
-use stride_core::nlp::{DerivativeMode, ModelError, ModelNlp, Nlp};
+use stride_core::nlp::{DerivativeMode, ErasedModel, ModelError, Nlp};
 
 mod control;
 mod estimation;
@@ -135,7 +135,7 @@ pub(crate) fn boxed<M: stride_core::nlp::Model + Send + Sync + 'static>(
     model: M,
     mode: DerivativeMode,
 ) -> Result<Box<dyn Nlp + Send + Sync>, ModelError> {
-    Ok(Box::new(ModelNlp::new(model, mode)?))
+    ErasedModel::new(model).into_nlp(mode)
 }
 
 fn sorted(parts: [&'static [Cops]; 3]) -> Vec<&'static Cops> {
