@@ -2,10 +2,11 @@
 //! finite-difference mode, and the validation of model data.
 
 use nalgebra::DMatrix;
+use num_dual::DualSVec64;
 use stride::ad::{EvalResult, Scalar, SparsityPattern};
 use stride::gait::{CostKind, GaitProblem, Leg, LegKind, Transcription};
-use stride::models::{ChainedRosenbrock, Hs071};
-use stride::nlp::{Block, Bounds, DerivativeMode, Model, ModelNlp, Nlp, Structure};
+use stride::models::{ChainedRosenbrock, HangingChain, Hs071};
+use stride::nlp::{Block, Bounds, DerivativeMode, ErasedModel, Model, ModelNlp, Nlp, Structure};
 
 /// The same model without its element structure (derivatives by one dense element).
 struct Dense<M>(M);
@@ -282,6 +283,62 @@ fn declared_element_bounds_keep_derivatives_and_reject_other_elements() {
     assert_eq!(
         e,
         "model 'model': objective term 0 has 3 variables but the model declares MIN_ELEMENT_VARS = 4"
+    );
+}
+
+/// Gradient, Jacobian and Hessian values of `nlp` at `x` with multipliers `lambda`.
+fn derivatives(nlp: &dyn Nlp, x: &[f64], lambda: &[f64]) -> [Vec<f64>; 3] {
+    let mut g = vec![0.0; nlp.info().n()];
+    nlp.gradient(x, &mut g).unwrap();
+    let mut j = vec![0.0; nlp.jacobian_pattern().nnz()];
+    nlp.jacobian(x, &mut j).unwrap();
+    let mut h = vec![0.0; nlp.hessian_pattern().nnz()];
+    nlp.hessian(x, 0.7, lambda, &mut h).unwrap();
+    [g, j, h]
+}
+
+/// Erased, a structured model (the hanging chain's small elements) and a dense one (HS071,
+/// declaring its four variables as both element bounds) give the bits of their `ModelNlp`,
+/// exact and by finite differences.
+#[test]
+fn an_erased_model_has_the_derivatives_of_the_model() {
+    let chain = HangingChain::new(20, 1.5).unwrap();
+    let x: Vec<f64> = chain.start().iter().map(|v| v + 0.01).collect();
+    let lambda: Vec<f64> = (0..chain.num_constraints())
+        .map(|i| 0.1 * i as f64 - 0.5)
+        .collect();
+    let hs071_x = [1.1, 4.7, 3.9, 1.3];
+    for mode in [DerivativeMode::Exact, DerivativeMode::central()] {
+        let plain = ModelNlp::new(chain.clone(), mode).unwrap();
+        let erased = ErasedModel::new(chain.clone()).into_nlp(mode).unwrap();
+        assert_eq!(plain.objective(&x).unwrap(), erased.objective(&x).unwrap());
+        assert_eq!(
+            derivatives(&plain, &x, &lambda),
+            derivatives(erased.as_ref(), &x, &lambda)
+        );
+        let plain = ModelNlp::new(Hs071, mode).unwrap();
+        let erased = ErasedModel::new(Hs071).into_nlp(mode).unwrap();
+        let lambda = [0.7, -1.9];
+        assert_eq!(
+            derivatives(&plain, &hs071_x, &lambda),
+            derivatives(erased.as_ref(), &hs071_x, &lambda)
+        );
+    }
+}
+
+/// The erased model's element sizes are checked against the model's declared bounds, with
+/// `ModelNlp`'s error; its full functions take `f64` only, and say so.
+#[test]
+fn an_erased_model_keeps_its_bounds_and_evaluates_its_full_functions_in_f64() {
+    let erased = ErasedModel::new(UnderDeclared).into_nlp(DerivativeMode::Exact);
+    assert_eq!(erased.err().unwrap().to_string(), error_of(UnderDeclared));
+    let model = ErasedModel::new(Hs071);
+    let x = [DualSVec64::<1>::from_re(1.0); 4];
+    let e = Model::objective(&model, &x).unwrap_err().to_string();
+    assert!(e.contains("evaluated in f64 only"), "{e}");
+    assert_eq!(
+        Model::objective(&model, &[1.0, 5.0, 5.0, 1.0]).unwrap(),
+        16.0
     );
 }
 
