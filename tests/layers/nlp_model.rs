@@ -332,6 +332,10 @@ fn an_erased_model_has_the_derivatives_of_the_model() {
 fn an_erased_model_keeps_its_bounds_and_evaluates_its_full_functions_in_f64() {
     let erased = ErasedModel::new(UnderDeclared).into_nlp(DerivativeMode::Exact);
     assert_eq!(erased.err().unwrap().to_string(), error_of(UnderDeclared));
+    // Erased twice, the bounds are still the model's.
+    let twice = ErasedModel::new(ErasedModel::new(UnderDeclared));
+    let e = twice.into_nlp(DerivativeMode::Exact).err().unwrap();
+    assert_eq!(e.to_string(), error_of(UnderDeclared));
     let model = ErasedModel::new(Hs071);
     let x = [DualSVec64::<1>::from_re(1.0); 4];
     let e = Model::objective(&model, &x).unwrap_err().to_string();

@@ -1,6 +1,6 @@
 //! The closed set of scalar types the runtime-size drivers evaluate a function with, so a
 //! function can be compiled for exactly those types ahead of time and called through one
-//! vtable per type ([`crate::ocp::ErasedOcp`], [`crate::nlp::ErasedModel`]).
+//! vtable per type ([`crate::ocp::ErasedOcp`]; the model layer's `ErasedModel` likewise).
 
 use super::Scalar;
 use super::sym_dual2::{SymDual2Width, Width};

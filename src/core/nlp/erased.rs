@@ -97,8 +97,12 @@ pub struct ErasedModel {
 
 impl ErasedModel {
     /// Erases `model`: compiles its element functions for the scalar types its derivatives
-    /// can need and reads its constant data.
+    /// can need and reads its constant data. An erased model is returned as it is (with its
+    /// model's element bounds, not the `usize::MAX` its type declares).
     pub fn new<M: Model + Send + 'static>(model: M) -> Self {
+        if let Some(erased) = (&model as &dyn Any).downcast_ref::<Self>() {
+            return erased.clone();
+        }
         let data = Arc::new(Data {
             name: model.name(),
             num_variables: model.num_variables(),

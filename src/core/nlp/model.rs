@@ -101,8 +101,7 @@ pub trait Model: Sync {
     /// reading all n) declares n for both bounds, and the drivers compile one dual width per
     /// derivative pass instead of every width up to n (the HS registry's 82 models: stride-hs
     /// compiled in 59 s instead of 83 s, its library 15 MB instead of 21 MB). A model whose
-    /// elements are smaller is rejected by
-    /// [`ModelNlp::new`](super::ModelNlp::new).
+    /// elements are smaller is rejected by [`ModelNlp::new`](super::ModelNlp::new).
     const MIN_ELEMENT_VARS: usize = 0;
     /// A short name for logs and reports.
     fn name(&self) -> String {
