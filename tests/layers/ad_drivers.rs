@@ -166,41 +166,30 @@ fn evaluation_errors_reach_the_caller() {
     assert_eq!(msg, "x[0] must be non-negative");
 }
 
-/// [`Chain`] declaring at most `B` inputs: the drivers compile only the widths up to `B`.
-struct BoundedChain<const B: usize>(usize);
-
-impl<const B: usize> VectorFn for BoundedChain<B> {
-    const MAX_INPUTS: usize = B;
-    fn len_out(&self) -> usize {
-        Chain(self.0).len_out()
-    }
-    fn eval<D: Scalar>(&self, x: &[D], out: &mut [D]) -> EvalResult<()> {
-        Chain(self.0).eval(x, out)
-    }
-}
-
-/// Up to its bound, a bounded function gets the bits of the unbounded one from every driver
-/// (the same width is chosen for every n, at each edge of the ladder); beyond it, an error.
+/// Up to its bound, a function declaring at most `B` inputs ([`BracketedChain`] from 0) gets
+/// the bits of the unbounded one from every driver (the same width is chosen for every n, at
+/// each edge of the ladder); beyond it, an error.
 fn bounded_matches_unbounded<const B: usize>() {
     for n in 2..=B {
         let x: Vec<f64> = (0..n).map(|i| 0.3 + 0.17 * i as f64).collect();
         let w: Vec<f64> = (0..n - 1).map(|r| 1.0 - 0.4 * r as f64).collect();
-        let bounded = ad::jacobian(&BoundedChain::<B>(n), &x).unwrap();
+        let bounded = ad::jacobian(&BracketedChain::<0, B>(n), &x).unwrap();
         assert_eq!(bounded, ad::jacobian(&Chain(n), &x).unwrap(), "B={B} n={n}");
-        let bounded = ad::weighted_hessian(&BoundedChain::<B>(n), &x, &w).unwrap();
+        let bounded = ad::weighted_hessian(&BracketedChain::<0, B>(n), &x, &w).unwrap();
         assert_eq!(bounded, ad::weighted_hessian(&Chain(n), &x, &w).unwrap());
     }
     let x = vec![0.5; B + 1];
-    let e = ad::jacobian(&BoundedChain::<B>(B + 1), &x).unwrap_err();
+    let e = ad::jacobian(&BracketedChain::<0, B>(B + 1), &x).unwrap_err();
     let expected = format!(
         "a function declared with at most {B} inputs was called with {}",
         B + 1
     );
     assert_eq!(e.to_string(), expected);
-    assert!(ad::weighted_hessian(&BoundedChain::<B>(B + 1), &x, &vec![1.0; B]).is_err());
+    assert!(ad::weighted_hessian(&BracketedChain::<0, B>(B + 1), &x, &vec![1.0; B]).is_err());
 }
 
-/// [`Chain`] declaring between `L` and `B` inputs.
+/// [`Chain`] declaring between `L` and `B` inputs: the drivers compile only the widths
+/// chosen for those sizes.
 struct BracketedChain<const L: usize, const B: usize>(usize);
 
 impl<const L: usize, const B: usize> VectorFn for BracketedChain<L, B> {
