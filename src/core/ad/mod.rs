@@ -20,7 +20,7 @@ pub use drivers::{
 pub use error::{EvalError, EvalResult};
 pub use function::{ScalarFn, VectorFn};
 pub use scalar::Scalar;
-pub use scalars::{ScalarVisitor, scalar_position, visit_scalars};
+pub use scalars::{ScalarTable, ScalarVisitor, visit_scalars};
 pub use smooth::{smooth_abs, smooth_acos, smooth_clamp, smooth_max, smooth_min};
 pub use sparse::{Element, ElementFn, PatternError, PatternLocator, SparsityPattern};
 pub use sym_dual2::SymDual2;

@@ -5,8 +5,9 @@
 use super::Scalar;
 use super::sym_dual2::{SymDual2Width, Width};
 use num_dual::{DualSVec64, HyperDualSVec64};
-use std::any::TypeId;
+use std::any::{Any, TypeId};
 use std::marker::PhantomData;
+use std::sync::Arc;
 
 /// Something done once per scalar type, for a function of `MIN_INPUTS` to `MAX_INPUTS`
 /// inputs.
@@ -116,7 +117,7 @@ pub fn visit_scalars<V: ScalarVisitor>(v: &mut V) {
 
 /// The position of `D` in the full list of [`visit_scalars`] (`None`: not in it). Every
 /// comparison is between constants once `D` is known, so the search compiles to its answer.
-pub fn scalar_position<D: Scalar>() -> Option<usize> {
+fn scalar_position<D: Scalar>() -> Option<usize> {
     let mut search = Position::<D> {
         next: 0,
         found: None,
@@ -143,6 +144,33 @@ impl<D: Scalar> ScalarVisitor for Position<D> {
     }
     fn skip(&mut self) {
         self.next += 1;
+    }
+}
+
+/// One object per scalar type of [`visit_scalars`], at that type's position in the full list
+/// (`None` where a function did not need the type): the vtables of an erased function, filled
+/// by a visitor with [`ScalarTable::push`] and [`ScalarTable::skip`] in `visit_scalars` order
+/// and read with [`ScalarTable::get`].
+#[derive(Default)]
+pub struct ScalarTable(Vec<Option<Box<dyn Any + Send + Sync>>>);
+
+impl ScalarTable {
+    /// Adds the entry of the next type: `Arc<T>`, where T is the erased function's object
+    /// type at that scalar type (e.g. `dyn Functions<D>`).
+    pub fn push<T: ?Sized + Send + Sync + 'static>(&mut self, entry: Arc<T>) {
+        self.0.push(Some(Box::new(entry)));
+    }
+
+    /// Skips the next type's place.
+    pub fn skip(&mut self) {
+        self.0.push(None);
+    }
+
+    /// The entry of scalar type `D` as a `T`, if it was pushed as one. The position is a
+    /// constant once `D` is known, so the lookup is an index and one type comparison.
+    pub fn get<D: Scalar, T: ?Sized + Send + Sync + 'static>(&self) -> Option<&T> {
+        let entry = scalar_position::<D>().and_then(|k| self.0.get(k)?.as_ref())?;
+        entry.downcast_ref::<Arc<T>>().map(|arc| arc.as_ref())
     }
 }
 

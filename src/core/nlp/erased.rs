@@ -15,7 +15,7 @@ use std::any::Any;
 use std::sync::Arc;
 
 use super::{Bounds, DerivativeMode, Model, ModelError, ModelNlp, Nlp, Structure};
-use crate::ad::{EvalError, EvalResult, Scalar, ScalarVisitor, scalar_position, visit_scalars};
+use crate::ad::{EvalError, EvalResult, Scalar, ScalarTable, ScalarVisitor, visit_scalars};
 
 /// The element functions of [`Model`] at one scalar type, as an object.
 trait Elements<D>: Send + Sync {
@@ -48,15 +48,11 @@ impl<M: Model + Send> Full for M {
     }
 }
 
-/// A vtable for each scalar type of [`visit_scalars`], at its position in that list; the entry
-/// of type D holds an `Arc<dyn Elements<D>>`, and a type the model does not need is `None`.
-type Table = Vec<Option<Box<dyn Any + Send + Sync>>>;
-
-/// Fills the table for model `M` with the types of [`visit_scalars`] between its element
-/// bounds.
+/// Fills the table for model `M` (the entry of type D an `Arc<dyn Elements<D>>`) with the
+/// types of [`visit_scalars`] between its element bounds.
 struct TableBuilder<M> {
     model: Arc<M>,
-    table: Table,
+    table: ScalarTable,
 }
 
 impl<M: Model + Send + 'static> ScalarVisitor for TableBuilder<M> {
@@ -64,10 +60,10 @@ impl<M: Model + Send + 'static> ScalarVisitor for TableBuilder<M> {
     const MIN_INPUTS: usize = M::MIN_ELEMENT_VARS;
     fn visit<D: Scalar>(&mut self) {
         let elements: Arc<dyn Elements<D>> = self.model.clone();
-        self.table.push(Some(Box::new(elements)));
+        self.table.push(elements);
     }
     fn skip(&mut self) {
-        self.table.push(None);
+        self.table.skip();
     }
 }
 
@@ -91,7 +87,7 @@ struct Data {
 #[derive(Clone)]
 pub struct ErasedModel {
     full: Arc<dyn Full>,
-    elements: Arc<Table>,
+    elements: Arc<ScalarTable>,
     data: Arc<Data>,
 }
 
@@ -117,7 +113,7 @@ impl ErasedModel {
         });
         let mut builder = TableBuilder {
             model: Arc::new(model),
-            table: Vec::new(),
+            table: ScalarTable::default(),
         };
         visit_scalars(&mut builder);
         Self {
@@ -140,9 +136,8 @@ impl ErasedModel {
     /// sizes, which [`ErasedModel::into_nlp`] checks; a miss is a bug in stride, reported as
     /// an evaluation error.
     fn elements<D: Scalar>(&self) -> EvalResult<&dyn Elements<D>> {
-        let entry = scalar_position::<D>().and_then(|k| self.elements[k].as_ref());
-        match entry.and_then(|f| f.downcast_ref::<Arc<dyn Elements<D>>>()) {
-            Some(elements) => Ok(elements.as_ref()),
+        match self.elements.get::<D, dyn Elements<D>>() {
+            Some(elements) => Ok(elements),
             None => Err(EvalError::new(format!(
                 "stride bug: model '{}' (elements of {:?} variables) was evaluated with the \
                  scalar type {}, which its derivatives should not need",

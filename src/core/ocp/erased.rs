@@ -10,7 +10,7 @@
 use std::any::Any;
 use std::sync::Arc;
 
-use crate::ad::{Scalar, ScalarVisitor, scalar_position, visit_scalars};
+use crate::ad::{Scalar, ScalarTable, ScalarVisitor, visit_scalars};
 use crate::nlp::Bounds;
 
 use super::problem::{Horizon, Measurement, Ocp};
@@ -46,25 +46,21 @@ impl<P: Ocp + Send, D: Scalar> Functions<D> for P {
     }
 }
 
-/// A vtable for each scalar type of [`visit_scalars`], at its position in that list; the entry
-/// of type D holds an `Arc<dyn Functions<D>>`, and a type the problem does not need is `None`.
-type Table = Vec<Option<Box<dyn Any + Send + Sync>>>;
-
-/// Fills the table for problem `P` with the types of [`visit_scalars`] up to `P`'s
-/// [`Ocp::MAX_ELEMENT_VARS`].
+/// Fills the table for problem `P` (the entry of type D an `Arc<dyn Functions<D>>`) with the
+/// types of [`visit_scalars`] up to `P`'s [`Ocp::MAX_ELEMENT_VARS`].
 struct TableBuilder<P> {
     problem: Arc<P>,
-    table: Table,
+    table: ScalarTable,
 }
 
 impl<P: Ocp + Send + 'static> ScalarVisitor for TableBuilder<P> {
     const MAX_INPUTS: usize = P::MAX_ELEMENT_VARS;
     fn visit<D: Scalar>(&mut self) {
         let functions: Arc<dyn Functions<D>> = self.problem.clone();
-        self.table.push(Some(Box::new(functions)));
+        self.table.push(functions);
     }
     fn skip(&mut self) {
-        self.table.push(None);
+        self.table.skip();
     }
 }
 
@@ -74,7 +70,7 @@ impl<P: Ocp + Send + 'static> ScalarVisitor for TableBuilder<P> {
 #[derive(Clone)]
 pub struct ErasedOcp {
     problem: Arc<dyn Any + Send + Sync>,
-    functions: Arc<Table>,
+    functions: Arc<ScalarTable>,
     max_element_vars: usize,
     data: Arc<Data>,
 }
@@ -142,7 +138,7 @@ impl ErasedOcp {
         let data = Arc::new(Data::of(&problem));
         let mut builder = TableBuilder {
             problem: Arc::new(problem),
-            table: Vec::new(),
+            table: ScalarTable::default(),
         };
         visit_scalars(&mut builder);
         Self {
@@ -169,9 +165,8 @@ impl ErasedOcp {
     /// which [`OcpModel::new`](super::OcpModel::new) and the estimators check; a miss is a
     /// bug in stride, not in the problem.
     fn functions<D: Scalar>(&self) -> &dyn Functions<D> {
-        let entry = scalar_position::<D>().and_then(|k| self.functions[k].as_ref());
-        match entry.and_then(|f| f.downcast_ref::<Arc<dyn Functions<D>>>()) {
-            Some(functions) => functions.as_ref(),
+        match self.functions.get::<D, dyn Functions<D>>() {
+            Some(functions) => functions,
             None => panic!(
                 "stride bug: problem '{}' (MAX_ELEMENT_VARS = {}) was evaluated with the scalar \
                  type {}, which its transcription should not need",
