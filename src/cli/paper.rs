@@ -15,7 +15,7 @@ use std::process::ExitCode;
 /// Arguments of `stride paper`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// A coarse study for CI: V ∈ {0.5, 0.7, 0.9}, N = 20, 2 starts, one sensitivity run
+    /// A coarse study for CI: V ∈ {0.5, 0.7, 0.9}, N = 20, one sensitivity run
     /// (with --fd-vs-ad: one problem, four variants).
     #[arg(long)]
     quick: bool,
@@ -33,7 +33,7 @@ pub struct Args {
     /// Force intervals N (default 40; 20 with --quick).
     #[arg(long)]
     nodes: Option<usize>,
-    /// Cold starts per case (default 4; 2 with --quick).
+    /// Cold starts per case (default 4).
     #[arg(long)]
     starts: Option<usize>,
     /// Transcription: multiple (default) or single shooting (the paper's).

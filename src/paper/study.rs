@@ -66,12 +66,15 @@ impl Default for StudyOptions {
 }
 
 impl StudyOptions {
-    /// A coarse study for CI: three speeds (including the detail speed), N = 20, two starts.
+    /// A coarse study for CI: three speeds (including the detail speed) and N = 20, with the
+    /// full study's four starts. Two starts were too few for the SQP: in MCOT
+    /// parallel-as-printed r = 2, V = 0.9 three of its first eight starts reach the optimum
+    /// (the IPM: all eight), and not the first two (`benches/README.md`, "The SQP on HS, COPS
+    /// and the paper").
     pub fn quick() -> Self {
         Self {
             speeds: vec![0.5, 0.7, 0.9],
             nodes: 20,
-            starts: 2,
             ..Self::default()
         }
     }

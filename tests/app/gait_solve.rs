@@ -200,6 +200,43 @@ fn sqp_reaches_the_interior_point_optimum_of_the_gait() {
     }
 }
 
+/// MCOT, parallel-as-printed leg, r = 2, V = 0.9, N = 20 has two strict local minimisers,
+/// 0.39002 and 0.39031 (F₀ at its upper bound or at its lower one). The IPM reaches the lower
+/// from each of the first eight guesses, the SQP from three of them (guesses 2, 3 and 6), so
+/// the study's four starts, not two, give both solvers its optimum (`StudyOptions::quick`;
+/// the two-start SQP's cost is printed, not asserted: a better SQP may reach it from two).
+#[test]
+fn four_starts_give_the_sqp_the_interior_point_optimum_where_two_do_not() {
+    let mut problem = GaitProblem::paper(
+        Leg::new(LegKind::ParallelAsPrinted, 2.0).unwrap(),
+        CostKind::Mcot,
+    );
+    problem.nodes = 20;
+    problem.speed = 0.9;
+    let solve_with = |algorithm: &str, starts: usize| {
+        let mut settings = Settings {
+            print_level: 0,
+            ..gait_settings()
+        };
+        settings.set("algorithm", algorithm).unwrap();
+        let options = GaitOptions {
+            starts,
+            settings,
+            ..GaitOptions::default()
+        };
+        solve_gait(&problem, &options, &mut std::io::sink()).unwrap()
+    };
+    let ipm = solve_with("ipm", 2);
+    let (two, four) = (solve_with("sqp", 2), solve_with("sqp", 4));
+    println!(
+        "IPM {:.10}; SQP from 2 starts {:.10}, from 4 {:.10} ({})",
+        ipm.cost, two.cost, four.cost, four.best_start
+    );
+    assert_eq!(ipm.starts_agreed, 2);
+    assert!(four.status.is_success() && four.max_violation <= 1e-8);
+    assert!((four.cost - ipm.cost).abs() <= 1e-6 * ipm.cost);
+}
+
 /// MCOT, parallel-as-printed leg, r = 2, V = 0.4, N = 40, guess 1, by the SQP from λ₀ = 0
 /// (`constr_mult_init_max=0`): from about iteration 50 the filter rejected every trial and the
 /// merit fallback took α ≈ 10⁻¹⁰, which left x as it was up to rounding, so the next iteration
