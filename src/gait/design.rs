@@ -1,7 +1,8 @@
 //! The leg's link ratio r that minimises the optimal cost of transport J*(r), found by
-//! implicit differentiation instead of a grid: each evaluation solves the step at r (warm from
-//! the last optimum) and takes dJ*/dr and d²J*/dr² from the parametric sensitivity of that
-//! optimum ([`ratio_slope`]), exact through DOP853's derivatives. The outer iteration is
+//! implicit differentiation instead of a grid: each evaluation solves the step at r (from the
+//! last optimum's primal-dual point, [`super::solve::solve_continued`]) and takes dJ*/dr and
+//! d²J*/dr² from the parametric sensitivity of that optimum ([`ratio_slope`]), exact through
+//! DOP853's derivatives. The outer iteration is
 //! Newton's method on dJ*/dr = 0, safeguarded by a bracket: a ratio with dJ*/dr < 0 bounds r*
 //! from below, one with dJ*/dr > 0 from above, and a Newton step that leaves the bracket (or
 //! meets negative curvature) is replaced by bisection, or by a trial at the interval's end while
@@ -28,7 +29,9 @@
 
 use super::problem::{GaitError, GaitProblem};
 use super::sensitivity::ratio_slope;
-use super::solve::{GaitOptions, GaitResult, solve_gait, solve_gait_with};
+use super::solve::{
+    GaitOptions, GaitResult, best_of, solve_continued, solve_gait, solve_gait_with,
+};
 use crate::gait::Leg;
 use serde::Serialize;
 use std::time::Instant;
@@ -536,8 +539,12 @@ impl Search<'_> {
         solve_gait_with(&problem, self.options, warm, &mut std::io::sink())
     }
 
-    /// The step's optimum: the pending one if there is one, else warm from the current one, or
-    /// from the guesses on the first evaluation and whenever the warm start fails.
+    /// The step's optimum: the pending one if there is one, else continued from the current
+    /// one's primal-dual point, or from the guesses on the first evaluation and whenever the
+    /// continuation fails. (From the trajectory alone the IPM's barrier began anew and left
+    /// the branch: the serial leg's TCOT at V = 0.4 went from 9.02·10⁻⁴ at r = 8.72 to
+    /// 4.31·10⁻³ at r = 8.77, and the designs took 2003 IPM iterations over the study
+    /// instead of 751.)
     fn solve(&mut self, problem: &GaitProblem) -> Result<GaitResult, GaitError> {
         if let Some(result) = self.pending.take() {
             return Ok(result);
@@ -548,8 +555,8 @@ impl Search<'_> {
                 starts: 0,
                 ..self.options.clone()
             };
-            let result =
-                solve_gait_with(problem, &warm, std::slice::from_ref(&last.trajectory), sink)?;
+            let start = solve_continued(problem, &warm, last, sink)?;
+            let result = best_of(problem, &warm, vec![start])?;
             if result.status.is_success() {
                 return Ok(result);
             }

@@ -12,6 +12,6 @@ pub mod solve;
 
 pub use sensitivity::{CostSensitivity, StepParameter, cost_sensitivity, ratio_slope};
 pub use solve::{
-    GaitOptions, GaitResult, StartOutcome, best_of, gait_nlp, gait_settings, solve_gait,
-    solve_gait_with, solve_guess, solve_start,
+    GaitOptions, GaitResult, StartOutcome, best_of, gait_nlp, gait_settings, solve_continued,
+    solve_gait, solve_gait_with, solve_guess, solve_start,
 };

@@ -5,10 +5,10 @@ use super::problem::{GaitError, GaitProblem, Transcription};
 use super::profile::GaitProfile;
 use super::start::guess;
 use super::trajectory::NodeTrajectory;
-use crate::algorithms::solve_with_output;
+use crate::algorithms::solve_controlled;
 use crate::nlp::Nlp;
 use crate::ocp::OcpNlp;
-use crate::solve::{MuStrategy, Settings, SolveReport, Status, WarmStart};
+use crate::solve::{MuStrategy, Settings, SolveControl, SolveReport, Status, WarmStart};
 use serde::Serialize;
 use std::io::Write;
 
@@ -181,8 +181,49 @@ pub fn solve_start(
     nodes: &NodeTrajectory<f64>,
     out: &mut dyn Write,
 ) -> Result<StartOutcome, GaitError> {
+    timed(|| solve_from(problem, options, nodes, None, out))
+}
+
+/// The barrier parameter, and the distance from the bounds, a continuation start begins at
+/// ([`solve_continued`]): IPOPT's warm-start practice (`warm_start_init_point` with `mu_init`
+/// and the pushes near 10⁻⁶), so the barrier does not first drive the iterate off the
+/// neighbour's branch of optima.
+const CONTINUATION_MU: f64 = 1e-6;
+
+/// Solves `problem` from the primal-dual optimum of a neighbouring problem (`from`: the same
+/// transcription and N, another leg ratio, say), the continuation start of a search along a
+/// parameter. A start from the trajectory alone begins the barrier anew (μ₀ = `mu_init`,
+/// the bounds pushed 10⁻² away) and can leave the branch the neighbour lies on.
+pub fn solve_continued(
+    problem: &GaitProblem,
+    options: &GaitOptions,
+    from: &GaitResult,
+    out: &mut dyn Write,
+) -> Result<StartOutcome, GaitError> {
+    let push = CONTINUATION_MU;
+    let options = GaitOptions {
+        settings: Settings {
+            warm_start_bound_push: push,
+            warm_start_bound_frac: push,
+            warm_start_slack_bound_push: push,
+            warm_start_slack_bound_frac: push,
+            warm_start_mult_bound_push: push,
+            ..options.settings.clone()
+        },
+        ..options.clone()
+    };
+    let point = WarmStart {
+        mu: Some(CONTINUATION_MU),
+        ..from.point.clone()
+    };
+    timed(|| solve_from(problem, &options, &from.trajectory, Some(&point), out))
+}
+
+fn timed(
+    solve: impl FnOnce() -> Result<(Run, SolveReport), GaitError>,
+) -> Result<StartOutcome, GaitError> {
     let started = std::time::Instant::now();
-    let (run, report) = solve_from(problem, options, nodes, out)?;
+    let (run, report) = solve()?;
     Ok(StartOutcome {
         run,
         report,
@@ -247,15 +288,22 @@ fn best_start(starts: &[StartOutcome]) -> Option<usize> {
     (!starts.is_empty()).then_some(best)
 }
 
-/// Solves the transcription of `options` from `nodes` and maps the solution back to node form.
+/// Solves the transcription of `options` from `nodes` (and the primal-dual point `warm`, if
+/// any) and maps the solution back to node form.
 fn solve_from(
     problem: &GaitProblem,
     options: &GaitOptions,
     nodes: &NodeTrajectory<f64>,
+    warm: Option<&WarmStart>,
     out: &mut dyn Write,
 ) -> Result<(Run, SolveReport), GaitError> {
     let nlp = gait_nlp(problem, options.transcription, nodes)?;
-    let (sol, report) = solve_with_output(&nlp, &options.settings, out)?;
+    let control = SolveControl {
+        out: Some(out),
+        warm_start: warm,
+        ..SolveControl::default()
+    };
+    let (sol, report) = solve_controlled(&nlp, &options.settings, control)?;
     let nodes = NodeTrajectory::from_model(nlp.model(), &sol.x).map_err(|source| {
         GaitError::Evaluation {
             what: "the solution's trajectory",

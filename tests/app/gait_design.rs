@@ -132,3 +132,35 @@ fn a_design_does_not_end_on_a_higher_branch_it_stepped_onto() {
     );
     assert!(d.ratio < 0.2, "r* = {}", d.ratio);
 }
+
+/// The serial leg's TCOT at V = 0.4 (N = 40, the study's size) falls with r to the interval's
+/// upper end. Warm-started from the trajectory alone, the IPM's solve at r = 8.77 left the
+/// branch of its neighbour at r = 8.72 (J* = 4.31·10⁻³ against 9.02·10⁻⁴), so did the one from
+/// the guesses, and the search stopped at r = 8.72 reporting that the branch ended there. From
+/// the neighbour's primal-dual point ([`stride::gait::solve_continued`]) it follows the branch
+/// to the end. Reference: the SQP's design, another algorithm, whose warm starts did not leave
+/// the branch before either (J* = 8.9376·10⁻⁴ at the upper end).
+#[test]
+fn a_design_follows_its_branch_where_a_primal_warm_start_left_it() {
+    let mut problem = GaitProblem::paper(Leg::new(LegKind::Serial, 2.0).unwrap(), CostKind::Tcot);
+    problem.speed = 0.4;
+    let design_with = |algorithm: &str| {
+        let mut options = stride::gait::GaitOptions::default();
+        options.settings.set("algorithm", algorithm).unwrap();
+        design_ratio(&problem, &options, &DesignOptions::default()).unwrap()
+    };
+    let (ipm, sqp) = (design_with("ipm"), design_with("sqp"));
+    println!(
+        "IPM r* = {:.6} ({:?}, {:?}), J* = {:.10e} in {} solves; SQP r* = {:.6}, J* = {:.10e}",
+        ipm.ratio, ipm.boundary, ipm.limit, ipm.cost, ipm.solves, sqp.ratio, sqp.cost
+    );
+    assert_eq!(sqp.boundary, Some(Boundary::Upper));
+    assert_eq!(ipm.boundary, Some(Boundary::Upper), "{:?}", ipm.limit);
+    assert!(ipm.limit.is_none(), "{:?}", ipm.limit);
+    assert!(
+        (ipm.cost - sqp.cost).abs() <= 1e-6 * sqp.cost,
+        "IPM J* = {} against the SQP's {}",
+        ipm.cost,
+        sqp.cost
+    );
+}
