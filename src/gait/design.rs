@@ -2,12 +2,12 @@
 //! implicit differentiation instead of a grid: each evaluation solves the step at r (from the
 //! last optimum's primal-dual point, [`super::solve::solve_continued`]) and takes dJ*/dr and
 //! d²J*/dr² from the parametric sensitivity of that optimum ([`ratio_slope`]), exact through
-//! DOP853's derivatives. The outer iteration is
-//! Newton's method on dJ*/dr = 0, safeguarded by a bracket: a ratio with dJ*/dr < 0 bounds r*
-//! from below, one with dJ*/dr > 0 from above, and a Newton step that leaves the bracket (or
-//! meets negative curvature) is replaced by bisection, or by a trial at the interval's end while
-//! that end is not yet bracketed. A minimiser at an end of the interval, with the derivative
-//! pointing out of it, is reported as a boundary optimum.
+//! DOP853's derivatives. The outer iteration is Newton's method on dJ*/dr = 0, safeguarded by
+//! a bracket: a ratio with dJ*/dr < 0 bounds r* from below, one with dJ*/dr > 0 from above,
+//! and a Newton step that leaves the bracket (or meets negative curvature) is replaced by
+//! bisection, or by a trial at the interval's end while that end is not yet bracketed. A
+//! minimiser at an end of the interval, with the derivative pointing out of it, is reported as
+//! a boundary optimum.
 //!
 //! A ratio whose optimum cannot be solved or differentiated (an active bound with a zero
 //! multiplier, say: [`crate::solve::sensitivity`] refuses it) becomes a barrier: the search

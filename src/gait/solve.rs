@@ -219,6 +219,7 @@ pub fn solve_continued(
     timed(|| solve_from(problem, &options, &from.trajectory, Some(&point), out))
 }
 
+/// One start's outcome from `solve`, with its wall time.
 fn timed(
     solve: impl FnOnce() -> Result<(Run, SolveReport), GaitError>,
 ) -> Result<StartOutcome, GaitError> {
