@@ -11,7 +11,7 @@
 //! factorisation gives d²J*/dr², which the design of the leg ([`crate::gait::design`]) uses.
 
 use super::problem::{GaitError, GaitProblem};
-use super::solve::{GaitOptions, GaitResult};
+use super::solve::{GaitOptions, GaitResult, warm_start_pushed};
 use crate::algorithms::solve_controlled;
 use crate::gait::parametric::{DURATION, RATIO, STEP, StepParameters};
 use crate::nlp::Nlp;
@@ -194,14 +194,7 @@ fn resolve_at_the_optimum(
         ..settings.clone()
     };
     let warm = warm_start(nlp, result, start);
-    let pinned = Settings {
-        warm_start_bound_push: 1e-9,
-        warm_start_bound_frac: 1e-9,
-        warm_start_slack_bound_push: 1e-9,
-        warm_start_slack_bound_frac: 1e-9,
-        warm_start_mult_bound_push: 1e-9,
-        ..quiet.clone()
-    };
+    let pinned = warm_start_pushed(&quiet, 1e-9);
     let near = Settings {
         mu_init: 1e-5,
         bound_push: 1e-8,

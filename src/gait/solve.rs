@@ -200,16 +200,8 @@ pub fn solve_continued(
     from: &GaitResult,
     out: &mut dyn Write,
 ) -> Result<StartOutcome, GaitError> {
-    let push = CONTINUATION_MU;
     let options = GaitOptions {
-        settings: Settings {
-            warm_start_bound_push: push,
-            warm_start_bound_frac: push,
-            warm_start_slack_bound_push: push,
-            warm_start_slack_bound_frac: push,
-            warm_start_mult_bound_push: push,
-            ..options.settings.clone()
-        },
+        settings: warm_start_pushed(&options.settings, CONTINUATION_MU),
         ..options.clone()
     };
     let point = WarmStart {
@@ -217,6 +209,20 @@ pub fn solve_continued(
         ..from.point.clone()
     };
     timed(|| solve_from(problem, &options, &from.trajectory, Some(&point), out))
+}
+
+/// `settings` with every warm-start push and fraction (`warm_start_bound_push`, `_frac`, the
+/// slacks' and the multipliers') set to `push`: how far a primal-dual start is moved inside
+/// its bounds.
+pub(crate) fn warm_start_pushed(settings: &Settings, push: f64) -> Settings {
+    Settings {
+        warm_start_bound_push: push,
+        warm_start_bound_frac: push,
+        warm_start_slack_bound_push: push,
+        warm_start_slack_bound_frac: push,
+        warm_start_mult_bound_push: push,
+        ..settings.clone()
+    }
 }
 
 /// One start's outcome from `solve`, with its wall time.
